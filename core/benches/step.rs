@@ -1,0 +1,3 @@
+//! Criterion benchmarks of one state update + readout (filled in with the core).
+
+fn main() {}

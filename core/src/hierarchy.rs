@@ -1,0 +1,131 @@
+//! The paper's modular topology (Fig. 6): OA and GS in the first layer, S&CM in the second.
+//!
+//! Each step: OA sees the 8 distance values, GS the 8 camera blocks; the S&CM sees camera (8),
+//! distances (8), the OA outputs / 300 (2) and the GS outputs / 300 (2) — the modules' outputs are
+//! already in that unit — and its output times 300 drives the wheels (Fig. 6, A–C).
+
+use crate::controller::{ControlError, Controller, Observation, WheelSpeeds, CAMERA_BLOCKS, DISTANCE_SENSORS};
+use crate::esn::Esn;
+use crate::normalise::{check_finite, unit_to_speed};
+use crate::recurrent::Recurrent;
+
+/// Number of S&CM inputs.
+pub const SCM_INPUTS: usize = 20;
+
+/// Builds the S&CM's raw input vector from the senses and the first layer's outputs (normalised).
+pub fn scm_input(observation: &Observation, oa: &[f32; 2], gs: &[f32; 2]) -> [f32; SCM_INPUTS] {
+    let mut u = [0.0; SCM_INPUTS];
+    let parts = observation.camera.iter().chain(&observation.distances).chain(oa).chain(gs);
+    for (slot, &v) in u.iter_mut().zip(parts) {
+        *slot = v;
+    }
+    u
+}
+
+/// The trained hierarchy with `NO`, `NG`, `NS` neurons in the OA, GS and S&CM reservoirs.
+#[derive(Clone)]
+pub struct Hierarchy<const NO: usize, const NG: usize, const NS: usize, WO, WG, WS> {
+    /// Obstacle avoidance (first layer).
+    pub oa: Esn<DISTANCE_SENSORS, NO, 2, WO>,
+    /// Goal seeking (first layer).
+    pub gs: Esn<CAMERA_BLOCKS, NG, 2, WG>,
+    /// Switch and combination mechanism (second layer).
+    pub scm: Esn<SCM_INPUTS, NS, 2, WS>,
+}
+
+/// All three modules' outputs of one step, normalised unit.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HierarchyOutputs {
+    /// OA output `[left, right] / 300`.
+    pub oa: [f32; 2],
+    /// GS output.
+    pub gs: [f32; 2],
+    /// S&CM output (what drives the wheels, times 300).
+    pub scm: [f32; 2],
+}
+
+impl<const NO: usize, const NG: usize, const NS: usize, WO, WG, WS> Hierarchy<NO, NG, NS, WO, WG, WS>
+where
+    WO: Recurrent<NO>,
+    WG: Recurrent<NG>,
+    WS: Recurrent<NS>,
+{
+    /// The three modules assembled into Fig. 6.
+    pub fn new(
+        oa: Esn<DISTANCE_SENSORS, NO, 2, WO>,
+        gs: Esn<CAMERA_BLOCKS, NG, 2, WG>,
+        scm: Esn<SCM_INPUTS, NS, 2, WS>,
+    ) -> Self {
+        Self { oa, gs, scm }
+    }
+
+    /// One step of all three modules. A non-finite sense is rejected before any module changes.
+    pub fn step(&mut self, observation: &Observation) -> Result<HierarchyOutputs, ControlError> {
+        check_finite(&observation.distances)?;
+        check_finite(&observation.camera).map_err(|e| match e {
+            crate::normalise::InputError::NonFinite { channel } => {
+                crate::normalise::InputError::NonFinite { channel: channel + DISTANCE_SENSORS }
+            }
+        })?;
+        let oa = self.oa.step(&observation.distances)?;
+        let gs = self.gs.step(&observation.camera)?;
+        let scm = self.scm.step(&scm_input(observation, &oa, &gs))?;
+        Ok(HierarchyOutputs { oa, gs, scm })
+    }
+}
+
+impl<const NO: usize, const NG: usize, const NS: usize, WO, WG, WS> Controller for Hierarchy<NO, NG, NS, WO, WG, WS>
+where
+    WO: Recurrent<NO>,
+    WG: Recurrent<NG>,
+    WS: Recurrent<NS>,
+{
+    fn control(&mut self, observation: &Observation) -> Result<WheelSpeeds, ControlError> {
+        let out = self.step(observation)?;
+        Ok(WheelSpeeds::new(unit_to_speed(out.scm[0]), unit_to_speed(out.scm[1])))
+    }
+
+    fn reset(&mut self) {
+        self.oa.reset();
+        self.gs.reset();
+        self.scm.reset();
+    }
+}
+
+/// A single learned module used alone as a controller (Fig. 5): OA reads the distances, GS the camera.
+pub struct ModuleController<const I: usize, const N: usize, W> {
+    /// The module.
+    pub esn: Esn<I, N, 2, W>,
+}
+
+impl<const N: usize, W: Recurrent<N>> Controller for ModuleController<8, N, W> {
+    fn control(&mut self, observation: &Observation) -> Result<WheelSpeeds, ControlError> {
+        let input = match self.esn.kind() {
+            crate::definition::ModuleKind::GoalSeeking => &observation.camera,
+            _ => &observation.distances,
+        };
+        let y = self.esn.step(input)?;
+        Ok(WheelSpeeds::new(unit_to_speed(y[0]), unit_to_speed(y[1])))
+    }
+
+    fn reset(&mut self) {
+        self.esn.reset();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn scm_input_follows_fig_6_order() {
+        let obs = Observation {
+            distances: core::array::from_fn(|i| 10.0 + i as f32),
+            camera: core::array::from_fn(|i| i as f32),
+        };
+        let u = scm_input(&obs, &[0.1, 0.2], &[0.3, 0.4]);
+        assert_eq!(&u[..8], &obs.camera);
+        assert_eq!(&u[8..16], &obs.distances);
+        assert_eq!(&u[16..], &[0.1, 0.2, 0.3, 0.4]);
+    }
+}

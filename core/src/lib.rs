@@ -1,0 +1,59 @@
+//! # modrc-core
+//!
+//! The robot-side half of *Modular Reservoir Computing Networks for Imitation Learning of
+//! Multiple Robot Behaviors*: Echo State Networks and everything the e-puck itself runs.
+//!
+//! ## Promises
+//! * `#![no_std]`, no `alloc`, no `unsafe`: the same code runs in the host simulator and on a
+//!   Cortex-M4F, and on the same blob and inputs both produce the same bits.
+//! * Sizes are const generics — neurons `N`, inputs `I`, outputs `O`, sparse in-degree `K` — so a
+//!   shape mismatch does not compile. Large dense forms can be filled in place on the host.
+//! * No panics on any input: untrusted data (blobs, sensor values) is validated into typed errors;
+//!   after validation, stepping a network cannot fail except on a non-finite input, which is
+//!   rejected without touching the state.
+//! * Determinism: every random choice comes from an explicit seed ([`rng`]); the caller passes
+//!   time and randomness in.
+//!
+//! ## Features
+//! * `fast-tanh` — a faster `tanh` approximation (see [`activation`]).
+//!
+//! ## From the paper to the modules
+//! | paper | module |
+//! |---|---|
+//! | §II reservoir definition, presets of §IV–V | [`definition`] |
+//! | random weights from `(seed, row, column)` | [`rng`] |
+//! | eq. (3) leaky-integrator state update | [`reservoir`], arithmetic in [`kernel`] |
+//! | dense / sparse / seeded `W_r^r` | [`recurrent`] |
+//! | eq. (2), (4) readout on `[u; x; y_prev; 1]` | [`readout`] |
+//! | eq. (5) normalisation, speeds `/ 300` | [`normalise`] |
+//! | one trained module (OA, GS or S&CM) | [`esn`] |
+//! | Fig. 6 hierarchy OA + GS → S&CM | [`hierarchy`] |
+//! | §III camera preprocessing 4×120 → 1×8 | [`camera`] |
+//! | §IV teachers: Braitenberg OA, red-target GS | [`teacher`] |
+//! | §V baseline: the vector method | [`vector_method`] |
+//! | trained weights on disk and in flash | [`blob`] |
+//! | `tanh` | [`activation`] |
+#![no_std]
+#![cfg_attr(not(test), deny(clippy::unwrap_used, clippy::expect_used, clippy::panic))]
+#![warn(missing_docs)]
+
+pub mod activation;
+pub mod blob;
+pub mod camera;
+pub mod controller;
+pub mod definition;
+pub mod esn;
+pub mod hierarchy;
+pub mod kernel;
+pub mod normalise;
+pub mod readout;
+pub mod recurrent;
+pub mod reservoir;
+pub mod rng;
+pub mod teacher;
+pub mod vector_method;
+
+pub use controller::{ControlError, Controller, Observation, WheelSpeeds};
+pub use definition::{ModuleKind, ReservoirDef, WeightScheme};
+pub use esn::Esn;
+pub use hierarchy::Hierarchy;

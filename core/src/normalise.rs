@@ -1,0 +1,204 @@
+//! Normalisation, eq. (5): per-channel z-scores, and wheel speeds scaled by the maximum speed.
+//!
+//! `z = clamp((D − μ) / σ, −clip, clip)` with the training set's mean and standard deviation.
+//! Channels with (near-)zero variance — a camera block that is rarely or never red — are handled
+//! when the statistics are computed: the host floors σ (see [`ZScore::from_moments`]), so no
+//! division by zero and no huge z-values; `clip` bounds what an unseen value can do.
+//! Non-finite inputs are **rejected** ([`InputError::NonFinite`]) and the state is left untouched.
+
+use core::fmt;
+
+/// The paper's maximum wheel speed, in e-puck steps/s (≈ 3.9 cm/s).
+pub const MAX_WHEEL_SPEED: f32 = 300.0;
+
+/// A wheel speed in steps/s to the networks' normalised unit (`/ 300`).
+#[inline]
+pub fn speed_to_unit(steps_per_second: f32) -> f32 {
+    steps_per_second / MAX_WHEEL_SPEED
+}
+
+/// A normalised network output back to steps/s (`· 300`), limited to `±300`.
+#[inline]
+pub fn unit_to_speed(unit: f32) -> f32 {
+    (unit * MAX_WHEEL_SPEED).clamp(-MAX_WHEEL_SPEED, MAX_WHEEL_SPEED)
+}
+
+/// An input that cannot be fed to a network.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum InputError {
+    /// Channel `channel` is NaN or infinite.
+    NonFinite {
+        /// Index of the offending channel.
+        channel: usize,
+    },
+}
+
+impl fmt::Display for InputError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::NonFinite { channel } => write!(f, "input channel {channel} is not finite"),
+        }
+    }
+}
+
+impl core::error::Error for InputError {}
+
+/// Statistics that are not usable for normalisation.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum StatisticsError {
+    /// A mean is not finite.
+    Mean {
+        /// Index of the channel.
+        channel: usize,
+    },
+    /// A standard deviation is not finite and positive.
+    Deviation {
+        /// Index of the channel.
+        channel: usize,
+    },
+    /// The clip bound is not finite and positive.
+    Clip,
+}
+
+impl fmt::Display for StatisticsError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Mean { channel } => write!(f, "normalisation mean of channel {channel} is not finite"),
+            Self::Deviation { channel } => {
+                write!(f, "normalisation deviation of channel {channel} is not finite and positive")
+            }
+            Self::Clip => f.write_str("normalisation clip bound is not finite and positive"),
+        }
+    }
+}
+
+impl core::error::Error for StatisticsError {}
+
+/// Default bound on |z|: beyond 5 σ an input carries no more information the reservoir can use.
+pub const DEFAULT_CLIP: f32 = 5.0;
+
+/// Checks raw input values before they reach a network.
+pub fn check_finite(values: &[f32]) -> Result<(), InputError> {
+    match values.iter().position(|v| !v.is_finite()) {
+        Some(channel) => Err(InputError::NonFinite { channel }),
+        None => Ok(()),
+    }
+}
+
+/// Per-channel z-score normalisation of `C` channels.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ZScore<const C: usize> {
+    mean: [f32; C],
+    deviation: [f32; C],
+    clip: f32,
+}
+
+impl<const C: usize> ZScore<C> {
+    /// Statistics as given; each σ must be finite and positive.
+    pub fn new(mean: [f32; C], deviation: [f32; C], clip: f32) -> Result<Self, StatisticsError> {
+        validate(&mean, &deviation, clip)?;
+        Ok(Self { mean, deviation, clip })
+    }
+
+    /// The identity (μ = 0, σ = 1): for inputs that are already normalised.
+    pub fn identity() -> Self {
+        Self { mean: [0.0; C], deviation: [1.0; C], clip: f32::MAX }
+    }
+
+    /// Statistics from a sample mean and standard deviation, with σ floored at `deviation_floor`
+    /// (the host passes a floor per channel kind; a never-red camera block gets σ = floor).
+    pub fn from_moments(
+        mean: [f32; C],
+        deviation: [f32; C],
+        deviation_floor: f32,
+        clip: f32,
+    ) -> Result<Self, StatisticsError> {
+        let deviation = deviation.map(|s| if s.is_finite() { s.max(deviation_floor) } else { s });
+        Self::new(mean, deviation, clip)
+    }
+
+    /// Means per channel.
+    pub fn mean(&self) -> &[f32; C] {
+        &self.mean
+    }
+
+    /// Standard deviations per channel.
+    pub fn deviation(&self) -> &[f32; C] {
+        &self.deviation
+    }
+
+    /// The clip bound on |z|.
+    pub fn clip(&self) -> f32 {
+        self.clip
+    }
+
+    /// Eq. (5) on every channel; rejects a non-finite value.
+    pub fn apply(&self, raw: &[f32; C]) -> Result<[f32; C], InputError> {
+        let mut z = [0.0; C];
+        normalise_into(&self.mean, &self.deviation, self.clip, raw, &mut z)?;
+        Ok(z)
+    }
+}
+
+/// Validates statistics given as slices (shared by the typed and the host code).
+pub fn validate(mean: &[f32], deviation: &[f32], clip: f32) -> Result<(), StatisticsError> {
+    if let Some(channel) = mean.iter().position(|m| !m.is_finite()) {
+        return Err(StatisticsError::Mean { channel });
+    }
+    if let Some(channel) = deviation.iter().position(|s| !(s.is_finite() && *s > 0.0)) {
+        return Err(StatisticsError::Deviation { channel });
+    }
+    if clip.is_nan() || clip <= 0.0 {
+        return Err(StatisticsError::Clip);
+    }
+    Ok(())
+}
+
+/// Eq. (5) on slices: `z_c = clamp((raw_c − μ_c) / σ_c, −clip, clip)`; rejects non-finite input.
+pub fn normalise_into(
+    mean: &[f32],
+    deviation: &[f32],
+    clip: f32,
+    raw: &[f32],
+    z: &mut [f32],
+) -> Result<(), InputError> {
+    check_finite(raw)?;
+    for (((z, &x), &m), &s) in z.iter_mut().zip(raw).zip(mean).zip(deviation) {
+        *z = ((x - m) / s).clamp(-clip, clip);
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn z_score_by_hand() {
+        let n = ZScore::new([10.0, 0.0], [2.0, 0.5], 3.0).unwrap();
+        assert_eq!(n.apply(&[14.0, -0.25]).unwrap(), [2.0, -0.5]);
+        assert_eq!(n.apply(&[100.0, 0.0]).unwrap(), [3.0, 0.0]);
+        assert_eq!(n.apply(&[f32::NAN, 0.0]), Err(InputError::NonFinite { channel: 0 }));
+        assert_eq!(n.apply(&[0.0, f32::INFINITY]), Err(InputError::NonFinite { channel: 1 }));
+    }
+
+    #[test]
+    fn zero_variance_channels_are_floored() {
+        let n = ZScore::from_moments([0.0, 0.5], [0.0, 0.5], 0.1, DEFAULT_CLIP).unwrap();
+        assert_eq!(n.deviation(), &[0.1, 0.5]);
+        assert_eq!(n.apply(&[1.0, 1.0]).unwrap(), [5.0, 1.0]);
+        assert_eq!(ZScore::new([0.0], [0.0], 1.0), Err(StatisticsError::Deviation { channel: 0 }));
+        assert_eq!(ZScore::new([f32::NAN], [1.0], 1.0), Err(StatisticsError::Mean { channel: 0 }));
+        assert_eq!(ZScore::new([0.0], [1.0], f32::NAN), Err(StatisticsError::Clip));
+    }
+
+    #[test]
+    fn speeds_round_trip() {
+        assert_eq!(speed_to_unit(150.0), 0.5);
+        assert_eq!(unit_to_speed(0.5), 150.0);
+        assert_eq!(unit_to_speed(2.0), 300.0);
+        assert_eq!(unit_to_speed(-2.0), -300.0);
+    }
+}

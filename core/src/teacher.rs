@@ -1,0 +1,1 @@
+//! §IV teacher controllers: Braitenberg obstacle avoidance and red-target goal seeking.

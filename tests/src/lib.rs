@@ -1,0 +1,1 @@
+//! modrc-tests: workspace-level end-to-end tests live in `tests/`.

@@ -1,0 +1,3 @@
+//! The `modrc` command line.
+
+fn main() {}

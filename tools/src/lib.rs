@@ -1,0 +1,1 @@
+//! modrc-tools: the library behind the `modrc` command line.
