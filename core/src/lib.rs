@@ -32,12 +32,14 @@
 //! | §IV teachers: Braitenberg OA, red-target GS | [`teacher`] |
 //! | §V baseline: the vector method | [`vector_method`] |
 //! | trained weights on disk and in flash | [`blob`] |
+//! | several robots in lockstep (host sweeps) | [`batch`] |
 //! | `tanh` | [`activation`] |
 #![no_std]
 #![cfg_attr(not(test), deny(clippy::unwrap_used, clippy::expect_used, clippy::panic))]
 #![warn(missing_docs)]
 
 pub mod activation;
+pub mod batch;
 pub mod blob;
 pub mod camera;
 pub mod controller;
