@@ -6,11 +6,12 @@
 //!
 //! * recurrent product, f32: for each row `i`, `acc = +0; acc += W_ij·x_j` for `j = 0, 1, …`
 //!   (zero weights may be skipped: adding `±0` to an accumulator that started at `+0` never changes
-//!   it), then `rec_i = scale · acc`;
+//!   it), then `rec_i = scale · acc`; separate multiply and add, never a fused multiply-add;
+//!   the dense form stores its weights in row panels ([`panels`]) so this order vectorises;
 //! * recurrent product, Q15: `x_j` is quantised to `q_j = round(32767·x_j)`, `acc = Σ W_ij·q_j`
 //!   exactly in `i64` (so any order), then `rec_i = (acc as f32) · (scale / 32768 / 32767)`;
 //! * pre-activation: `pre_i = (rec_i + Σ_j (c_ij·v)·u_j) + b_i`, the input sum from `+0` in `j` order;
-//! * leaky update (eq. 3): `x_i = clamp((1−λ)·x_i + λ·tanh(pre_i), −1, 1)`;
+//! * leaky update (eq. 3): `x_i = clamp((1−λ)·x_i + λ·t_i, −1, 1)`, `t_i = tanh(pre_i)` (0 if NaN);
 //! * readout (eq. 2): `y_o = w_b + Σ w_u·u + Σ w_x·x + Σ w_y·y_prev`, in that order.
 //!
 //! Slices of mismatched length are never indexed out of bounds: the kernels iterate with `zip`,
@@ -30,20 +31,133 @@ pub fn quantise_q15(x: f32) -> i16 {
     libm::roundf(x * 32_767.0) as i16
 }
 
-/// Dense f32 product; `columns` is column-major (`columns[j·n + i] = W_ij`, `n = out.len()`).
-pub fn dense_f32_product(columns: &[f32], scale: f32, x: &[f32], out: &mut [f32]) {
-    out.fill(0.0);
-    let n = out.len();
-    if n == 0 {
-        return;
+/// Rows per full panel of the dense f32 layout (a power of two).
+pub const PANEL_ROWS: usize = 32;
+
+/// The panels of the dense f32 layout of an `n × n` matrix, in storage order, as
+/// `(first row, height)`.
+///
+/// Rows are cut into `n / PANEL_ROWS` full panels of [`PANEL_ROWS`] rows; the remaining
+/// `n % PANEL_ROWS` rows are cut into panels of decreasing powers of two (e.g. 300 = 9·32 + 8 + 4),
+/// so every panel has a height known at compile time. Panel `p` with first row `s` and height `h`
+/// occupies `s·n .. (s + h)·n` of the storage, column by column: `W_(s+r)j` is at `s·n + j·h + r`.
+pub fn panels(n: usize) -> impl Iterator<Item = (usize, usize)> {
+    let full = n / PANEL_ROWS;
+    let remainder = n % PANEL_ROWS;
+    let tail = (0..PANEL_ROWS.trailing_zeros()).rev().map(|b| 1usize << b).filter(move |h| remainder & h != 0);
+    core::iter::repeat_n(PANEL_ROWS, full).chain(tail).scan(0usize, |start, height| {
+        let first = *start;
+        *start += height;
+        Some((first, height))
+    })
+}
+
+/// Where `W_ij` of an `n × n` matrix lives in the dense f32 panel layout (see [`panels`]);
+/// `None` if `row` or `column` is out of range.
+pub fn panel_index(n: usize, row: usize, column: usize) -> Option<usize> {
+    if row >= n || column >= n {
+        return None;
     }
-    for (column, &xj) in columns.chunks_exact(n).zip(x) {
-        for (acc, &w) in out.iter_mut().zip(column) {
-            *acc += w * xj;
+    let (first, height) = panels(n).find(|&(first, height)| row < first + height)?;
+    Some(first * n + column * height + (row - first))
+}
+
+/// Dense f32 product in the panel layout of [`panels`] (`weights.len() = n²`, `n = out.len()`).
+///
+/// Each panel keeps its rows' accumulators in registers while it streams its weights once,
+/// column by column, so every row is still summed in column order (bit-identical to the seeded
+/// form) while the arithmetic runs across rows in SIMD lanes. Whatever the SIMD width the compiler
+/// picks, every lane performs the same sequence of f32 operations, so the bits do not depend on
+/// the target CPU. A `weights` slice shorter than `n²` leaves the uncovered rows at zero.
+pub fn dense_f32_product(weights: &[f32], scale: f32, x: &[f32], out: &mut [f32]) {
+    let n = out.len();
+    let mut rest_w = weights;
+    let mut rest_out = &mut *out;
+    for (_, height) in panels(n) {
+        let Some((w, next_w)) = rest_w.split_at_checked(height * n) else {
+            rest_out.fill(0.0);
+            return;
+        };
+        let taken = core::mem::take(&mut rest_out);
+        let (o, next_out) = taken.split_at_mut(height.min(taken.len()));
+        match height {
+            PANEL_ROWS => panel_f32::<PANEL_ROWS>(w, scale, x, o),
+            16 => panel_f32::<16>(w, scale, x, o),
+            8 => panel_f32::<8>(w, scale, x, o),
+            4 => panel_f32::<4>(w, scale, x, o),
+            2 => panel_f32::<2>(w, scale, x, o),
+            _ => panel_f32::<1>(w, scale, x, o),
+        }
+        rest_w = next_w;
+        rest_out = next_out;
+    }
+}
+
+/// One panel of `H` rows: `out_r = scale · Σ_j W_rj·x_j`, each row summed from `+0` in column order.
+#[inline(always)]
+fn panel_f32<const H: usize>(weights: &[f32], scale: f32, x: &[f32], out: &mut [f32]) {
+    let mut acc = [0.0f32; H];
+    for (column, &xj) in weights.chunks_exact(H).zip(x) {
+        for (a, &w) in acc.iter_mut().zip(column) {
+            *a += w * xj;
         }
     }
-    for acc in out.iter_mut() {
-        *acc *= scale;
+    for (o, a) in out.iter_mut().zip(acc) {
+        *o = a * scale;
+    }
+}
+
+/// [`dense_f32_product`] for `R` state vectors at once, in one pass over the weights.
+///
+/// `xs` and `outs` hold the vectors one after the other (`xs[r·n + j]`, `n` neurons). Every
+/// element is computed with exactly the operations of [`dense_f32_product`], in the same order, so
+/// vector `r` gets the bits a single product of `xs[r]` gets. Rows of a vector missing from `outs`
+/// are not written; a missing state counts as zero.
+pub fn dense_f32_product_many<const R: usize>(weights: &[f32], n: usize, scale: f32, xs: &[f32], outs: &mut [f32]) {
+    let states: [&[f32]; R] = core::array::from_fn(|r| xs.get(r * n..(r + 1) * n).unwrap_or(&[]));
+    let mut rest_w = weights;
+    for (first, height) in panels(n) {
+        let Some((w, next_w)) = rest_w.split_at_checked(height * n) else {
+            return;
+        };
+        match height {
+            PANEL_ROWS => panel_f32_many::<PANEL_ROWS, R>(w, n, first, scale, &states, outs),
+            16 => panel_f32_many::<16, R>(w, n, first, scale, &states, outs),
+            8 => panel_f32_many::<8, R>(w, n, first, scale, &states, outs),
+            4 => panel_f32_many::<4, R>(w, n, first, scale, &states, outs),
+            2 => panel_f32_many::<2, R>(w, n, first, scale, &states, outs),
+            _ => panel_f32_many::<1, R>(w, n, first, scale, &states, outs),
+        }
+        rest_w = next_w;
+    }
+}
+
+/// One panel of `H` rows for `R` vectors; see [`panel_f32`].
+#[inline(always)]
+fn panel_f32_many<const H: usize, const R: usize>(
+    weights: &[f32],
+    n: usize,
+    first: usize,
+    scale: f32,
+    states: &[&[f32]; R],
+    outs: &mut [f32],
+) {
+    let mut acc = [[0.0f32; H]; R];
+    for (j, column) in weights.chunks_exact(H).enumerate() {
+        for (acc, state) in acc.iter_mut().zip(states) {
+            let xj = state.get(j).copied().unwrap_or(0.0);
+            for (a, &w) in acc.iter_mut().zip(column) {
+                *a += w * xj;
+            }
+        }
+    }
+    for (r, acc) in acc.iter().enumerate() {
+        let start = r * n + first;
+        if let Some(out) = outs.get_mut(start..start + H) {
+            for (o, &a) in out.iter_mut().zip(acc) {
+                *o = a * scale;
+            }
+        }
     }
 }
 
@@ -163,10 +277,15 @@ pub fn add_input_and_bias(codes: &[i8], magnitude: f32, bias: &[f32], u: &[f32],
 }
 
 /// The leaky-integrator update of eq. (3), clamped to `[−1, 1]`.
+///
+/// A NaN pre-activation — possible only when a huge finite input makes the input term overflow
+/// (`∞ − ∞`) — counts as `tanh = 0`, so the states stay finite and in `[−1, 1]` for any input.
 pub fn leaky_update(leak_rate: f32, pre: &[f32], x: &mut [f32]) {
     let keep = 1.0 - leak_rate;
     for (x, &p) in x.iter_mut().zip(pre) {
-        *x = (keep * *x + leak_rate * tanh(p)).clamp(-1.0, 1.0);
+        let t = tanh(p);
+        let t = if t.is_nan() { 0.0 } else { t };
+        *x = (keep * *x + leak_rate * t).clamp(-1.0, 1.0);
     }
 }
 
@@ -205,15 +324,70 @@ pub fn readout(
 
 #[cfg(test)]
 mod tests {
+    extern crate std;
     use super::*;
+    use std::vec::Vec;
 
     #[test]
     fn dense_product_by_hand() {
-        // W = [[1, 2], [3, 4]] column-major, x = [0.5, -1], scale 2 → [2·(0.5−2), 2·(1.5−4)].
+        // W = [[1, 2], [3, 4]]: one 2-row panel, column by column; x = [0.5, -1], scale 2
+        // → [2·(0.5−2), 2·(1.5−4)].
         let cols = [1.0, 3.0, 2.0, 4.0];
         let mut out = [9.0; 2];
         dense_f32_product(&cols, 2.0, &[0.5, -1.0], &mut out);
         assert_eq!(out, [-3.0, -5.0]);
+        // n = 3: a 2-row panel (rows 0–1) then a 1-row panel (row 2).
+        // W = [[1, 2, 3], [4, 5, 6], [7, 8, 9]], x = [1, 10, 100].
+        let w = [1.0, 4.0, 2.0, 5.0, 3.0, 6.0, 7.0, 8.0, 9.0];
+        let mut out = [0.0; 3];
+        dense_f32_product(&w, 1.0, &[1.0, 10.0, 100.0], &mut out);
+        assert_eq!(out, [321.0, 654.0, 987.0]);
+        for (i, j, at) in [(0, 0, 0), (1, 0, 1), (0, 2, 4), (2, 0, 6), (2, 2, 8)] {
+            assert_eq!(panel_index(3, i, j), Some(at));
+        }
+        assert_eq!(panel_index(3, 3, 0), None);
+    }
+
+    #[test]
+    fn panels_cover_every_row_once_with_power_of_two_heights() {
+        for n in [0usize, 1, 2, 3, 31, 32, 33, 45, 300, 800, 1200] {
+            let mut next = 0;
+            for (first, height) in panels(n) {
+                assert_eq!(first, next);
+                assert!(height.is_power_of_two() && height <= PANEL_ROWS);
+                next += height;
+            }
+            assert_eq!(next, n);
+            // panel_index is a bijection onto 0..n².
+            if n <= 45 {
+                let mut seen = [false; 45 * 45];
+                for i in 0..n {
+                    for j in 0..n {
+                        let at = panel_index(n, i, j).unwrap();
+                        assert!(!seen[at]);
+                        seen[at] = true;
+                    }
+                }
+            }
+        }
+        assert_eq!(panels(300).map(|(_, h)| h).filter(|&h| h < PANEL_ROWS).collect::<Vec<_>>(), [8, 4]);
+    }
+
+    #[test]
+    fn many_vectors_match_single_products() {
+        let n = 45;
+        let w: std::vec::Vec<f32> = (0..n * n).map(|k| ((k * 7919) % 201) as f32 / 100.0 - 1.0).collect();
+        let xs: std::vec::Vec<f32> = (0..3 * n).map(|k| ((k * 31) % 17) as f32 / 8.0 - 1.0).collect();
+        let mut outs = std::vec![0.0f32; 3 * n];
+        dense_f32_product_many::<3>(&w, n, 0.7, &xs, &mut outs);
+        for r in 0..3 {
+            let mut single = std::vec![0.0f32; n];
+            dense_f32_product(&w, 0.7, &xs[r * n..(r + 1) * n], &mut single);
+            assert_eq!(
+                single.iter().map(|v| v.to_bits()).collect::<std::vec::Vec<_>>(),
+                outs[r * n..(r + 1) * n].iter().map(|v| v.to_bits()).collect::<std::vec::Vec<_>>()
+            );
+        }
     }
 
     #[test]

@@ -2,7 +2,7 @@
 //!
 //! | form | stores | scheme |
 //! |---|---|---|
-//! | [`DenseF32`] | `N·N` f32, column-major (the host's fast path) | [`WeightScheme::NormalF32`] |
+//! | [`DenseF32`] | `N·N` f32 in row panels, each column by column (the host's fast path) | [`WeightScheme::NormalF32`] |
 //! | [`SparseF32`] | `N·K` (index, weight), fixed in-degree `K` | [`WeightScheme::NormalF32`] |
 //! | [`SeededF32`] | nothing: regenerated from `(seed, row, column)` | [`WeightScheme::NormalF32`] |
 //! | [`DenseQ15`] | `N·N` i16, row-major | [`WeightScheme::UniformQ15`] |
@@ -102,13 +102,16 @@ fn check(def: &ReservoirDef, n: usize, scheme: WeightScheme) -> Result<(), FormE
     Ok(())
 }
 
-/// Dense stored f32 weights, column-major so the product vectorises across rows while each row
+/// Dense stored f32 weights in the panel layout of [`kernel::panels`]: blocks of
+/// [`kernel::PANEL_ROWS`] rows, each stored column by column, so the product keeps a panel's
+/// accumulators in registers, streams the weights once and vectorises across rows while each row
 /// is still summed in column order.
 #[derive(Clone, Zeroable)]
 #[repr(C)]
 pub struct DenseF32<const N: usize> {
-    scale: f32,
-    columns: [[f32; N]; N],
+    pub(crate) scale: f32,
+    /// `N·N` weights in panel layout (not `[row][column]`; see [`kernel::panel_index`]).
+    pub(crate) weights: [[f32; N]; N],
 }
 
 impl<const N: usize> DenseF32<N> {
@@ -116,9 +119,12 @@ impl<const N: usize> DenseF32<N> {
     pub fn fill(&mut self, def: &ReservoirDef) -> Result<(), FormError> {
         check(def, N, WeightScheme::NormalF32)?;
         self.scale = def.scale;
-        for (j, column) in self.columns.iter_mut().enumerate() {
-            for (i, w) in column.iter_mut().enumerate() {
-                *w = def.recurrent_raw(i as u32, j as u32);
+        let mut slots = self.weights.as_flattened_mut().iter_mut();
+        for (first, height) in kernel::panels(N) {
+            for j in 0..N {
+                for (r, w) in (&mut slots).take(height).enumerate() {
+                    *w = def.recurrent_raw((first + r) as u32, j as u32);
+                }
             }
         }
         Ok(())
@@ -126,7 +132,12 @@ impl<const N: usize> DenseF32<N> {
 
     /// The raw (unscaled) weight `W_ij`.
     pub fn raw(&self, row: usize, column: usize) -> Option<f32> {
-        self.columns.get(column)?.get(row).copied()
+        self.weights.as_flattened().get(kernel::panel_index(N, row, column)?).copied()
+    }
+
+    /// The scale factor applied to every row sum.
+    pub fn scale(&self) -> f32 {
+        self.scale
     }
 }
 
@@ -134,7 +145,7 @@ impl<const N: usize> Recurrent<N> for DenseF32<N> {
     const SCHEME: WeightScheme = WeightScheme::NormalF32;
 
     fn product(&self, x: &[f32; N], out: &mut [f32; N]) {
-        kernel::dense_f32_product(self.columns.as_flattened(), self.scale, x, out);
+        kernel::dense_f32_product(self.weights.as_flattened(), self.scale, x, out);
     }
 }
 
@@ -150,9 +161,9 @@ impl<const N: usize> FromDefinition<N> for DenseF32<N> {
 #[derive(Clone, Zeroable)]
 #[repr(C)]
 pub struct SparseF32<const N: usize, const K: usize> {
-    scale: f32,
-    indices: [[u16; K]; N],
-    weights: [[f32; K]; N],
+    pub(crate) scale: f32,
+    pub(crate) indices: [[u16; K]; N],
+    pub(crate) weights: [[f32; K]; N],
 }
 
 impl<const N: usize, const K: usize> SparseF32<N, K> {
@@ -212,7 +223,7 @@ impl<const N: usize, const K: usize> FromDefinition<N> for SparseF32<N, K> {
 /// Seeded f32 weights: nothing stored, every weight regenerated on each product.
 #[derive(Clone, Copy, Debug)]
 pub struct SeededF32<const N: usize> {
-    def: ReservoirDef,
+    pub(crate) def: ReservoirDef,
 }
 
 impl<const N: usize> Recurrent<N> for SeededF32<N> {
@@ -234,8 +245,8 @@ impl<const N: usize> FromDefinition<N> for SeededF32<N> {
 #[derive(Clone, Zeroable)]
 #[repr(C)]
 pub struct DenseQ15<const N: usize> {
-    scale: f32,
-    rows: [[i16; N]; N],
+    pub(crate) scale: f32,
+    pub(crate) rows: [[i16; N]; N],
 }
 
 impl<const N: usize> DenseQ15<N> {
@@ -277,7 +288,7 @@ impl<const N: usize> FromDefinition<N> for DenseQ15<N> {
 /// Seeded Q15 weights: nothing stored; the microcontroller's default form.
 #[derive(Clone, Copy, Debug)]
 pub struct SeededQ15<const N: usize> {
-    def: ReservoirDef,
+    pub(crate) def: ReservoirDef,
 }
 
 impl<const N: usize> Recurrent<N> for SeededQ15<N> {
