@@ -1,1 +1,511 @@
 //! Lockstep stepping of several robots through one pass over the weights (matrix × several states).
+//!
+//! Evaluating one trained network many times — Table I's five runs per scenario, parameter sweeps,
+//! many seeds of noise — steps `R` independent robots that share every weight. Stepping them one
+//! after the other streams the recurrent matrix once per robot; at the paper's sizes that stream is
+//! the whole cost (the 1200-neuron S&CM matrix is 5.76 MB in f32, beyond a core's L2 cache). The
+//! lockstep types here read each weight once per step and apply it to all `R` states.
+//!
+//! ## Promises
+//! * **Bit-identical per robot**: robot `r` of a lockstep type produces exactly the bits the
+//!   single-robot type ([`Reservoir`](crate::reservoir::Reservoir), [`Esn`], [`Hierarchy`](crate::Hierarchy)) produces
+//!   on the same inputs. Every element is computed with the summation order of [`crate::kernel`];
+//!   only the order in which *different* elements are computed changes. Tests compare bits.
+//! * `no_std`, no allocation, no `unsafe`; after construction a step cannot panic. A non-finite
+//!   input of any robot is rejected ([`LockstepError`] names the robot) before any state changes.
+//! * `R` is a const generic: states live in `[[f32; N]; R]`, so memory is `2·R·N·4` bytes per
+//!   reservoir plus the shared weights (pass large weights by reference: `W = &DenseF32<N>`).
+//!
+//! ## Use
+//! ```
+//! use modrc_core::batch::LockstepEsn;
+//! use modrc_core::normalise::ZScore;
+//! use modrc_core::readout::Readout;
+//! use modrc_core::recurrent::{DenseF32, FromDefinition};
+//! use modrc_core::{ModuleKind, ReservoirDef};
+//!
+//! let def = ReservoirDef { neurons: 16, scale: 0.2, ..ReservoirDef::paper_oa(7) };
+//! let weights = DenseF32::<16>::from_definition(&def).unwrap();
+//! // Four robots share the weights of one trained module.
+//! let mut robots = LockstepEsn::<4, 8, 16, 2, _>::new(
+//!     ModuleKind::ObstacleAvoidance, &def, &weights, ZScore::identity(), Readout::zero(),
+//! ).unwrap();
+//! let senses = [[0.0f32; 8], [1.0; 8], [2.0; 8], [3.0; 8]];
+//! let outputs: [[f32; 2]; 4] = robots.step(&senses).unwrap();
+//! # let _ = outputs;
+//! ```
+//! [`LockstepHierarchy`] does the same for Fig. 6 (OA + GS → S&CM); it implements no
+//! [`Controller`](crate::Controller) itself but [`LockstepHierarchy::control`] returns one
+//! [`WheelSpeeds`] per robot.
+
+use core::fmt;
+
+use crate::controller::{ControlError, Observation, WheelSpeeds, CAMERA_BLOCKS, DISTANCE_SENSORS};
+use crate::definition::{ModuleKind, ReservoirDef};
+use crate::esn::Esn;
+use crate::hierarchy::{scm_input, HierarchyOutputs, SCM_INPUTS};
+use crate::kernel::{self, Q15_PRODUCT_UNIT};
+use crate::normalise::{check_finite, unit_to_speed, InputError, ZScore};
+use crate::readout::Readout;
+use crate::recurrent::{DenseF32, DenseQ15, FormError, FromDefinition, Recurrent, SeededF32, SeededQ15, SparseF32};
+
+#[inline]
+fn q15_to_pre(acc: i64, scale: f32) -> f32 {
+    // The same expression as the single-robot kernel (crate::kernel).
+    acc as f32 * (scale / Q15_PRODUCT_UNIT)
+}
+
+/// Dense Q15 product for several robots; `rows` is row-major as in [`kernel::dense_q15_product`],
+/// `qs` and `outs` hold the robots' quantised states and products one after the other.
+pub fn dense_q15_product_lockstep(rows: &[i16], n: usize, scale: f32, qs: &[i16], outs: &mut [f32]) {
+    if n == 0 {
+        outs.fill(0.0);
+        return;
+    }
+    for (i, row) in rows.chunks_exact(n).take(n).enumerate() {
+        for (q, out) in qs.chunks_exact(n).zip(outs.chunks_exact_mut(n)) {
+            out[i] = q15_to_pre(kernel::dot_q15(row, q), scale);
+        }
+    }
+}
+
+/// A recurrent form that can multiply several robots' states in one pass over its weights.
+pub trait LockstepRecurrent<const N: usize>: Recurrent<N> {
+    /// `outs[r] = product(xs[r])` for every robot `r`, bit for bit as [`Recurrent::product`].
+    fn product_lockstep<const R: usize>(&self, xs: &[[f32; N]; R], outs: &mut [[f32; N]; R]);
+}
+
+impl<const N: usize, T: LockstepRecurrent<N> + ?Sized> LockstepRecurrent<N> for &T {
+    #[inline]
+    fn product_lockstep<const R: usize>(&self, xs: &[[f32; N]; R], outs: &mut [[f32; N]; R]) {
+        (**self).product_lockstep(xs, outs)
+    }
+}
+
+impl<const N: usize> LockstepRecurrent<N> for DenseF32<N> {
+    fn product_lockstep<const R: usize>(&self, xs: &[[f32; N]; R], outs: &mut [[f32; N]; R]) {
+        kernel::dense_f32_product_many::<R>(
+            self.weights.as_flattened(),
+            N,
+            self.scale,
+            xs.as_flattened(),
+            outs.as_flattened_mut(),
+        );
+    }
+}
+
+impl<const N: usize> LockstepRecurrent<N> for DenseQ15<N> {
+    fn product_lockstep<const R: usize>(&self, xs: &[[f32; N]; R], outs: &mut [[f32; N]; R]) {
+        let mut qs = [[0i16; N]; R];
+        for (q, x) in qs.iter_mut().zip(xs) {
+            kernel::quantise_states(x, q);
+        }
+        dense_q15_product_lockstep(self.rows.as_flattened(), N, self.scale, qs.as_flattened(), outs.as_flattened_mut());
+    }
+}
+
+impl<const N: usize> LockstepRecurrent<N> for SeededQ15<N> {
+    /// Each row's weights are generated once into a stack buffer and applied to every robot.
+    fn product_lockstep<const R: usize>(&self, xs: &[[f32; N]; R], outs: &mut [[f32; N]; R]) {
+        let mut qs = [[0i16; N]; R];
+        for (q, x) in qs.iter_mut().zip(xs) {
+            kernel::quantise_states(x, q);
+        }
+        let mut row = [0i16; N];
+        for i in 0..N {
+            let mut lcg = crate::rng::RowLcg::for_row(self.def.seed, i as u32);
+            for pair in row.chunks_mut(2) {
+                let w = lcg.next_pair();
+                for (k, slot) in pair.iter_mut().enumerate() {
+                    *slot = (w >> (16 * k)) as u16 as i16;
+                }
+            }
+            for (q, out) in qs.iter().zip(outs.iter_mut()) {
+                out[i] = q15_to_pre(kernel::dot_q15(&row, q), self.def.scale);
+            }
+        }
+    }
+}
+
+impl<const N: usize> LockstepRecurrent<N> for SeededF32<N> {
+    /// Each weight is generated once and applied to every robot.
+    fn product_lockstep<const R: usize>(&self, xs: &[[f32; N]; R], outs: &mut [[f32; N]; R]) {
+        for i in 0..N {
+            let mut sums = [0.0f32; R];
+            for j in 0..N {
+                let w = self.def.recurrent_raw(i as u32, j as u32);
+                if w != 0.0 {
+                    for (sum, x) in sums.iter_mut().zip(xs) {
+                        *sum += w * x[j];
+                    }
+                }
+            }
+            for (out, &sum) in outs.iter_mut().zip(&sums) {
+                out[i] = sum * self.def.scale;
+            }
+        }
+    }
+}
+
+impl<const N: usize, const K: usize> LockstepRecurrent<N> for SparseF32<N, K> {
+    fn product_lockstep<const R: usize>(&self, xs: &[[f32; N]; R], outs: &mut [[f32; N]; R]) {
+        for (i, (row_idx, row_w)) in self.indices.iter().zip(&self.weights).enumerate() {
+            for (x, out) in xs.iter().zip(outs.iter_mut()) {
+                let mut sum = 0.0f32;
+                for (&j, &w) in row_idx.iter().zip(row_w) {
+                    sum += w * x.get(usize::from(j)).copied().unwrap_or(0.0);
+                }
+                out[i] = if K == 0 { 0.0 } else { sum * self.scale };
+            }
+        }
+    }
+}
+
+/// A step of one robot of a lockstep group was rejected; no robot's state changed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct LockstepError<E> {
+    /// Index of the robot whose input was rejected (the first such robot).
+    pub robot: usize,
+    /// Why.
+    pub error: E,
+}
+
+impl<E: fmt::Display> fmt::Display for LockstepError<E> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "robot {}: {}", self.robot, self.error)
+    }
+}
+
+impl<E: fmt::Debug + fmt::Display> core::error::Error for LockstepError<E> {}
+
+/// `R` reservoirs sharing one definition and one set of weights, each with its own state (eq. 3).
+#[derive(Clone)]
+pub struct LockstepReservoir<const R: usize, const I: usize, const N: usize, W> {
+    def: ReservoirDef,
+    weights: W,
+    input_codes: [[i8; I]; N],
+    bias: [f32; N],
+    states: [[f32; N]; R],
+    pre: [[f32; N]; R],
+}
+
+impl<const R: usize, const I: usize, const N: usize, W: LockstepRecurrent<N>> LockstepReservoir<R, I, N, W> {
+    /// `R` reservoirs at rest sharing `weights`, which must have been built from `def` (checked
+    /// as in [`Reservoir::with_weights`](crate::reservoir::Reservoir::with_weights)).
+    pub fn with_weights(def: &ReservoirDef, weights: W) -> Result<Self, FormError> {
+        def.validate()?;
+        def.check_sizes(N, I)?;
+        if def.scheme != W::SCHEME {
+            return Err(FormError::WrongScheme { expected: W::SCHEME, found: def.scheme });
+        }
+        let input_codes = core::array::from_fn(|i| core::array::from_fn(|j| def.input_code(i as u32, j as u32)));
+        let bias = core::array::from_fn(|i| def.bias_weight(i as u32));
+        Ok(Self { def: *def, weights, input_codes, bias, states: [[0.0; N]; R], pre: [[0.0; N]; R] })
+    }
+
+    /// The shared definition.
+    pub fn definition(&self) -> &ReservoirDef {
+        &self.def
+    }
+
+    /// Every robot's state `x[k]`.
+    pub fn states(&self) -> &[[f32; N]; R] {
+        &self.states
+    }
+
+    /// All robots back to rest.
+    pub fn reset(&mut self) {
+        self.states = [[0.0; N]; R];
+    }
+
+    /// One step of eq. (3) for every robot, `us[r]` normalised and finite (the caller checks).
+    pub fn update(&mut self, us: &[[f32; I]; R]) {
+        self.weights.product_lockstep(&self.states, &mut self.pre);
+        for ((pre, state), u) in self.pre.iter_mut().zip(self.states.iter_mut()).zip(us) {
+            kernel::add_input_and_bias(self.input_codes.as_flattened(), self.def.input_magnitude, &self.bias, u, pre);
+            kernel::leaky_update(self.def.leak_rate, pre, state);
+        }
+    }
+}
+
+impl<const R: usize, const I: usize, const N: usize, W: LockstepRecurrent<N> + FromDefinition<N>>
+    LockstepReservoir<R, I, N, W>
+{
+    /// `R` reservoirs at rest whose shared weights are built from `def`.
+    pub fn new(def: &ReservoirDef) -> Result<Self, FormError> {
+        Self::with_weights(def, W::from_definition(def)?)
+    }
+}
+
+/// `R` copies of one trained module (normalisation → reservoir → readout) stepped in lockstep;
+/// robot `r` behaves exactly like its own [`Esn`].
+#[derive(Clone)]
+pub struct LockstepEsn<const R: usize, const I: usize, const N: usize, const O: usize, W> {
+    kind: ModuleKind,
+    normaliser: ZScore<I>,
+    reservoir: LockstepReservoir<R, I, N, W>,
+    readout: Readout<I, N, O>,
+    previous: [[f32; O]; R],
+}
+
+impl<const R: usize, const I: usize, const N: usize, const O: usize, W: LockstepRecurrent<N>>
+    LockstepEsn<R, I, N, O, W>
+{
+    /// `R` robots at rest (`x = 0`, `y = 0`) sharing `weights` (built from `def`).
+    pub fn new(
+        kind: ModuleKind,
+        def: &ReservoirDef,
+        weights: W,
+        normaliser: ZScore<I>,
+        readout: Readout<I, N, O>,
+    ) -> Result<Self, FormError> {
+        let reservoir = LockstepReservoir::with_weights(def, weights)?;
+        Ok(Self { kind, normaliser, reservoir, readout, previous: [[0.0; O]; R] })
+    }
+
+    /// `R` robots at rest running the trained module `esn` (its definition, normalisation and
+    /// readout); `weights` must be built from `esn.definition()` — pass `esn`'s own if shared.
+    pub fn from_esn<V>(esn: &Esn<I, N, O, V>, weights: W) -> Result<Self, FormError>
+    where
+        V: Recurrent<N>,
+    {
+        Self::new(esn.kind(), esn.definition(), weights, *esn.normaliser(), *esn.readout())
+    }
+
+    /// Which module this is.
+    pub fn kind(&self) -> ModuleKind {
+        self.kind
+    }
+
+    /// The shared reservoir weights and every robot's state.
+    pub fn reservoir(&self) -> &LockstepReservoir<R, I, N, W> {
+        &self.reservoir
+    }
+
+    /// Every robot's last output `y[k]`.
+    pub fn previous_outputs(&self) -> &[[f32; O]; R] {
+        &self.previous
+    }
+
+    /// All robots back to rest.
+    pub fn reset(&mut self) {
+        self.reservoir.reset();
+        self.previous = [[0.0; O]; R];
+    }
+
+    /// One step of every robot on raw inputs (eq. 5, 3, 2); `y[k+1]` per robot, normalised unit.
+    /// A non-finite input of any robot is rejected before any robot changes.
+    pub fn step(&mut self, raw: &[[f32; I]; R]) -> Result<[[f32; O]; R], LockstepError<InputError>> {
+        let mut us = [[0.0f32; I]; R];
+        for (robot, (u, raw)) in us.iter_mut().zip(raw).enumerate() {
+            *u = self.normaliser.apply(raw).map_err(|error| LockstepError { robot, error })?;
+        }
+        Ok(self.step_normalised(&us))
+    }
+
+    /// One step of every robot on already-normalised (finite) inputs.
+    pub fn step_normalised(&mut self, us: &[[f32; I]; R]) -> [[f32; O]; R] {
+        self.reservoir.update(us);
+        for ((y, u), x) in self.previous.iter_mut().zip(us).zip(&self.reservoir.states) {
+            *y = self.readout.output(u, x, y);
+        }
+        self.previous
+    }
+}
+
+/// `R` copies of the trained hierarchy of Fig. 6 stepped in lockstep; robot `r` behaves exactly
+/// like its own [`Hierarchy`](crate::Hierarchy).
+#[derive(Clone)]
+pub struct LockstepHierarchy<const R: usize, const NO: usize, const NG: usize, const NS: usize, WO, WG, WS> {
+    /// Obstacle avoidance of every robot.
+    pub oa: LockstepEsn<R, DISTANCE_SENSORS, NO, 2, WO>,
+    /// Goal seeking of every robot.
+    pub gs: LockstepEsn<R, CAMERA_BLOCKS, NG, 2, WG>,
+    /// Switch and combination of every robot.
+    pub scm: LockstepEsn<R, SCM_INPUTS, NS, 2, WS>,
+}
+
+impl<const R: usize, const NO: usize, const NG: usize, const NS: usize, WO, WG, WS>
+    LockstepHierarchy<R, NO, NG, NS, WO, WG, WS>
+where
+    WO: LockstepRecurrent<NO>,
+    WG: LockstepRecurrent<NG>,
+    WS: LockstepRecurrent<NS>,
+{
+    /// The three lockstep modules assembled into Fig. 6.
+    pub fn new(
+        oa: LockstepEsn<R, DISTANCE_SENSORS, NO, 2, WO>,
+        gs: LockstepEsn<R, CAMERA_BLOCKS, NG, 2, WG>,
+        scm: LockstepEsn<R, SCM_INPUTS, NS, 2, WS>,
+    ) -> Self {
+        Self { oa, gs, scm }
+    }
+
+    /// One step of every robot's three modules. A non-finite sense of any robot is rejected (with
+    /// the channel numbering of [`Hierarchy::step`](crate::Hierarchy::step)) before any robot changes.
+    pub fn step(
+        &mut self,
+        observations: &[Observation; R],
+    ) -> Result<[HierarchyOutputs; R], LockstepError<ControlError>> {
+        for (robot, o) in observations.iter().enumerate() {
+            let fail = |error: InputError| LockstepError { robot, error: ControlError::Input(error) };
+            check_finite(&o.distances).map_err(fail)?;
+            check_finite(&o.camera).map_err(|InputError::NonFinite { channel }| {
+                fail(InputError::NonFinite { channel: channel + DISTANCE_SENSORS })
+            })?;
+        }
+        let distances = observations.map(|o| o.distances);
+        let camera = observations.map(|o| o.camera);
+        let lift = |e: LockstepError<InputError>| LockstepError { robot: e.robot, error: ControlError::Input(e.error) };
+        let oa = self.oa.step(&distances).map_err(lift)?;
+        let gs = self.gs.step(&camera).map_err(lift)?;
+        let scm_raw = core::array::from_fn(|r| scm_input(&observations[r], &oa[r], &gs[r]));
+        let scm = self.scm.step(&scm_raw).map_err(lift)?;
+        Ok(core::array::from_fn(|r| HierarchyOutputs { oa: oa[r], gs: gs[r], scm: scm[r] }))
+    }
+
+    /// Wheel speeds (steps/s) of every robot, as [`Controller::control`](crate::Controller::control)
+    /// of [`Hierarchy`](crate::Hierarchy) gives them.
+    pub fn control(
+        &mut self,
+        observations: &[Observation; R],
+    ) -> Result<[WheelSpeeds; R], LockstepError<ControlError>> {
+        let out = self.step(observations)?;
+        Ok(out.map(|o| WheelSpeeds::new(unit_to_speed(o.scm[0]), unit_to_speed(o.scm[1]))))
+    }
+
+    /// Every robot back to rest.
+    pub fn reset(&mut self) {
+        self.oa.reset();
+        self.gs.reset();
+        self.scm.reset();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::controller::Controller;
+    use crate::hierarchy::Hierarchy;
+    use crate::reservoir::Reservoir;
+    use crate::rng::{hash, unit_f32, Stream};
+    use bytemuck::Zeroable;
+
+    fn noise(seed: u64, row: u32, col: u32) -> f32 {
+        unit_f32(hash(seed, Stream::Bias, row, col) as u32) * 2.0 - 1.0
+    }
+
+    fn states<const R: usize, const N: usize>(seed: u64) -> [[f32; N]; R] {
+        core::array::from_fn(|r| core::array::from_fn(|i| noise(seed, r as u32, i as u32)))
+    }
+
+    fn bits<const N: usize>(v: &[f32; N]) -> [u32; N] {
+        v.map(f32::to_bits)
+    }
+
+    fn check_products<const N: usize, W: LockstepRecurrent<N>>(w: &W, seed: u64) {
+        let xs = states::<5, N>(seed);
+        let mut outs = [[7.0f32; N]; 5];
+        w.product_lockstep(&xs, &mut outs);
+        for (x, out) in xs.iter().zip(&outs) {
+            let mut single = [0.0f32; N];
+            w.product(x, &mut single);
+            assert_eq!(bits(out), bits(&single));
+        }
+    }
+
+    #[test]
+    fn every_form_multiplies_each_robot_bit_for_bit() {
+        // 300 neurons: full panels and the 8- and 4-row tail panels of the dense layout.
+        let def = ReservoirDef { neurons: 300, scale: 0.05, ..ReservoirDef::paper_oa(11) };
+        let mut dense = DenseF32::<300>::zeroed();
+        dense.fill(&def).unwrap();
+        check_products(&dense, 1);
+        let small = ReservoirDef { neurons: 40, scale: 0.13, ..ReservoirDef::paper_gs(3) };
+        check_products(&SparseF32::<40, 40>::from_definition(&small).unwrap(), 2);
+        check_products(&SeededF32::<40>::from_definition(&small).unwrap(), 3);
+        let q = ReservoirDef { scale: 0.2, ..small.with_q15() };
+        check_products(&DenseQ15::<40>::from_definition(&q).unwrap(), 4);
+        check_products(&SeededQ15::<40>::from_definition(&q).unwrap(), 5);
+        let odd = ReservoirDef { neurons: 41, scale: 0.2, ..q };
+        check_products(&DenseQ15::<41>::from_definition(&odd).unwrap(), 6);
+        check_products(&SeededQ15::<41>::from_definition(&odd).unwrap(), 7);
+    }
+
+    #[test]
+    fn lockstep_reservoir_follows_single_reservoirs() {
+        let def = ReservoirDef { neurons: 24, inputs: 3, scale: 0.3, ..ReservoirDef::paper_scm(8) };
+        let weights = DenseF32::<24>::from_definition(&def).unwrap();
+        let mut group = LockstepReservoir::<3, 3, 24, _>::with_weights(&def, &weights).unwrap();
+        let mut singles: [Reservoir<3, 24, SeededF32<24>>; 3] = core::array::from_fn(|_| Reservoir::new(&def).unwrap());
+        for k in 0..40u32 {
+            let us: [[f32; 3]; 3] =
+                core::array::from_fn(|r| core::array::from_fn(|j| 3.0 * noise(k as u64, r as u32, j as u32)));
+            group.update(&us);
+            for (r, single) in singles.iter_mut().enumerate() {
+                single.update(&us[r]);
+                assert_eq!(bits(&group.states()[r]), bits(single.state()), "robot {r}, step {k}");
+            }
+        }
+        assert!(LockstepReservoir::<2, 4, 24, _>::with_weights(&def, &weights).is_err());
+    }
+
+    fn trained<const I: usize, const N: usize>(seed: u64) -> (ZScore<I>, Readout<I, N, 2>) {
+        let mean = core::array::from_fn(|j| noise(seed, 90, j as u32));
+        let deviation = core::array::from_fn(|j| 0.5 + noise(seed, 91, j as u32).abs());
+        let readout = Readout::<I, N, 2> {
+            w_u: core::array::from_fn(|o| core::array::from_fn(|j| 0.1 * noise(seed, 92 + o as u32, j as u32))),
+            w_x: core::array::from_fn(|o| core::array::from_fn(|j| 0.1 * noise(seed, 94 + o as u32, j as u32))),
+            w_y: [[0.3, -0.1], [0.05, 0.2]],
+            w_b: [0.01, -0.02],
+        };
+        (ZScore::new(mean, deviation, 4.0).unwrap(), readout)
+    }
+
+    #[test]
+    fn lockstep_hierarchy_follows_single_hierarchies_and_rejects_bad_senses() {
+        let oa_def = ReservoirDef { neurons: 20, scale: 0.1, ..ReservoirDef::paper_oa(1) };
+        let gs_def = ReservoirDef { neurons: 28, scale: 0.1, ..ReservoirDef::paper_gs(2) };
+        let scm_def = ReservoirDef { neurons: 36, scale: 0.1, ..ReservoirDef::paper_scm(3) }.with_q15();
+        let scm_def = ReservoirDef { scale: 0.05, ..scm_def };
+        let (n, r) = trained::<8, 20>(1);
+        let oa = Esn::<8, 20, 2, SeededF32<20>>::new(ModuleKind::ObstacleAvoidance, &oa_def, n, r).unwrap();
+        let (n, r) = trained::<8, 28>(2);
+        let gs = Esn::<8, 28, 2, SeededF32<28>>::new(ModuleKind::GoalSeeking, &gs_def, n, r).unwrap();
+        let (n, r) = trained::<20, 36>(3);
+        let scm = Esn::<20, 36, 2, SeededQ15<36>>::new(ModuleKind::SwitchCombination, &scm_def, n, r).unwrap();
+        let wo = DenseF32::<20>::from_definition(&oa_def).unwrap();
+        let wg = SeededF32::<28>::from_definition(&gs_def).unwrap();
+        let ws = DenseQ15::<36>::from_definition(&scm_def).unwrap();
+        let mut group = LockstepHierarchy::new(
+            LockstepEsn::<4, 8, 20, 2, _>::from_esn(&oa, &wo).unwrap(),
+            LockstepEsn::<4, 8, 28, 2, _>::from_esn(&gs, wg).unwrap(),
+            LockstepEsn::<4, 20, 36, 2, _>::from_esn(&scm, &ws).unwrap(),
+        );
+        let mut singles: [Hierarchy<20, 28, 36, _, _, _>; 4] =
+            core::array::from_fn(|_| Hierarchy::new(oa.clone(), gs.clone(), scm.clone()));
+        for k in 0..30u32 {
+            let obs: [Observation; 4] = core::array::from_fn(|r| Observation {
+                distances: core::array::from_fn(|i| 255.0 * noise(k as u64, r as u32, i as u32).abs()),
+                camera: core::array::from_fn(|i| f32::from(noise(k as u64 + 99, r as u32, i as u32) > 0.3)),
+            });
+            let speeds = group.control(&obs).unwrap();
+            for r in 0..4 {
+                let single = singles[r].control(&obs[r]).unwrap();
+                assert_eq!(speeds[r].left.to_bits(), single.left.to_bits(), "robot {r}, step {k}");
+                assert_eq!(speeds[r].right.to_bits(), single.right.to_bits(), "robot {r}, step {k}");
+                assert_eq!(bits(&group.scm.reservoir().states()[r]), bits(singles[r].scm.reservoir().state()));
+            }
+        }
+        let before = *group.scm.reservoir().states();
+        let mut bad = [Observation { distances: [0.0; 8], camera: [0.0; 8] }; 4];
+        bad[2].camera[5] = f32::NAN;
+        let err = group.step(&bad).unwrap_err();
+        assert_eq!(err, LockstepError { robot: 2, error: ControlError::Input(InputError::NonFinite { channel: 13 }) });
+        let single_err = singles[2].step(&bad[2]).unwrap_err();
+        assert_eq!(err.error, single_err);
+        assert_eq!(group.scm.reservoir().states(), &before);
+        group.reset();
+        assert_eq!(group.oa.previous_outputs(), &[[0.0; 2]; 4]);
+    }
+}

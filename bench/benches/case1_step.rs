@@ -1,0 +1,115 @@
+//! Case 1: one state update + readout of one module at the paper's sizes (300/8, 800/8, 1200/20),
+//! per step, over a long seeded input — modrc's forms and the `reservoir-infer` peer.
+//!
+//! Ids: `case1/<variant>/<neurons>`. Variants: `modrc-dense-f32` (the default host form, one
+//! core), `modrc-dense-q15` (UniformQ15 scheme, i16 weights), `modrc-2core-q15` (rows split over
+//! both cores, bit-identical), `reservoir-infer-f32`/`-f64` (nalgebra `DenseReservoir` +
+//! `RidgeReadout`). Throughput is reported in recurrent weights streamed per second.
+#![allow(missing_docs)] // criterion_group! generates undocumented items
+
+use std::hint::black_box;
+use std::time::Duration;
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use modrc_bench::fixtures::{self, paper_def, paper_def_q15};
+use modrc_bench::split::SplitModule;
+use modrc_core::normalise::ZScore;
+use modrc_core::ModuleKind;
+use nalgebra::{DMatrix, DVector};
+use reservoir_core::readout::Readout as _;
+use reservoir_core::reservoir::Reservoir as _;
+use reservoir_core::types::Scalar as PeerScalar;
+use reservoir_infer::{DenseReservoir, RidgeReadout};
+
+/// Steps in the input cycle (long enough that nothing repeats within a sample's warm cache).
+const STEPS: usize = 4096;
+
+fn config() -> Criterion {
+    Criterion::default()
+        .sample_size(30)
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(3))
+        .configure_from_args()
+}
+
+fn normalised<const I: usize>(kind: ModuleKind) -> Vec<[f32; I]> {
+    let norm: ZScore<I> = fixtures::normaliser(kind);
+    fixtures::raw_inputs::<I>(kind, STEPS, 7).iter().map(|raw| norm.apply(raw).unwrap_or([0.0; I])).collect()
+}
+
+fn size<const I: usize, const N: usize>(c: &mut Criterion, kind: ModuleKind) {
+    let mut g = c.benchmark_group("case1");
+    g.throughput(Throughput::Elements((N * N) as u64));
+    let raw = fixtures::raw_inputs::<I>(kind, STEPS, 7);
+    let us = normalised::<I>(kind);
+
+    let def = paper_def(kind);
+    let dense = fixtures::dense_f32::<N>(&def).expect("paper definition");
+    let mut esn = fixtures::module::<I, N, _>(kind, &def, &*dense).expect("module");
+    let mut k = 0;
+    g.bench_function(BenchmarkId::new("modrc-dense-f32", N), |b| {
+        b.iter(|| {
+            k = (k + 1) % STEPS;
+            black_box(esn.step(&raw[k]))
+        })
+    });
+
+    let def_q = paper_def_q15(kind);
+    let dense_q = fixtures::dense_q15::<N>(&def_q).expect("paper definition");
+    let mut esn_q = fixtures::module::<I, N, _>(kind, &def_q, &*dense_q).expect("module");
+    g.bench_function(BenchmarkId::new("modrc-dense-q15", N), |b| {
+        b.iter(|| {
+            k = (k + 1) % STEPS;
+            black_box(esn_q.step(&raw[k]))
+        })
+    });
+
+    let mut split = SplitModule::new(&def_q, &fixtures::readout::<I, N>(def_q.seed ^ kind as u64)).expect("Q15");
+    g.bench_function(BenchmarkId::new("modrc-2core-q15", N), |b| {
+        b.iter(|| {
+            k = (k + 1) % STEPS;
+            black_box(split.step_normalised(&us[k]))
+        })
+    });
+
+    peer::<f32, I, N>(&mut g, &def, &us);
+    peer::<f64, I, N>(&mut g, &def, &us);
+    g.finish();
+}
+
+/// The `reservoir-infer` 0.1.0 peer on the same weights: nalgebra `DenseReservoir` (pre =
+/// W·r + W_in·u, leaky tanh, extended state `[1; u; r]`) and `RidgeReadout` (`W_out · state`).
+fn peer<S, const I: usize, const N: usize>(
+    g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    def: &modrc_core::ReservoirDef,
+    us: &[[f32; I]],
+) where
+    S: PeerScalar + nalgebra::Scalar + From<f32>,
+{
+    let w = DMatrix::<S>::from_fn(N, N, |i, j| S::from(def.recurrent_raw(i as u32, j as u32) * def.scale));
+    let w_in = DMatrix::<S>::from_fn(N, I, |i, j| {
+        S::from(f32::from(def.input_code(i as u32, j as u32)) * def.input_magnitude)
+    });
+    let mut res = DenseReservoir::create(w_in, w, S::from(def.leak_rate), I, N);
+    let ext = 1 + I + N;
+    let ro = RidgeReadout::create(DMatrix::<S>::from_fn(2, ext, |o, j| S::from(0.01 * ((o + j) % 7) as f32)));
+    let inputs: Vec<DVector<S>> = us.iter().map(|u| DVector::from_iterator(I, u.iter().map(|&v| S::from(v)))).collect();
+    let name = if core::mem::size_of::<S>() == 4 { "reservoir-infer-f32" } else { "reservoir-infer-f64" };
+    let mut k = 0;
+    g.bench_function(BenchmarkId::new(name, N), |b| {
+        b.iter(|| {
+            k = (k + 1) % inputs.len();
+            let state = res.step(&inputs[k]);
+            black_box(ro.predict(state))
+        })
+    });
+}
+
+fn benches(c: &mut Criterion) {
+    size::<8, 300>(c, ModuleKind::ObstacleAvoidance);
+    size::<8, 800>(c, ModuleKind::GoalSeeking);
+    size::<20, 1200>(c, ModuleKind::SwitchCombination);
+}
+
+criterion_group! { name = case1; config = config(); targets = benches }
+criterion_main!(case1);

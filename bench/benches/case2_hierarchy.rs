@@ -1,0 +1,75 @@
+//! Case 2: one step of the whole hierarchy of Fig. 6 (OA 300/8 + GS 800/8 → S&CM 1200/20) on
+//! seeded observations, one core, dense weights; in f32 and in the UniformQ15 scheme.
+//!
+//! Ids: `case2/modrc-dense-f32`, `case2/modrc-dense-q15`.
+#![allow(missing_docs)] // criterion_group! generates undocumented items
+
+use std::hint::black_box;
+use std::time::Duration;
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use modrc_bench::fixtures::{self, paper_def, paper_def_q15};
+use modrc_core::{Hierarchy, ModuleKind};
+
+const STEPS: usize = 4096;
+
+fn config() -> Criterion {
+    Criterion::default()
+        .sample_size(30)
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(4))
+        .configure_from_args()
+}
+
+fn benches(c: &mut Criterion) {
+    let obs = fixtures::observations(STEPS, 11);
+    let mut g = c.benchmark_group("case2");
+    let (oa, gs, scm) = (
+        paper_def(ModuleKind::ObstacleAvoidance),
+        paper_def(ModuleKind::GoalSeeking),
+        paper_def(ModuleKind::SwitchCombination),
+    );
+    let (wo, wg, ws) = (
+        fixtures::dense_f32::<300>(&oa).expect("oa"),
+        fixtures::dense_f32::<800>(&gs).expect("gs"),
+        fixtures::dense_f32::<1200>(&scm).expect("scm"),
+    );
+    let mut h = Hierarchy::new(
+        fixtures::module::<8, 300, _>(ModuleKind::ObstacleAvoidance, &oa, &*wo).expect("oa"),
+        fixtures::module::<8, 800, _>(ModuleKind::GoalSeeking, &gs, &*wg).expect("gs"),
+        fixtures::module::<20, 1200, _>(ModuleKind::SwitchCombination, &scm, &*ws).expect("scm"),
+    );
+    let mut k = 0;
+    g.bench_function("modrc-dense-f32", |b| {
+        b.iter(|| {
+            k = (k + 1) % STEPS;
+            black_box(h.step(&obs[k]))
+        })
+    });
+
+    let (oa, gs, scm) = (
+        paper_def_q15(ModuleKind::ObstacleAvoidance),
+        paper_def_q15(ModuleKind::GoalSeeking),
+        paper_def_q15(ModuleKind::SwitchCombination),
+    );
+    let (wo, wg, ws) = (
+        fixtures::dense_q15::<300>(&oa).expect("oa"),
+        fixtures::dense_q15::<800>(&gs).expect("gs"),
+        fixtures::dense_q15::<1200>(&scm).expect("scm"),
+    );
+    let mut h = Hierarchy::new(
+        fixtures::module::<8, 300, _>(ModuleKind::ObstacleAvoidance, &oa, &*wo).expect("oa"),
+        fixtures::module::<8, 800, _>(ModuleKind::GoalSeeking, &gs, &*wg).expect("gs"),
+        fixtures::module::<20, 1200, _>(ModuleKind::SwitchCombination, &scm, &*ws).expect("scm"),
+    );
+    g.bench_function("modrc-dense-q15", |b| {
+        b.iter(|| {
+            k = (k + 1) % STEPS;
+            black_box(h.step(&obs[k]))
+        })
+    });
+    g.finish();
+}
+
+criterion_group! { name = case2; config = config(); targets = benches }
+criterion_main!(case2);

@@ -1,0 +1,139 @@
+//! One module step on two cores: the neurons split into two row halves, each core multiplying
+//! its half of the recurrent matrix by the whole state (rayon `join`), bit-identical to the
+//! one-core [`Esn::step_normalised`](modrc_core::Esn::step_normalised).
+//!
+//! Each neuron's sum runs in the kernel's order whatever core computes it, so splitting rows
+//! changes no bit. Only the UniformQ15 scheme is split: its row-major rows are what
+//! [`kernel::dense_q15_product`] takes for any subset of rows, and each half of the 1200-neuron
+//! matrix (1.44 MB) fits its core's L2 cache. (The dense f32 kernel takes a square panel-layout
+//! matrix; splitting it needs a kernel over a range of panels, which `modrc-core` does not offer.)
+
+use modrc_core::kernel;
+use modrc_core::readout::Readout;
+use modrc_core::{ReservoirDef, WeightScheme};
+
+/// A module (reservoir + readout, 2 outputs) whose recurrent product runs on two cores.
+pub struct SplitModule {
+    def: ReservoirDef,
+    n: usize,
+    m: usize,
+    mid: usize,
+    rows: Vec<i16>,
+    codes: Vec<i8>,
+    bias: Vec<f32>,
+    state: Vec<f32>,
+    next: Vec<f32>,
+    pre: Vec<f32>,
+    q: Vec<i16>,
+    w_u: Vec<f32>,
+    w_x: Vec<f32>,
+    w_y: Vec<f32>,
+    w_b: Vec<f32>,
+    previous: [f32; 2],
+}
+
+impl SplitModule {
+    /// Builds the Q15 rows of `def` and copies `readout`; `None` unless `def` is UniformQ15.
+    pub fn new<const I: usize, const N: usize>(def: &ReservoirDef, readout: &Readout<I, N, 2>) -> Option<Self> {
+        let (n, m) = (N, I);
+        let mid = n / 2;
+        if def.scheme != WeightScheme::UniformQ15 {
+            return None;
+        }
+        // The row streams of `DenseQ15::fill`: one LCG step per two weights.
+        let mut rows = vec![0i16; n * n];
+        for (i, row) in rows.chunks_exact_mut(n).enumerate() {
+            let mut lcg = modrc_core::rng::RowLcg::for_row(def.seed, i as u32);
+            for pair in row.chunks_mut(2) {
+                let w = lcg.next_pair();
+                for (k, slot) in pair.iter_mut().enumerate() {
+                    *slot = (w >> (16 * k)) as u16 as i16;
+                }
+            }
+        }
+        let codes = (0..n).flat_map(|i| (0..m).map(move |j| (i, j))).map(|(i, j)| def.input_code(i as u32, j as u32));
+        Some(Self {
+            def: *def,
+            n,
+            m,
+            mid,
+            rows,
+            codes: codes.collect(),
+            bias: (0..n).map(|i| def.bias_weight(i as u32)).collect(),
+            state: vec![0.0; n],
+            next: vec![0.0; n],
+            pre: vec![0.0; n],
+            q: vec![0; n],
+            w_u: readout.w_u.as_flattened().to_vec(),
+            w_x: readout.w_x.as_flattened().to_vec(),
+            w_y: readout.w_y.as_flattened().to_vec(),
+            w_b: readout.w_b.to_vec(),
+            previous: [0.0; 2],
+        })
+    }
+
+    /// The state `x[k]`.
+    pub fn state(&self) -> &[f32] {
+        &self.state
+    }
+
+    /// One step on normalised input `u` (length `I`): eq. (3) on two cores, then eq. (2).
+    pub fn step_normalised(&mut self, u: &[f32]) -> [f32; 2] {
+        let (n, m, mid) = (self.n, self.m, self.mid);
+        kernel::quantise_states(&self.state, &mut self.q);
+        self.next.copy_from_slice(&self.state);
+        let (pre_a, pre_b) = self.pre.split_at_mut(mid);
+        let (next_a, next_b) = self.next.split_at_mut(mid);
+        let (codes_a, codes_b) = self.codes.split_at(mid * m);
+        let (bias_a, bias_b) = self.bias.split_at(mid);
+        let (q, def) = (&self.q, &self.def);
+        let (rows_a, rows_b) = self.rows.split_at(mid * n);
+        let half = |rows: &[i16], pre: &mut [f32], next: &mut [f32], codes: &[i8], bias: &[f32]| {
+            kernel::dense_q15_product(rows, def.scale, q, pre);
+            kernel::add_input_and_bias(codes, def.input_magnitude, bias, u, pre);
+            kernel::leaky_update(def.leak_rate, pre, next);
+        };
+        rayon::join(|| half(rows_a, pre_a, next_a, codes_a, bias_a), || half(rows_b, pre_b, next_b, codes_b, bias_b));
+        core::mem::swap(&mut self.state, &mut self.next);
+        let mut y = [0.0f32; 2];
+        kernel::readout(&self.w_u, &self.w_x, &self.w_y, &self.w_b, u, &self.state, &self.previous, &mut y);
+        self.previous = y;
+        y
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fixtures::{readout, with_circular_scale};
+    use modrc_core::normalise::ZScore;
+    use modrc_core::recurrent::{DenseQ15, FromDefinition};
+    use modrc_core::reservoir::Reservoir;
+    use modrc_core::{Esn, ModuleKind};
+
+    fn compare<const N: usize, W: modrc_core::recurrent::Recurrent<N>>(def: &ReservoirDef, w: W) {
+        let ro = readout::<20, N>(9);
+        let mut one = Esn::from_parts(
+            ModuleKind::SwitchCombination,
+            ZScore::identity(),
+            Reservoir::with_weights(def, w).unwrap(),
+            ro,
+        );
+        let mut two = SplitModule::new(def, &ro).unwrap();
+        for k in 0..25 {
+            let u: [f32; 20] = core::array::from_fn(|j| ((k * 20 + j) as f32 * 0.37).sin() * 2.0);
+            let y1 = one.step_normalised(&u);
+            let y2 = two.step_normalised(&u);
+            assert_eq!(y1.map(f32::to_bits), y2.map(f32::to_bits), "step {k}");
+            assert!(one.reservoir().state().iter().zip(two.state()).all(|(a, b)| a.to_bits() == b.to_bits()));
+        }
+    }
+
+    #[test]
+    fn two_core_step_is_bit_identical_to_one_core() {
+        let def = with_circular_scale(ReservoirDef { neurons: 65, ..ReservoirDef::paper_scm(4) });
+        assert!(SplitModule::new(&def, &readout::<20, 65>(1)).is_none());
+        let q = with_circular_scale(ReservoirDef { neurons: 65, ..ReservoirDef::paper_scm(4) }.with_q15());
+        compare::<65, _>(&q, DenseQ15::<65>::from_definition(&q).unwrap());
+    }
+}
