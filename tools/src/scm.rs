@@ -1,0 +1,346 @@
+//! The S&CM's training set, built exactly as Fig. 7, and its training (§V).
+//!
+//! The OA and GS demonstrations are concatenated in time: first the OA part, then the GS part.
+//! Each row holds the 20 inputs of Fig. 6 — camera (8), distances (8), OA speeds / 300 (2),
+//! GS speeds / 300 (2) — and a target:
+//!
+//! | | OA part, row `k` | GS part, row `k` |
+//! |---|---|---|
+//! | camera | GS camera of row `k mod n_GS` (arrow B) | GS camera of row `k` |
+//! | distances | OA distances of row `k` | OA distances of row `k mod n_OA` (arrow A) |
+//! | OA speed inputs | the OA speeds (source below) | the fill |
+//! | GS speed inputs | the fill | the GS speeds (source below) |
+//! | target (teacher-forced) | the OA teacher's speeds / 300 | the GS teacher's speeds / 300 |
+//!
+//! Rows are aligned by sample index; when the donor dataset is shorter it is **tiled** (indices
+//! wrap around), when longer only its first rows are used. Every choice Fig. 7 leaves open is an
+//! explicit option recorded in the blob:
+//!
+//! * [`Fill`] — the absent module's speed inputs: a constant (the paper: 1) or that module's own
+//!   outputs on the filled data;
+//! * [`SpeedSource`] — where the present module's speed inputs come from: the teacher's recorded
+//!   speeds (what the paper implies) or the trained OA/GS module run open-loop over the part;
+//! * noise on `y_prev` and on the inputs, and whether the readout sees the inputs directly
+//!   ([`TrainOptions`]).
+//!
+//! Each part is its own training sequence: the reservoir starts from rest at the start of each
+//! part and both parts have their washout and their held-out tail.
+//!
+//! **The trap.** With the teachers' speeds as inputs the targets are among the inputs: in the OA
+//! part the target *is* the OA speed input, in the GS part it *is* the GS speed input, so the
+//! fixed sum `y = y_OA + y_GS − fill` fits both parts exactly without the reservoir. A near-zero
+//! validation NRMSE then means a degenerate solution, not success. [`train_scm`] fits the speed
+//! inputs alone linearly; if that fit's validation NRMSE is below [`DEGENERATE_NRMSE`] it reports
+//! the solution as degenerate (and records `degenerate=yes`). Judge such a module in closed loop.
+
+use std::fmt;
+
+use modrc_core::hierarchy::SCM_INPUTS;
+use modrc_core::ModuleKind;
+
+use crate::dataset::Dataset;
+use crate::dyn_esn::DynEsn;
+use crate::error::ToolError;
+use crate::progress::Progress;
+use crate::train::{fit, ReservoirOverrides, Sequence, TrainOptions, Trained, OUTPUTS};
+
+/// A speed-input baseline below this validation NRMSE marks the solution degenerate.
+pub const DEGENERATE_NRMSE: f64 = 0.05;
+
+/// The first of the four speed input channels (OA left, OA right, GS left, GS right).
+pub const SPEED_INPUTS: usize = 16;
+
+/// What the absent module's two speed inputs hold.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Fill {
+    /// A constant in the normalised unit (the paper: 1).
+    Constant(f32),
+    /// The absent module's own outputs on the filled data (needs [`SpeedSource::Modules`]).
+    Module,
+}
+
+impl fmt::Display for Fill {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Constant(v) => write!(f, "{v}"),
+            Self::Module => f.write_str("module"),
+        }
+    }
+}
+
+impl std::str::FromStr for Fill {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        if s == "module" {
+            return Ok(Self::Module);
+        }
+        match s.parse::<f32>() {
+            Ok(v) if v.is_finite() => Ok(Self::Constant(v)),
+            _ => Err(format!("{s:?} is neither a finite number nor `module`")),
+        }
+    }
+}
+
+/// Where the present module's speed inputs come from.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum SpeedSource {
+    /// The teachers' recorded speeds / 300 (what the paper implies).
+    #[default]
+    Teachers,
+    /// The trained OA and GS modules' own outputs, run open-loop over the part.
+    Modules,
+}
+
+impl SpeedSource {
+    /// The name used on the command line and in the options record.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Teachers => "teachers",
+            Self::Modules => "modules",
+        }
+    }
+}
+
+/// The Fig. 7 choices.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ScmOptions {
+    /// The absent module's speed inputs.
+    pub fill: Fill,
+    /// The present module's speed inputs.
+    pub speed_source: SpeedSource,
+}
+
+impl Default for ScmOptions {
+    fn default() -> Self {
+        Self { fill: Fill::Constant(1.0), speed_source: SpeedSource::Teachers }
+    }
+}
+
+/// The trained OA and GS modules, when the speed inputs come from them.
+#[derive(Clone, Copy, Debug)]
+pub struct FirstLayer<'a> {
+    /// Obstacle avoidance.
+    pub oa: &'a DynEsn,
+    /// Goal seeking.
+    pub gs: &'a DynEsn,
+}
+
+/// Runs a module open-loop (its own outputs fed back) from rest over rows of raw inputs.
+fn run_module(module: &DynEsn, rows: &[[f32; 8]]) -> Result<Vec<[f32; OUTPUTS]>, ToolError> {
+    let mut esn = module.clone();
+    esn.reset();
+    rows.iter()
+        .map(|raw| {
+            let y = esn.step(raw).map_err(|e| ToolError::Options(format!("module {}: {e}", module.kind())))?;
+            Ok([y[0], y[1]])
+        })
+        .collect()
+}
+
+/// The two Fig. 7 parts as training sequences `[OA part, GS part]`.
+pub fn build_fig7(
+    oa: &Dataset,
+    gs: &Dataset,
+    options: &ScmOptions,
+    modules: Option<FirstLayer<'_>>,
+) -> Result<[Sequence; 2], ToolError> {
+    if oa.is_empty() || gs.is_empty() {
+        return Err(ToolError::DatasetContent {
+            what: if oa.is_empty() { "oa".into() } else { "gs".into() },
+            message: "the S&CM needs both demonstrations; this one has no samples".into(),
+        });
+    }
+    let needs_modules = options.speed_source == SpeedSource::Modules || options.fill == Fill::Module;
+    if options.fill == Fill::Module && options.speed_source != SpeedSource::Modules {
+        return Err(ToolError::Options("--fill module needs --speed-source modules".into()));
+    }
+    let modules = match (needs_modules, modules) {
+        (true, None) => {
+            return Err(ToolError::Options("--speed-source modules needs --oa-blob and --gs-blob".into()));
+        }
+        (true, Some(m)) => {
+            for (esn, kind) in [(m.oa, ModuleKind::ObstacleAvoidance), (m.gs, ModuleKind::GoalSeeking)] {
+                if esn.kind() != kind || esn.inputs() != 8 || esn.outputs() != OUTPUTS {
+                    return Err(ToolError::Options(format!(
+                        "the {kind} first-layer module is a {} module with {} inputs and {} outputs",
+                        esn.kind(),
+                        esn.inputs(),
+                        esn.outputs()
+                    )));
+                }
+            }
+            Some(m)
+        }
+        (false, _) => None,
+    };
+    let (n_oa, n_gs) = (oa.len(), gs.len());
+    // Each part's camera and distance columns, after arrows A and B.
+    let oa_distances: Vec<[f32; 8]> = oa.samples.iter().map(|s| s.distances).collect();
+    let oa_camera: Vec<[f32; 8]> = (0..n_oa).map(|k| gs.samples[k % n_gs].camera).collect();
+    let gs_camera: Vec<[f32; 8]> = gs.samples.iter().map(|s| s.camera).collect();
+    let gs_distances: Vec<[f32; 8]> = (0..n_gs).map(|k| oa.samples[k % n_oa].distances).collect();
+
+    let teacher = |d: &Dataset| -> Vec<[f32; OUTPUTS]> { d.samples.iter().map(|s| s.speeds_unit()).collect() };
+    let constant = |v: f32, n: usize| vec![[v; OUTPUTS]; n];
+    // (OA speed inputs, GS speed inputs) per part.
+    let (oa_part_oa, gs_part_gs) = match (options.speed_source, modules) {
+        (SpeedSource::Modules, Some(m)) => (run_module(m.oa, &oa_distances)?, run_module(m.gs, &gs_camera)?),
+        _ => (teacher(oa), teacher(gs)),
+    };
+    let (oa_part_gs, gs_part_oa) = match (options.fill, modules) {
+        (Fill::Module, Some(m)) => (run_module(m.gs, &oa_camera)?, run_module(m.oa, &gs_distances)?),
+        (Fill::Constant(v), _) => (constant(v, n_oa), constant(v, n_gs)),
+        (Fill::Module, None) => unreachable_fill(),
+    };
+
+    let part = |camera: &[[f32; 8]], distances: &[[f32; 8]], oa_in: &[[f32; 2]], gs_in: &[[f32; 2]], d: &Dataset| {
+        let mut s = Sequence { inputs: Vec::with_capacity(d.len() * SCM_INPUTS), targets: teacher(d) };
+        for k in 0..d.len() {
+            s.inputs.extend_from_slice(&camera[k]);
+            s.inputs.extend_from_slice(&distances[k]);
+            s.inputs.extend_from_slice(&oa_in[k]);
+            s.inputs.extend_from_slice(&gs_in[k]);
+        }
+        s
+    };
+    Ok([
+        part(&oa_camera, &oa_distances, &oa_part_oa, &oa_part_gs, oa),
+        part(&gs_camera, &gs_distances, &gs_part_oa, &gs_part_gs, gs),
+    ])
+}
+
+/// `Fill::Module` without modules is rejected before the columns are built.
+fn unreachable_fill() -> (Vec<[f32; OUTPUTS]>, Vec<[f32; OUTPUTS]>) {
+    (Vec::new(), Vec::new())
+}
+
+/// A trained S&CM and whether its fit is degenerate.
+#[derive(Clone, Debug)]
+pub struct ScmTrained {
+    /// The module and its figures.
+    pub trained: Trained,
+    /// Validation NRMSE of the targets fitted linearly on the four speed inputs alone.
+    pub speed_inputs_nrmse: f64,
+    /// A warning when that fit is (near) exact: the readout can copy its inputs.
+    pub degenerate: Option<String>,
+}
+
+/// Trains the S&CM on the Fig. 7 construction of `oa` and `gs`.
+#[allow(clippy::too_many_arguments)]
+pub fn train_scm(
+    oa: &Dataset,
+    gs: &Dataset,
+    reservoir: &ReservoirOverrides,
+    options: &TrainOptions,
+    scm: &ScmOptions,
+    modules: Option<FirstLayer<'_>>,
+    progress: &Progress,
+) -> Result<ScmTrained, ToolError> {
+    let def = reservoir.definition(ModuleKind::SwitchCombination)?;
+    let sequences = build_fig7(oa, gs, scm, modules)?;
+    let speed_channels: Vec<usize> = (SPEED_INPUTS..SCM_INPUTS).collect();
+    let text = format!(
+        "module=scm fill={} speed_source={} oa_rows={} gs_rows={} alignment=index-tiled parts=reset-each",
+        scm.fill,
+        scm.speed_source.name(),
+        oa.len(),
+        gs.len()
+    );
+    let mut trained = fit(
+        ModuleKind::SwitchCombination,
+        &def,
+        &sequences,
+        options,
+        &text,
+        &[("speed_inputs", speed_channels)],
+        progress,
+    )?;
+    let baseline = &trained.report.baselines[1];
+    let speed_inputs_nrmse = baseline.nrmse_validation;
+    let degenerate = (speed_inputs_nrmse < DEGENERATE_NRMSE).then(|| {
+        let names = ["oaL", "oaR", "gsL", "gsR"];
+        let fits: Vec<String> = baseline
+            .coefficients
+            .iter()
+            .zip(["left", "right"])
+            .map(|(c, side)| {
+                let terms: Vec<String> = names.iter().zip(c).map(|(n, v)| format!("{v:+.3}·{n}")).collect();
+                format!("{side} ≈ {} {:+.3}", terms.join(" "), c[names.len()])
+            })
+            .collect();
+        format!(
+            "DEGENERATE: the targets are a linear function of the four speed inputs alone (validation NRMSE \
+             {speed_inputs_nrmse:.4} < {DEGENERATE_NRMSE}): {}. The readout can copy its inputs without the \
+             reservoir, so a low validation NRMSE here is not success; judge this S&CM in closed loop.",
+            fits.join("; ")
+        )
+    });
+    let record = trained.esn.training().clone();
+    let options_text = format!(
+        "{} degenerate={} speed_inputs_nrmse={speed_inputs_nrmse:.4}",
+        record.options,
+        crate::train::yes_no(degenerate.is_some())
+    );
+    trained.esn = trained.esn.with_options(options_text);
+    Ok(ScmTrained { trained, speed_inputs_nrmse, degenerate })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dataset::Sample;
+
+    fn tiny(offset: f32, n: usize) -> Dataset {
+        Dataset {
+            samples: (0..n)
+                .map(|k| Sample {
+                    distances: core::array::from_fn(|i| offset + (10 * k + i) as f32),
+                    camera: core::array::from_fn(|i| ((k + i) % 2) as f32),
+                    left_steps_s: offset + 3.0 * k as f32,
+                    right_steps_s: -(offset + 3.0 * k as f32),
+                    ..Default::default()
+                })
+                .collect(),
+        }
+    }
+
+    #[test]
+    fn fig7_cell_by_cell() {
+        let (oa, gs) = (tiny(0.0, 3), tiny(100.0, 2));
+        let [a, b] =
+            build_fig7(&oa, &gs, &ScmOptions { fill: Fill::Constant(1.0), ..Default::default() }, None).unwrap();
+        assert_eq!((a.len(), b.len()), (3, 2));
+        for k in 0..3 {
+            let row = &a.inputs[k * 20..(k + 1) * 20];
+            assert_eq!(&row[..8], &gs.samples[k % 2].camera, "OA part row {k}: camera from GS (arrow B), tiled");
+            assert_eq!(&row[8..16], &oa.samples[k].distances, "OA part row {k}: own distances");
+            assert_eq!(&row[16..18], &oa.samples[k].speeds_unit(), "OA part row {k}: OA teacher speeds");
+            assert_eq!(&row[18..20], &[1.0, 1.0], "OA part row {k}: GS speeds filled");
+            assert_eq!(a.targets[k], oa.samples[k].speeds_unit(), "OA part target");
+        }
+        for k in 0..2 {
+            let row = &b.inputs[k * 20..(k + 1) * 20];
+            assert_eq!(&row[..8], &gs.samples[k].camera, "GS part row {k}: own camera");
+            assert_eq!(&row[8..16], &oa.samples[k].distances, "GS part row {k}: distances from OA (arrow A)");
+            assert_eq!(&row[16..18], &[1.0, 1.0], "GS part row {k}: OA speeds filled");
+            assert_eq!(&row[18..20], &gs.samples[k].speeds_unit(), "GS part row {k}: GS teacher speeds");
+            assert_eq!(b.targets[k], gs.samples[k].speeds_unit(), "GS part target");
+        }
+        // A longer GS donor is truncated: the OA part only uses its first rows.
+        let [a, _] = build_fig7(&tiny(0.0, 2), &tiny(100.0, 5), &ScmOptions::default(), None).unwrap();
+        assert_eq!(a.len(), 2);
+        assert_eq!(&a.inputs[20..28], &tiny(100.0, 5).samples[1].camera);
+    }
+
+    #[test]
+    fn contradictory_choices_are_rejected() {
+        let (oa, gs) = (tiny(0.0, 3), tiny(100.0, 2));
+        let e = build_fig7(&oa, &gs, &ScmOptions { fill: Fill::Module, speed_source: SpeedSource::Teachers }, None);
+        assert!(e.unwrap_err().to_string().contains("--fill module needs --speed-source modules"));
+        let e = build_fig7(&oa, &gs, &ScmOptions { speed_source: SpeedSource::Modules, ..Default::default() }, None);
+        assert!(e.unwrap_err().to_string().contains("--oa-blob and --gs-blob"));
+        assert!("module".parse::<Fill>().is_ok() && "0.5".parse::<Fill>() == Ok(Fill::Constant(0.5)));
+        assert!("x".parse::<Fill>().is_err() && "inf".parse::<Fill>().is_err());
+    }
+}

@@ -1,0 +1,110 @@
+//! The spectral radius of the recurrent matrix and the scale that sets it (§II).
+//!
+//! The raw matrix `W_ij = ReservoirDef::recurrent_value(i, j)` is materialised in f64 and its
+//! eigenvalues computed with nalgebra's real Schur decomposition (Hessenberg reduction + Francis
+//! QR); the spectral radius is the largest `|λ|`. The definition's `scale` becomes
+//! `spectral_radius / ρ(W_raw)`, so the matrix the core applies, `scale · W_raw`, has exactly the
+//! requested radius (up to f32 rounding of `scale`).
+
+use modrc_core::ReservoirDef;
+use nalgebra::DMatrix;
+
+use crate::error::ToolError;
+
+/// The raw (unscaled) recurrent matrix of `def`, row-major semantics (`m[(i, j)] = W_ij`).
+pub fn raw_matrix(def: &ReservoirDef) -> DMatrix<f64> {
+    let n = def.neurons as usize;
+    DMatrix::from_fn(n, n, |i, j| f64::from(def.recurrent_value(i as u32, j as u32)))
+}
+
+/// Largest absolute eigenvalue of a square matrix (real Schur decomposition).
+pub fn spectral_radius(m: &DMatrix<f64>) -> Result<f64, ToolError> {
+    if m.nrows() != m.ncols() || m.nrows() == 0 {
+        return Err(ToolError::Spectral(format!("matrix is {}×{}, not square and non-empty", m.nrows(), m.ncols())));
+    }
+    let schur = nalgebra::Schur::try_new(m.clone(), f64::EPSILON, 0)
+        .ok_or_else(|| ToolError::Spectral("Schur decomposition did not converge".into()))?;
+    let radius = schur.complex_eigenvalues().iter().map(|z| z.norm()).fold(0.0f64, f64::max);
+    if radius.is_finite() {
+        Ok(radius)
+    } else {
+        Err(ToolError::Spectral("eigenvalues are not finite".into()))
+    }
+}
+
+/// Largest |eigenvalue| estimated by power iteration on `Wᵀ W`-free iterates (a cross-check only:
+/// for a non-normal matrix it converges to ρ slowly; the stored scale never comes from here).
+pub fn power_iteration_radius(m: &DMatrix<f64>, iterations: usize) -> f64 {
+    let n = m.nrows();
+    let mut v = nalgebra::DVector::from_fn(n, |i, _| 1.0 + (i % 7) as f64 * 0.1);
+    let mut estimate = 0.0;
+    let mut log_growth = 0.0;
+    for k in 0..iterations {
+        let w = m * &v;
+        let norm = w.norm();
+        if norm == 0.0 {
+            return 0.0;
+        }
+        // Geometric mean of the growth over the second half of the iterations.
+        if k >= iterations / 2 {
+            log_growth += norm.ln();
+            estimate = (log_growth / (k + 1 - iterations / 2) as f64).exp();
+        }
+        v = w / norm;
+    }
+    estimate
+}
+
+/// Computes `scale = spectral_radius / ρ(W_raw)` and returns `def` with it filled in.
+pub fn with_scale(def: &ReservoirDef) -> Result<(ReservoirDef, f64), ToolError> {
+    let rho = spectral_radius(&raw_matrix(def))?;
+    if rho <= 0.0 {
+        return Err(ToolError::Spectral("the raw recurrent matrix has spectral radius 0".into()));
+    }
+    let scale = (f64::from(def.spectral_radius) / rho) as f32;
+    Ok((ReservoirDef { scale, ..*def }, rho))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn known_spectrum() {
+        // Block-diagonal with a rotation block (eigenvalues 0.5 ± 2i, |λ| = √4.25) and a real 1.5,
+        // conjugated by an invertible upper-triangular similarity so the matrix is not normal.
+        let d = DMatrix::from_row_slice(3, 3, &[0.5, -2.0, 0.0, 2.0, 0.5, 0.0, 0.0, 0.0, 1.5]);
+        let s = DMatrix::from_row_slice(3, 3, &[1.0, 2.0, -1.0, 0.0, 1.0, 3.0, 0.0, 0.0, 2.0]);
+        let s_inv = s.clone().try_inverse().unwrap();
+        let m = &s * d * s_inv;
+        let rho = spectral_radius(&m).unwrap();
+        assert!((rho - 4.25f64.sqrt()).abs() < 1e-12, "{rho}");
+        let diag = DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![0.3, -0.9, 0.1]));
+        assert!((spectral_radius(&diag).unwrap() - 0.9).abs() < 1e-15);
+    }
+
+    #[test]
+    fn scaled_matrix_has_the_requested_radius_and_power_iteration_agrees() {
+        for def in [
+            ReservoirDef { neurons: 120, ..ReservoirDef::paper_oa(5) },
+            ReservoirDef { neurons: 120, ..ReservoirDef::paper_gs(5).with_q15() },
+        ] {
+            let (scaled, rho) = with_scale(&def).unwrap();
+            let m = raw_matrix(&scaled) * f64::from(scaled.scale);
+            let after = spectral_radius(&m).unwrap();
+            assert!((after - 0.9).abs() < 1e-6, "{after}");
+            // Random N(0,1) matrices with fraction p: ρ ≈ √(N·p·σ²) (circular law).
+            let p = f64::from(def.connection_fraction);
+            let sigma2 = if def.scheme == modrc_core::WeightScheme::NormalF32 { 1.0 } else { 1.0 / 3.0 };
+            let circular = (120.0 * p * sigma2).sqrt();
+            assert!((rho / circular - 1.0).abs() < 0.15, "{rho} vs {circular}");
+            let power = power_iteration_radius(&raw_matrix(&def), 2000);
+            assert!((power / rho - 1.0).abs() < 0.05, "{power} vs {rho}");
+        }
+    }
+
+    #[test]
+    fn rejects_non_square() {
+        assert!(spectral_radius(&DMatrix::zeros(2, 3)).is_err());
+    }
+}
