@@ -1,1 +1,390 @@
 //! §IV teacher controllers: Braitenberg obstacle avoidance and red-target goal seeking.
+//!
+//! The teachers generate the demonstrations the networks imitate, so both are deliberately simple,
+//! piecewise-linear functions of one sense each, with one bit of memory:
+//!
+//! * [`BraitenbergAvoidance`] (OA) reads only the 8 long-range distance values (0..255). It cruises
+//!   forward, turns away from obstacles ahead-left/ahead-right and **backs away** (negative wheel
+//!   speeds) from an obstacle straight ahead, unless something is close behind. Its memory is the
+//!   direction it turns while something is in front, chosen when the obstacle first appears, so it
+//!   does not dither in front of a wall.
+//! * [`RedSeeker`] (GS) reads only the 8 camera blocks. It rotates in place while no block is red
+//!   (towards the side where red was last seen), drives towards red keeping the red blocks centred,
+//!   and stops once at least [`RedSeekerParams::stop_blocks`] blocks are red — the target then
+//!   fills that much of the view, which is how it judges distance from the camera alone.
+//!
+//! Both return speeds limited to ±[`MAX_WHEEL_SPEED`], never panic, and reject non-finite input
+//! with [`ControlError`] without changing their memory.
+
+use crate::controller::{ControlError, Controller, Observation, WheelSpeeds, CAMERA_BLOCKS};
+use crate::normalise::{check_finite, MAX_WHEEL_SPEED};
+
+/// Index of the forward distance sensor; the others follow counter-clockwise every 45°.
+const FRONT: usize = 0;
+const FRONT_LEFT: usize = 1;
+const LEFT: usize = 2;
+const REAR_LEFT: usize = 3;
+const REAR: usize = 4;
+const REAR_RIGHT: usize = 5;
+const RIGHT: usize = 6;
+const FRONT_RIGHT: usize = 7;
+
+/// Parameters of [`BraitenbergAvoidance`]. Speeds in steps/s; sensor values on the raw 0..255 scale.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BraitenbergParams {
+    /// Forward speed with nothing in range.
+    pub cruise: f32,
+    /// Raw value at which a sensor starts to count; proximity `p = (raw − onset) / (255 − onset)`,
+    /// clamped to 0..1. The default 160 is ≈ 32 cm from the body surface with the paper's
+    /// linear 4–80 cm sensors.
+    pub onset: f32,
+    /// Forward speed removed per unit of front proximity: with `brake_front > cruise` the robot
+    /// reverses when an obstacle is straight ahead and close.
+    pub brake_front: f32,
+    /// Forward speed removed per unit of front-left plus front-right proximity.
+    pub brake_diagonal: f32,
+    /// Turn (half the wheel-speed difference) per unit of front-left − front-right proximity.
+    pub turn_diagonal: f32,
+    /// Turn per unit of left − right proximity.
+    pub turn_side: f32,
+    /// Turn per unit of front proximity, in the remembered direction.
+    pub turn_front: f32,
+    /// Each wheel is limited to ±`max_speed` (≤ [`MAX_WHEEL_SPEED`] is sensible).
+    pub max_speed: f32,
+}
+
+impl BraitenbergParams {
+    /// The defaults used for the built-in arenas.
+    pub const DEFAULT: Self = Self {
+        cruise: 250.0,
+        onset: 160.0,
+        brake_front: 500.0,
+        brake_diagonal: 200.0,
+        turn_diagonal: 220.0,
+        turn_side: 90.0,
+        turn_front: 200.0,
+        max_speed: MAX_WHEEL_SPEED,
+    };
+}
+
+impl Default for BraitenbergParams {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
+}
+
+/// Which way a teacher turns: counter-clockwise (left) or clockwise (right).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Turn {
+    /// Counter-clockwise: the right wheel faster.
+    Left,
+    /// Clockwise: the left wheel faster.
+    Right,
+}
+
+impl Turn {
+    fn sign(self) -> f32 {
+        match self {
+            Self::Left => 1.0,
+            Self::Right => -1.0,
+        }
+    }
+}
+
+/// The OA teacher: a Braitenberg vehicle on the 8 long-range sensors that backs away from walls.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BraitenbergAvoidance {
+    /// The parameters.
+    pub params: BraitenbergParams,
+    /// The turn chosen while something is in front; `None` when the front is clear.
+    front_turn: Option<Turn>,
+}
+
+impl BraitenbergAvoidance {
+    /// A teacher with the given parameters and a clear memory.
+    pub const fn new(params: BraitenbergParams) -> Self {
+        Self { params, front_turn: None }
+    }
+
+    fn proximity(&self, raw: f32) -> f32 {
+        let span = 255.0 - self.params.onset;
+        if span <= 0.0 {
+            return 0.0;
+        }
+        ((raw - self.params.onset) / span).clamp(0.0, 1.0)
+    }
+
+    /// The speeds for raw distance values (0..255), updating the turn memory.
+    fn speeds(&mut self, raw: &[f32; 8]) -> WheelSpeeds {
+        let p = raw.map(|r| self.proximity(r));
+        let q = &self.params;
+        let left_side = p[FRONT_LEFT] + 0.5 * p[LEFT];
+        let right_side = p[FRONT_RIGHT] + 0.5 * p[RIGHT];
+        let front_turn = if p[FRONT] > 0.0 {
+            // Chosen once, towards the freer side (right on a tie), then kept while the front is blocked.
+            *self.front_turn.get_or_insert(if left_side > right_side {
+                Turn::Right
+            } else if right_side > left_side {
+                Turn::Left
+            } else {
+                Turn::Right
+            })
+        } else {
+            self.front_turn = None;
+            Turn::Right
+        };
+
+        let mut forward = q.cruise - q.brake_front * p[FRONT] - q.brake_diagonal * (p[FRONT_LEFT] + p[FRONT_RIGHT]);
+        if forward < 0.0 {
+            // Never reverse into something behind.
+            let rear = p[REAR].max(p[REAR_LEFT]).max(p[REAR_RIGHT]);
+            forward *= 1.0 - rear;
+        }
+        let mut turn = q.turn_diagonal * (p[FRONT_RIGHT] - p[FRONT_LEFT]) + q.turn_side * (p[RIGHT] - p[LEFT]);
+        if p[FRONT] > 0.0 {
+            turn += q.turn_front * p[FRONT] * front_turn.sign();
+        }
+        WheelSpeeds::new(forward - turn, forward + turn).limited(q.max_speed)
+    }
+}
+
+impl Default for BraitenbergAvoidance {
+    fn default() -> Self {
+        Self::new(BraitenbergParams::DEFAULT)
+    }
+}
+
+impl Controller for BraitenbergAvoidance {
+    fn control(&mut self, observation: &Observation) -> Result<WheelSpeeds, ControlError> {
+        check_finite(&observation.distances)?;
+        Ok(self.speeds(&observation.distances))
+    }
+
+    fn reset(&mut self) {
+        self.front_turn = None;
+    }
+}
+
+/// Parameters of [`RedSeeker`]. Speeds in steps/s; offsets in blocks from the image centre.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RedSeekerParams {
+    /// Rotation speed of each wheel (opposite signs) while no red is visible.
+    pub search: f32,
+    /// Forward speed with red centred.
+    pub cruise: f32,
+    /// Turn (half the wheel-speed difference) per block of offset of the red blocks' centre.
+    pub turn_gain: f32,
+    /// Forward speed removed per block of offset.
+    pub slow_per_block: f32,
+    /// Stop once at least this many blocks are red: the target is then close (its apparent width
+    /// grows as it nears). Must be reached inside the supervisor's catch distance.
+    pub stop_blocks: usize,
+    /// Direction of the first search, before any red has been seen.
+    pub first_search: Turn,
+    /// Each wheel is limited to ±`max_speed`.
+    pub max_speed: f32,
+}
+
+impl RedSeekerParams {
+    /// The defaults used for the built-in arenas.
+    pub const DEFAULT: Self = Self {
+        search: 150.0,
+        cruise: 250.0,
+        turn_gain: 60.0,
+        slow_per_block: 40.0,
+        stop_blocks: 4,
+        first_search: Turn::Right,
+        max_speed: MAX_WHEEL_SPEED,
+    };
+}
+
+impl Default for RedSeekerParams {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
+}
+
+/// The GS teacher: camera blocks only; search, approach keeping red centred, stop when close.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RedSeeker {
+    /// The parameters.
+    pub params: RedSeekerParams,
+    /// Side where red was last seen, the direction of the next search.
+    last_seen: Turn,
+}
+
+impl RedSeeker {
+    /// A teacher with the given parameters and a clear memory.
+    pub const fn new(params: RedSeekerParams) -> Self {
+        Self { params, last_seen: params.first_search }
+    }
+
+    /// The speeds for camera blocks (≥ 0.5 counts as red), updating the search memory.
+    fn speeds(&mut self, camera: &[f32; CAMERA_BLOCKS]) -> WheelSpeeds {
+        let q = &self.params;
+        let (mut count, mut index_sum) = (0usize, 0.0f32);
+        for (i, &b) in camera.iter().enumerate() {
+            if b >= 0.5 {
+                count += 1;
+                index_sum += i as f32;
+            }
+        }
+        if count == 0 {
+            let s = q.search * self.last_seen.sign();
+            return WheelSpeeds::new(-s, s).limited(q.max_speed);
+        }
+        // Offset of the red blocks' centre from the image centre (3.5), in blocks; negative = left.
+        let offset = index_sum / count as f32 - (CAMERA_BLOCKS as f32 - 1.0) / 2.0;
+        if offset < 0.0 {
+            self.last_seen = Turn::Left;
+        } else if offset > 0.0 {
+            self.last_seen = Turn::Right;
+        }
+        if count >= q.stop_blocks {
+            return WheelSpeeds::STOP;
+        }
+        let forward = q.cruise - q.slow_per_block * offset.abs();
+        let turn = -q.turn_gain * offset;
+        WheelSpeeds::new(forward - turn, forward + turn).limited(q.max_speed)
+    }
+}
+
+impl Default for RedSeeker {
+    fn default() -> Self {
+        Self::new(RedSeekerParams::DEFAULT)
+    }
+}
+
+impl Controller for RedSeeker {
+    fn control(&mut self, observation: &Observation) -> Result<WheelSpeeds, ControlError> {
+        check_finite(&observation.camera)?;
+        Ok(self.speeds(&observation.camera))
+    }
+
+    fn reset(&mut self) {
+        self.last_seen = self.params.first_search;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn obs(distances: [f32; 8], camera: [f32; 8]) -> Observation {
+        Observation { distances, camera }
+    }
+
+    fn oa(distances: [f32; 8]) -> WheelSpeeds {
+        BraitenbergAvoidance::default().control(&obs(distances, [0.0; 8])).unwrap()
+    }
+
+    fn gs(camera: [f32; 8]) -> WheelSpeeds {
+        RedSeeker::default().control(&obs([0.0; 8], camera)).unwrap()
+    }
+
+    #[test]
+    fn oa_cruises_forward_when_clear() {
+        let s = oa([0.0; 8]);
+        assert_eq!(s, WheelSpeeds::new(250.0, 250.0));
+        // Far obstacles (below the onset) are ignored.
+        assert_eq!(oa([150.0; 8]), s);
+    }
+
+    #[test]
+    fn oa_backs_away_from_a_frontal_obstacle() {
+        let mut d = [0.0; 8];
+        d[FRONT] = 255.0;
+        let s = oa(d);
+        assert!(s.left + s.right < 0.0, "must reverse: {s:?}");
+        assert!(s.left < 0.0 || s.right < 0.0);
+    }
+
+    #[test]
+    fn oa_does_not_reverse_into_something_behind() {
+        let mut d = [0.0; 8];
+        d[FRONT] = 255.0;
+        d[REAR] = 255.0;
+        let s = oa(d);
+        assert!(s.left + s.right >= 0.0, "{s:?}");
+        assert_ne!(s.left, s.right, "it still turns");
+    }
+
+    #[test]
+    fn oa_turns_away_from_the_nearer_side() {
+        let mut d = [0.0; 8];
+        d[FRONT_LEFT] = 230.0;
+        let s = oa(d);
+        assert!(s.left > s.right, "obstacle ahead-left: turn right {s:?}");
+        let mut d = [0.0; 8];
+        d[RIGHT] = 230.0;
+        let s = oa(d);
+        assert!(s.right > s.left, "obstacle right: turn left {s:?}");
+    }
+
+    #[test]
+    fn oa_keeps_its_front_turn_while_blocked() {
+        let mut t = BraitenbergAvoidance::default();
+        let mut d = [0.0; 8];
+        d[FRONT] = 220.0;
+        d[FRONT_RIGHT] = 200.0;
+        let first = t.control(&obs(d, [0.0; 8])).unwrap();
+        assert!(first.right > first.left, "obstacle front-right: turn left {first:?}");
+        // The right side clears, the left side now reads higher: the turn must not flip.
+        d[FRONT_RIGHT] = 0.0;
+        d[LEFT] = 200.0;
+        let second = t.control(&obs(d, [0.0; 8])).unwrap();
+        assert_eq!(second.left > second.right, first.left > first.right);
+        t.reset();
+        assert_eq!(t.front_turn, None);
+    }
+
+    #[test]
+    fn oa_speeds_are_limited() {
+        for v in [0.0, 100.0, 200.0, 255.0, 1e6] {
+            for i in 0..8 {
+                let mut d = [0.0; 8];
+                d[i] = v;
+                let s = oa(d);
+                assert!(s.left.abs() <= 300.0 && s.right.abs() <= 300.0);
+            }
+        }
+    }
+
+    #[test]
+    fn teachers_reject_non_finite_input() {
+        let mut d = [0.0; 8];
+        d[3] = f32::NAN;
+        assert!(BraitenbergAvoidance::default().control(&obs(d, [0.0; 8])).is_err());
+        let mut c = [0.0; 8];
+        c[5] = f32::INFINITY;
+        assert!(RedSeeker::default().control(&obs([0.0; 8], c)).is_err());
+    }
+
+    #[test]
+    fn gs_rotates_in_place_without_red() {
+        let s = gs([0.0; 8]);
+        assert_eq!(s.left, -s.right);
+        assert!(s.left > 0.0, "first search turns right");
+    }
+
+    #[test]
+    fn gs_drives_straight_at_centred_red() {
+        let s = gs([0.0, 0.0, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0]);
+        assert_eq!(s, WheelSpeeds::new(250.0, 250.0));
+    }
+
+    #[test]
+    fn gs_turns_towards_red_and_remembers_the_side() {
+        let mut t = RedSeeker::default();
+        let s = t.control(&obs([0.0; 8], [1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0])).unwrap();
+        assert!(s.right > s.left, "red on the left: turn left {s:?}");
+        let search = t.control(&obs([0.0; 8], [0.0; 8])).unwrap();
+        assert!(search.right > 0.0 && search.left < 0.0, "search towards the left {search:?}");
+    }
+
+    #[test]
+    fn gs_stops_when_red_fills_enough_blocks() {
+        assert_eq!(gs([0.0, 0.0, 1.0, 1.0, 1.0, 1.0, 0.0, 0.0]), WheelSpeeds::STOP);
+        assert_ne!(gs([0.0, 0.0, 1.0, 1.0, 1.0, 0.0, 0.0, 0.0]), WheelSpeeds::STOP);
+    }
+}

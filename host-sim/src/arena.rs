@@ -1,0 +1,626 @@
+//! Arena files: a hand-editable TOML description of walls, obstacles, targets and scripted events,
+//! validated into an [`Arena`] with errors that name the line and the problem.
+//!
+//! # Format
+//!
+//! Units are metres and radians; `[x, y]` pairs are positions in the arena plane (x right, y up,
+//! heading 0 along +x, counter-clockwise positive). Steps count 64 ms control steps from 0.
+//!
+//! ```toml
+//! name = "example"                  # required
+//! description = "what it is for"    # optional
+//! catch_distance = 0.20             # optional (default 0.20): robot centre to target surface, m
+//!
+//! [robot]                           # required: the start pose
+//! position = [0.0, 0.0]
+//! heading = 1.5708                  # optional, default 0
+//!
+//! [border]                          # optional: four walls around an axis-aligned rectangle
+//! min = [-0.6, -0.6]
+//! max = [0.6, 0.6]
+//!
+//! [[wall]]                          # any number of straight walls (zero thickness)
+//! from = [0.0, 0.6]
+//! to = [0.0, 0.2]
+//!
+//! [[obstacle]]                      # neutral grey; give `size` (a box) or `radius` (a cylinder)
+//! name = "cube"                     # optional unless an event refers to it
+//! center = [0.3, 0.3]
+//! size = [0.1, 0.1]                 # full side lengths
+//! angle = 0.0                       # optional rotation of a box
+//! present = true                    # optional, default true
+//!
+//! [[target]]                        # red; `size` or `radius` as for obstacles
+//! name = "red"
+//! radius = 0.06
+//! positions = [[0.4, 0.4], [-0.4, -0.4]]  # where it stands; it moves on to the next on each catch
+//! cycle = true                      # optional: after the last position start again (default:
+//!                                   # removed after its last catch)
+//! appear_step = 0                   # optional, default 0
+//! disappear_step = 2000             # optional, default never
+//!
+//! [[event]]                         # scripted: place/move ("to" required) or remove an object
+//! step = 500
+//! object = "cube"
+//! action = "move"
+//! to = [-0.3, 0.2]
+//!
+//! [[shuffle]]                       # move an object to random free spots at random moments
+//! object = "cube"
+//! every = [150, 400]                # steps between moves, uniform, inclusive
+//! region_min = [-0.5, -0.5]
+//! region_max = [0.5, 0.5]
+//! clearance = 0.12                  # optional (default 0.12): free space kept around it and the robot body
+//! ```
+//!
+//! Unknown keys are errors (a typo must not be silently ignored). Validation checks that every
+//! size is positive, every number finite, names unique, references known, walls non-degenerate,
+//! and that the robot does not start inside anything.
+
+use std::fmt;
+use std::ops::Range;
+use std::path::Path;
+
+use serde::Deserialize;
+use toml::Spanned;
+
+use crate::geometry::{Segment, Vec2};
+use crate::robot::{Pose, RobotSpec};
+use crate::world::{Object, ObjectKind, Shape, World};
+
+/// Default catch distance: robot centre to target surface, metres.
+pub const DEFAULT_CATCH_DISTANCE: f64 = 0.20;
+/// Default clearance of a shuffled object, metres.
+pub const DEFAULT_SHUFFLE_CLEARANCE: f64 = 0.12;
+
+/// What is wrong with an arena description.
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum ArenaErrorKind {
+    /// The file could not be read.
+    Io(String),
+    /// Not valid TOML, or a key missing, unknown or of the wrong type (toml's own message).
+    Syntax(String),
+    /// A length that must be positive is not.
+    NotPositive {
+        /// Which field.
+        field: &'static str,
+        /// The value found.
+        value: f64,
+    },
+    /// A number that must be finite is NaN or infinite.
+    NotFinite {
+        /// Which field.
+        field: &'static str,
+    },
+    /// Two objects have the same name.
+    DuplicateName(String),
+    /// An event or shuffle refers to an object that does not exist.
+    UnknownObject(String),
+    /// An event's action is not `place`, `move` or `remove`.
+    UnknownAction(String),
+    /// `place`/`move` without `to`, or `remove` with it.
+    Destination {
+        /// The action.
+        action: String,
+    },
+    /// An object has both or neither of `size` and `radius`.
+    ShapeChoice,
+    /// A wall whose two ends coincide.
+    DegenerateWall,
+    /// A target without positions.
+    NoPositions,
+    /// A range whose minimum exceeds its maximum (or is zero where it must not be).
+    BadRange {
+        /// Which field.
+        field: &'static str,
+    },
+    /// The robot's start overlaps a wall or object.
+    RobotInsideSolid,
+}
+
+impl fmt::Display for ArenaErrorKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Io(e) => write!(f, "cannot read the arena file: {e}"),
+            Self::Syntax(e) => write!(f, "{e}"),
+            Self::NotPositive { field, value } => write!(f, "`{field}` must be positive, found {value}"),
+            Self::NotFinite { field } => write!(f, "`{field}` must be a finite number"),
+            Self::DuplicateName(n) => write!(f, "the name `{n}` is used by more than one object"),
+            Self::UnknownObject(n) => write!(f, "no obstacle or target is called `{n}`"),
+            Self::UnknownAction(a) => write!(f, "unknown action `{a}` (expected place, move or remove)"),
+            Self::Destination { action } => match action.as_str() {
+                "remove" => f.write_str("action `remove` takes no `to`"),
+                _ => write!(f, "action `{action}` needs a destination `to = [x, y]`"),
+            },
+            Self::ShapeChoice => f.write_str("give exactly one of `size = [w, h]` (a box) or `radius` (a cylinder)"),
+            Self::DegenerateWall => f.write_str("a wall's `from` and `to` must differ"),
+            Self::NoPositions => f.write_str("a target needs at least one position in `positions`"),
+            Self::BadRange { field } => write!(f, "`{field}`: the minimum must not exceed the maximum"),
+            Self::RobotInsideSolid => f.write_str("the robot's start position overlaps a wall or object"),
+        }
+    }
+}
+
+/// An arena description error, with the 1-based line it concerns (when known).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ArenaError {
+    /// Line in the source, 1-based.
+    pub line: Option<usize>,
+    /// The problem.
+    pub kind: ArenaErrorKind,
+}
+
+impl fmt::Display for ArenaError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.line {
+            Some(line) => write!(f, "line {line}: {}", self.kind),
+            None => write!(f, "{}", self.kind),
+        }
+    }
+}
+
+impl std::error::Error for ArenaError {}
+
+/// An action of a scripted event.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Action {
+    /// Put the object at a position (making it present).
+    Place(Vec2),
+    /// Take the object out of the arena.
+    Remove,
+}
+
+/// A scripted event: at `step`, apply `action` to object `object` (index into [`Arena::objects`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ScriptedEvent {
+    /// Step at which it takes effect (before that step's observation).
+    pub step: u64,
+    /// Index of the object.
+    pub object: usize,
+    /// What happens.
+    pub action: Action,
+}
+
+/// A target's route: where it stands and what happens on a catch.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TargetRoute {
+    /// Index of the target in [`Arena::objects`].
+    pub object: usize,
+    /// Positions, visited in order, one per catch.
+    pub positions: Vec<Vec2>,
+    /// Start again after the last position (else removed after its last catch).
+    pub cycle: bool,
+    /// First step at which it is present.
+    pub appear_step: u64,
+    /// Step at which it is removed for good, if any.
+    pub disappear_step: Option<u64>,
+}
+
+/// An object moved to random free positions at random moments (seeded by the run's seed).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Shuffle {
+    /// Index of the object.
+    pub object: usize,
+    /// Steps between moves, drawn uniformly from `min..=max`.
+    pub every: (u64, u64),
+    /// Lower-left corner of the region for its centre, metres.
+    pub region_min: Vec2,
+    /// Upper-right corner, metres.
+    pub region_max: Vec2,
+    /// Free space kept between it and the robot body and other solids, metres.
+    pub clearance: f64,
+}
+
+/// A validated arena: geometry, start pose and script.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Arena {
+    /// Name (as in the file).
+    pub name: String,
+    /// Free-text description.
+    pub description: String,
+    /// The robot's start pose.
+    pub start: Pose,
+    /// Catch distance: robot centre to target surface, metres.
+    pub catch_distance: f64,
+    /// Walls.
+    pub walls: Vec<Segment>,
+    /// Obstacles then targets; `present` and `center` are their state at step 0.
+    pub objects: Vec<Object>,
+    /// One route per target.
+    pub routes: Vec<TargetRoute>,
+    /// Scripted events, in file order.
+    pub events: Vec<ScriptedEvent>,
+    /// Shuffled objects.
+    pub shuffles: Vec<Shuffle>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawArena {
+    name: String,
+    #[serde(default)]
+    description: String,
+    catch_distance: Option<Spanned<f64>>,
+    robot: Spanned<RawRobot>,
+    border: Option<Spanned<RawBorder>>,
+    #[serde(default)]
+    wall: Vec<Spanned<RawWall>>,
+    #[serde(default)]
+    obstacle: Vec<Spanned<RawObject>>,
+    #[serde(default)]
+    target: Vec<Spanned<RawTarget>>,
+    #[serde(default)]
+    event: Vec<Spanned<RawEvent>>,
+    #[serde(default)]
+    shuffle: Vec<Spanned<RawShuffle>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawRobot {
+    position: Spanned<[f64; 2]>,
+    heading: Option<Spanned<f64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawBorder {
+    min: Spanned<[f64; 2]>,
+    max: Spanned<[f64; 2]>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawWall {
+    from: Spanned<[f64; 2]>,
+    to: Spanned<[f64; 2]>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawObject {
+    name: Option<Spanned<String>>,
+    center: Spanned<[f64; 2]>,
+    size: Option<Spanned<[f64; 2]>>,
+    radius: Option<Spanned<f64>>,
+    angle: Option<Spanned<f64>>,
+    present: Option<bool>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawTarget {
+    name: Option<Spanned<String>>,
+    size: Option<Spanned<[f64; 2]>>,
+    radius: Option<Spanned<f64>>,
+    angle: Option<Spanned<f64>>,
+    positions: Spanned<Vec<[f64; 2]>>,
+    #[serde(default)]
+    cycle: bool,
+    #[serde(default)]
+    appear_step: u64,
+    disappear_step: Option<Spanned<u64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawEvent {
+    step: u64,
+    object: Spanned<String>,
+    action: Spanned<String>,
+    to: Option<Spanned<[f64; 2]>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawShuffle {
+    object: Spanned<String>,
+    every: Spanned<[u64; 2]>,
+    region_min: Spanned<[f64; 2]>,
+    region_max: Spanned<[f64; 2]>,
+    clearance: Option<Spanned<f64>>,
+}
+
+/// Maps byte offsets to 1-based lines.
+struct Lines<'a>(&'a str);
+
+impl Lines<'_> {
+    fn line(&self, span: Range<usize>) -> usize {
+        let end = span.start.min(self.0.len());
+        self.0.as_bytes()[..end].iter().filter(|&&b| b == b'\n').count() + 1
+    }
+
+    fn err<T>(&self, span: Range<usize>, kind: ArenaErrorKind) -> Result<T, ArenaError> {
+        Err(ArenaError { line: Some(self.line(span)), kind })
+    }
+
+    fn point(&self, p: &Spanned<[f64; 2]>, field: &'static str) -> Result<Vec2, ArenaError> {
+        let [x, y] = *p.get_ref();
+        if !x.is_finite() || !y.is_finite() {
+            return self.err(p.span(), ArenaErrorKind::NotFinite { field });
+        }
+        Ok(Vec2::new(x, y))
+    }
+
+    fn finite(&self, v: &Spanned<f64>, field: &'static str) -> Result<f64, ArenaError> {
+        let x = *v.get_ref();
+        if !x.is_finite() {
+            return self.err(v.span(), ArenaErrorKind::NotFinite { field });
+        }
+        Ok(x)
+    }
+
+    fn positive(&self, v: &Spanned<f64>, field: &'static str) -> Result<f64, ArenaError> {
+        let x = self.finite(v, field)?;
+        if x <= 0.0 {
+            return self.err(v.span(), ArenaErrorKind::NotPositive { field, value: x });
+        }
+        Ok(x)
+    }
+
+    fn size(&self, v: &Spanned<[f64; 2]>, field: &'static str) -> Result<Vec2, ArenaError> {
+        let p = self.point(v, field)?;
+        for value in [p.x, p.y] {
+            if value <= 0.0 {
+                return self.err(v.span(), ArenaErrorKind::NotPositive { field, value });
+            }
+        }
+        Ok(p)
+    }
+
+    fn shape(
+        &self,
+        whole: Range<usize>,
+        size: &Option<Spanned<[f64; 2]>>,
+        radius: &Option<Spanned<f64>>,
+        angle: &Option<Spanned<f64>>,
+    ) -> Result<Shape, ArenaError> {
+        match (size, radius) {
+            (Some(s), None) => {
+                let angle = angle.as_ref().map(|a| self.finite(a, "angle")).transpose()?.unwrap_or(0.0);
+                Ok(Shape::Box { size: self.size(s, "size")?, angle })
+            }
+            (None, Some(r)) => Ok(Shape::Cylinder { radius: self.positive(r, "radius")? }),
+            _ => self.err(whole, ArenaErrorKind::ShapeChoice),
+        }
+    }
+}
+
+impl Arena {
+    /// Parses and validates an arena from TOML text.
+    pub fn from_toml_str(source: &str) -> Result<Self, ArenaError> {
+        let raw: RawArena = toml::from_str(source).map_err(|e| ArenaError {
+            line: e.span().map(|s| Lines(source).line(s)),
+            kind: ArenaErrorKind::Syntax(e.message().trim().to_string()),
+        })?;
+        Self::validate(raw, &Lines(source))
+    }
+
+    /// Reads, parses and validates an arena file.
+    pub fn from_file(path: &Path) -> Result<Self, ArenaError> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| ArenaError { line: None, kind: ArenaErrorKind::Io(format!("{}: {e}", path.display())) })?;
+        Self::from_toml_str(&text)
+    }
+
+    fn validate(raw: RawArena, l: &Lines<'_>) -> Result<Self, ArenaError> {
+        let catch_distance = match &raw.catch_distance {
+            Some(c) => l.positive(c, "catch_distance")?,
+            None => DEFAULT_CATCH_DISTANCE,
+        };
+        let position = l.point(&raw.robot.get_ref().position, "position")?;
+        let heading = raw.robot.get_ref().heading.as_ref().map(|h| l.finite(h, "heading")).transpose()?.unwrap_or(0.0);
+        let start = Pose::new(position.x, position.y, heading);
+
+        let mut walls = Vec::new();
+        if let Some(b) = &raw.border {
+            let (lo, hi) = (l.point(&b.get_ref().min, "min")?, l.point(&b.get_ref().max, "max")?);
+            if lo.x >= hi.x || lo.y >= hi.y {
+                return l.err(b.span(), ArenaErrorKind::BadRange { field: "border" });
+            }
+            let c = [lo, Vec2::new(hi.x, lo.y), hi, Vec2::new(lo.x, hi.y)];
+            walls.extend((0..4).map(|k| Segment { a: c[k], b: c[(k + 1) % 4] }));
+        }
+        for w in &raw.wall {
+            let (a, b) = (l.point(&w.get_ref().from, "from")?, l.point(&w.get_ref().to, "to")?);
+            if a == b {
+                return l.err(w.span(), ArenaErrorKind::DegenerateWall);
+            }
+            walls.push(Segment { a, b });
+        }
+
+        let mut objects: Vec<Object> = Vec::new();
+        let mut name_spans = Vec::new();
+        let mut add_name = |name: &Option<Spanned<String>>, fallback: String, objects: &Vec<Object>| {
+            let n = match name {
+                Some(n) => {
+                    if objects.iter().any(|o| o.name == *n.get_ref()) {
+                        return l.err(n.span(), ArenaErrorKind::DuplicateName(n.get_ref().clone()));
+                    }
+                    name_spans.push(n.span());
+                    n.get_ref().clone()
+                }
+                None => fallback,
+            };
+            Ok(n)
+        };
+        for (i, o) in raw.obstacle.iter().enumerate() {
+            let r = o.get_ref();
+            let name = add_name(&r.name, format!("obstacle-{i}"), &objects)?;
+            let shape = l.shape(o.span(), &r.size, &r.radius, &r.angle)?;
+            let center = l.point(&r.center, "center")?;
+            objects.push(Object {
+                name,
+                kind: ObjectKind::Obstacle,
+                shape,
+                center,
+                present: r.present.unwrap_or(true),
+            });
+        }
+        let mut routes = Vec::new();
+        for (i, t) in raw.target.iter().enumerate() {
+            let r = t.get_ref();
+            let name = add_name(&r.name, format!("target-{i}"), &objects)?;
+            let shape = l.shape(t.span(), &r.size, &r.radius, &r.angle)?;
+            if r.positions.get_ref().is_empty() {
+                return l.err(r.positions.span(), ArenaErrorKind::NoPositions);
+            }
+            let mut positions = Vec::new();
+            for &[x, y] in r.positions.get_ref() {
+                if !x.is_finite() || !y.is_finite() {
+                    return l.err(r.positions.span(), ArenaErrorKind::NotFinite { field: "positions" });
+                }
+                positions.push(Vec2::new(x, y));
+            }
+            let disappear_step = r.disappear_step.as_ref().map(|d| *d.get_ref());
+            if let Some(d) = &r.disappear_step {
+                if *d.get_ref() < r.appear_step {
+                    return l.err(d.span(), ArenaErrorKind::BadRange { field: "appear_step..disappear_step" });
+                }
+            }
+            routes.push(TargetRoute {
+                object: objects.len(),
+                positions: positions.clone(),
+                cycle: r.cycle,
+                appear_step: r.appear_step,
+                disappear_step,
+            });
+            objects.push(Object {
+                name,
+                kind: ObjectKind::Target,
+                shape,
+                center: positions[0],
+                present: r.appear_step == 0,
+            });
+        }
+        let find = |name: &Spanned<String>| {
+            objects
+                .iter()
+                .position(|o| o.name == *name.get_ref())
+                .map_or_else(|| l.err(name.span(), ArenaErrorKind::UnknownObject(name.get_ref().clone())), Ok)
+        };
+        let mut events = Vec::new();
+        for e in &raw.event {
+            let r = e.get_ref();
+            let object = find(&r.object)?;
+            let action = match (r.action.get_ref().as_str(), &r.to) {
+                ("place" | "move", Some(to)) => Action::Place(l.point(to, "to")?),
+                ("remove", None) => Action::Remove,
+                ("place" | "move" | "remove", _) => {
+                    return l.err(e.span(), ArenaErrorKind::Destination { action: r.action.get_ref().clone() })
+                }
+                (other, _) => return l.err(r.action.span(), ArenaErrorKind::UnknownAction(other.to_string())),
+            };
+            events.push(ScriptedEvent { step: r.step, object, action });
+        }
+        let mut shuffles = Vec::new();
+        for s in &raw.shuffle {
+            let r = s.get_ref();
+            let object = find(&r.object)?;
+            let [lo, hi] = *r.every.get_ref();
+            if lo == 0 || lo > hi {
+                return l.err(r.every.span(), ArenaErrorKind::BadRange { field: "every" });
+            }
+            let (region_min, region_max) =
+                (l.point(&r.region_min, "region_min")?, l.point(&r.region_max, "region_max")?);
+            if region_min.x > region_max.x || region_min.y > region_max.y {
+                return l.err(r.region_max.span(), ArenaErrorKind::BadRange { field: "region_min..region_max" });
+            }
+            let clearance = match &r.clearance {
+                Some(c) => l.positive(c, "clearance")?,
+                None => DEFAULT_SHUFFLE_CLEARANCE,
+            };
+            shuffles.push(Shuffle { object, every: (lo, hi), region_min, region_max, clearance });
+        }
+
+        let arena = Self {
+            name: raw.name,
+            description: raw.description,
+            start,
+            catch_distance,
+            walls,
+            objects,
+            routes,
+            events,
+            shuffles,
+        };
+        if arena.initial_world().overlaps(start.position, RobotSpec::EPUCK.body_radius, 0.0) {
+            return l.err(raw.robot.get_ref().position.span(), ArenaErrorKind::RobotInsideSolid);
+        }
+        Ok(arena)
+    }
+
+    /// The world at step 0 (objects in their initial state).
+    pub fn initial_world(&self) -> World {
+        World::new(self.walls.clone(), self.objects.clone())
+    }
+
+    /// The axis-aligned bounding box of the walls, `(min, max)`, metres (the start pose if no walls).
+    pub fn bounds(&self) -> (Vec2, Vec2) {
+        let mut lo = self.start.position;
+        let mut hi = lo;
+        for w in &self.walls {
+            for p in [w.a, w.b] {
+                lo = Vec2::new(lo.x.min(p.x), lo.y.min(p.y));
+                hi = Vec2::new(hi.x.max(p.x), hi.y.max(p.y));
+            }
+        }
+        (lo, hi)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const MINIMAL: &str = r#"
+name = "tiny"
+[robot]
+position = [0.0, 0.0]
+[border]
+min = [-0.5, -0.5]
+max = [0.5, 0.5]
+"#;
+
+    #[test]
+    fn minimal_arena_parses() {
+        let a = Arena::from_toml_str(MINIMAL).unwrap();
+        assert_eq!(a.walls.len(), 4);
+        assert_eq!(a.catch_distance, DEFAULT_CATCH_DISTANCE);
+        assert_eq!(a.bounds(), (Vec2::new(-0.5, -0.5), Vec2::new(0.5, 0.5)));
+    }
+
+    fn error_of(extra: &str) -> ArenaError {
+        Arena::from_toml_str(&format!("{MINIMAL}{extra}")).unwrap_err()
+    }
+
+    #[test]
+    fn negative_size_names_its_line() {
+        let e = error_of("[[obstacle]]\ncenter = [0.3, 0.3]\nsize = [0.1, -0.2]\n");
+        assert_eq!(e.line, Some(10));
+        assert_eq!(e.kind, ArenaErrorKind::NotPositive { field: "size", value: -0.2 });
+        assert_eq!(e.to_string(), "line 10: `size` must be positive, found -0.2");
+    }
+
+    #[test]
+    fn syntax_errors_name_their_line() {
+        let e = error_of("[[wall]]\nfrom = [0.0, zero]\nto = [1.0, 0.0]\n");
+        assert_eq!(e.line, Some(9), "{e}");
+        let e = error_of("[[wall]]\nfrom = [0.0, 0.1]\ntoo = [0.2, 0.2]\n");
+        assert!(e.to_string().contains("line 10") && e.to_string().contains("too"), "{e}");
+    }
+
+    #[test]
+    fn semantic_errors() {
+        let e = error_of("[[event]]\nstep = 3\nobject = \"ghost\"\naction = \"remove\"\n");
+        assert_eq!((e.line, e.kind), (Some(10), ArenaErrorKind::UnknownObject("ghost".into())));
+        let e = error_of("[[obstacle]]\ncenter = [0.0, 0.0]\nradius = 0.05\n");
+        assert_eq!(e.kind, ArenaErrorKind::RobotInsideSolid);
+        assert_eq!(e.line, Some(4));
+        let e = error_of("[[target]]\nradius = 0.05\npositions = []\n");
+        assert_eq!((e.line, e.kind), (Some(10), ArenaErrorKind::NoPositions));
+        let e = error_of("[[obstacle]]\ncenter = [0.3, 0.3]\nsize = [0.1, 0.1]\nradius = 0.1\n");
+        assert_eq!((e.line, e.kind), (Some(8), ArenaErrorKind::ShapeChoice));
+    }
+}

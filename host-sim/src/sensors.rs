@@ -1,0 +1,245 @@
+//! The robot's senses: the paper's 8 long-range distance rays and the 120-column camera.
+//!
+//! **Distance sensors.** Single rays every 45°, sensor 0 facing forward, counter-clockwise. Each
+//! ray starts **on the body surface** (body radius from the centre) and its distance `d` is
+//! measured from there: value = 255 for `d ≤ 0.04 m`, falling linearly to 0 at `d ≥ 0.80 m`
+//! (`255 · (0.80 − d) / 0.76`). Noise, if enabled, is seeded Gaussian added before clamping to
+//! 0..255.
+//!
+//! **Camera.** A pinhole camera with a 99.5° horizontal field of view at `camera_offset` ahead
+//! of the centre, rendering 120 columns (one ray per column through the column's centre on the
+//! image plane, column 0 on the left) by a 1D depth buffer: every segment and circle is projected
+//! onto the columns it covers and the nearest surface wins. All 4 rows of a column get its colour
+//! (the world is 2D). The §III preprocessing of `modrc_core::camera` then gives the 8 blocks.
+
+use modrc_core::camera::{CameraImage, CAMERA_COLUMNS};
+
+use crate::geometry::Vec2;
+use crate::robot::Pose;
+use crate::world::{World, BACKGROUND_COLOUR};
+
+/// Geometry and response of the long-range distance sensors.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DistanceSensorSpec {
+    /// Distance (m, from the body surface) at and below which a sensor reads 255.
+    pub min_range: f64,
+    /// Distance (m, from the body surface) at and beyond which a sensor reads 0.
+    pub max_range: f64,
+    /// Standard deviation of additive Gaussian noise, raw units (0 = noise-free, the paper's model).
+    pub noise_std: f64,
+}
+
+impl DistanceSensorSpec {
+    /// The paper's sensors: 4–80 cm, no noise.
+    pub const PAPER: Self = Self { min_range: 0.04, max_range: 0.80, noise_std: 0.0 };
+
+    /// The noise-free value (0..255) for a surface at `d` metres from the body surface
+    /// (`None` = nothing within range).
+    pub fn value(&self, d: Option<f64>) -> f64 {
+        match d {
+            None => 0.0,
+            Some(d) if d <= self.min_range => 255.0,
+            Some(d) if d >= self.max_range => 0.0,
+            Some(d) => 255.0 * (self.max_range - d) / (self.max_range - self.min_range),
+        }
+    }
+}
+
+impl Default for DistanceSensorSpec {
+    fn default() -> Self {
+        Self::PAPER
+    }
+}
+
+/// Number of distance sensors.
+pub const SENSOR_COUNT: usize = 8;
+
+/// Bearing of sensor `i` relative to the heading, radians (`i · 45°`).
+pub fn sensor_bearing(i: usize) -> f64 {
+    i as f64 * std::f64::consts::FRAC_PI_4
+}
+
+/// Distance (m) from the body surface along each sensor ray to the first solid, `None` beyond
+/// `max_range`.
+pub fn sensor_distances(world: &World, pose: Pose, body_radius: f64, max_range: f64) -> [Option<f64>; SENSOR_COUNT] {
+    let mut out = [None; SENSOR_COUNT];
+    for (i, o) in out.iter_mut().enumerate() {
+        let dir = Vec2::from_angle(pose.heading + sensor_bearing(i));
+        let origin = pose.position + dir * body_radius;
+        *o = world.cast(origin, dir, max_range).map(|h| h.distance);
+    }
+    out
+}
+
+/// The camera's optics.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CameraSpec {
+    /// Horizontal field of view, radians.
+    pub field_of_view: f64,
+    /// Distance of the pinhole ahead of the body centre, metres.
+    pub offset: f64,
+}
+
+impl CameraSpec {
+    /// The paper's e-puck camera: 99.5°, pinhole 3 cm ahead of the centre.
+    pub const PAPER: Self = Self { field_of_view: 99.5 * std::f64::consts::PI / 180.0, offset: 0.03 };
+
+    /// `tan` of the bearing of column `c`'s centre (positive = left).
+    pub fn column_slope(&self, c: usize) -> f64 {
+        let half = (self.field_of_view / 2.0).tan();
+        half * (1.0 - 2.0 * (c as f64 + 0.5) / CAMERA_COLUMNS as f64)
+    }
+
+    /// Bearing of column `c`'s centre relative to the heading, radians (positive = left).
+    pub fn column_bearing(&self, c: usize) -> f64 {
+        self.column_slope(c).atan()
+    }
+}
+
+impl Default for CameraSpec {
+    fn default() -> Self {
+        Self::PAPER
+    }
+}
+
+/// Reusable buffers for rendering (so a step does not allocate).
+#[derive(Clone, Debug)]
+pub struct CameraRenderer {
+    spec: CameraSpec,
+    slopes: [f64; CAMERA_COLUMNS],
+    depth: [f64; CAMERA_COLUMNS],
+    colour: [[u8; 3]; CAMERA_COLUMNS],
+}
+
+/// Nearest depth a surface may have to be drawn, metres along the optical axis.
+const NEAR: f64 = 1e-4;
+
+impl CameraRenderer {
+    /// A renderer for `spec`.
+    pub fn new(spec: CameraSpec) -> Self {
+        let mut slopes = [0.0; CAMERA_COLUMNS];
+        for (c, s) in slopes.iter_mut().enumerate() {
+            *s = spec.column_slope(c);
+        }
+        Self { spec, slopes, depth: [f64::INFINITY; CAMERA_COLUMNS], colour: [BACKGROUND_COLOUR; CAMERA_COLUMNS] }
+    }
+
+    /// The optics.
+    pub fn spec(&self) -> &CameraSpec {
+        &self.spec
+    }
+
+    /// Fractional column position of a camera-frame slope `l / f` (0 = left edge, 120 = right edge).
+    fn column_of(&self, slope: f64) -> f64 {
+        let half = (self.spec.field_of_view / 2.0).tan();
+        (half - slope) / (2.0 * half) * CAMERA_COLUMNS as f64
+    }
+
+    /// Range of columns whose centres lie within the slope interval `[lo, hi]`.
+    fn columns_between(&self, lo: f64, hi: f64) -> std::ops::Range<usize> {
+        // Higher slope = further left = lower column.
+        let first = (self.column_of(hi) - 0.5).ceil().max(0.0);
+        let last = (self.column_of(lo) - 0.5).floor().min(CAMERA_COLUMNS as f64 - 1.0);
+        if last < first {
+            return 0..0;
+        }
+        first as usize..last as usize + 1
+    }
+
+    /// Renders the world seen from `pose` into `image`.
+    pub fn render(&mut self, world: &World, pose: Pose, image: &mut CameraImage) {
+        let fwd = Vec2::from_angle(pose.heading);
+        let left = fwd.perp();
+        let eye = pose.position + fwd * self.spec.offset;
+        let to_cam = |p: Vec2| {
+            let d = p - eye;
+            Vec2::new(d.dot(fwd), d.dot(left))
+        };
+        self.depth = [f64::INFINITY; CAMERA_COLUMNS];
+        self.colour = [BACKGROUND_COLOUR; CAMERA_COLUMNS];
+
+        for s in &world.segments {
+            let (mut a, mut b) = (to_cam(s.segment.a), to_cam(s.segment.b));
+            if a.x < NEAR && b.x < NEAR {
+                continue;
+            }
+            // Clip to the near plane.
+            if a.x < NEAR {
+                a = a + (b - a) * ((NEAR - a.x) / (b.x - a.x));
+            } else if b.x < NEAR {
+                b = b + (a - b) * ((NEAR - b.x) / (a.x - b.x));
+            }
+            let (sa, sb) = (a.y / a.x, b.y / b.x);
+            let e = b - a;
+            for c in self.columns_between(sa.min(sb), sa.max(sb)) {
+                let ray = Vec2::new(1.0, self.slopes[c]);
+                let denom = ray.cross(e);
+                if denom == 0.0 {
+                    continue;
+                }
+                let f = a.cross(e) / denom;
+                if f > 0.0 && f < self.depth[c] {
+                    self.depth[c] = f;
+                    self.colour[c] = s.colour;
+                }
+            }
+        }
+        for k in &world.circles {
+            let m = to_cam(k.circle.center);
+            let r = k.circle.radius;
+            if m.x + r < NEAR {
+                continue;
+            }
+            let dist = m.length();
+            let range = if dist <= r || m.x <= r {
+                0..CAMERA_COLUMNS
+            } else {
+                let bearing = m.y.atan2(m.x);
+                let half = (r / dist).asin();
+                self.columns_between((bearing - half).tan(), (bearing + half).tan())
+            };
+            for c in range {
+                let ray = Vec2::new(1.0, self.slopes[c]);
+                let len2 = ray.dot(ray);
+                // Solve |f·ray − m|² = r² for the nearest f > 0.
+                let b = ray.dot(m) / len2;
+                let disc = b * b - (m.dot(m) - r * r) / len2;
+                if disc < 0.0 {
+                    continue;
+                }
+                let f = b - disc.sqrt();
+                if f > 0.0 && f < self.depth[c] {
+                    self.depth[c] = f;
+                    self.colour[c] = k.colour;
+                }
+            }
+        }
+        for (c, &colour) in self.colour.iter().enumerate() {
+            image.set_column(c, colour);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sensor_response_is_linear_between_4_and_80_cm() {
+        let s = DistanceSensorSpec::PAPER;
+        assert_eq!(s.value(Some(0.0)), 255.0);
+        assert_eq!(s.value(Some(0.04)), 255.0);
+        assert_eq!(s.value(Some(0.80)), 0.0);
+        assert_eq!(s.value(None), 0.0);
+        assert!((s.value(Some(0.42)) - 127.5).abs() < 1e-9);
+    }
+
+    #[test]
+    fn columns_are_symmetric_and_span_the_field_of_view() {
+        let c = CameraSpec::PAPER;
+        assert!((c.column_bearing(0) + c.column_bearing(119)).abs() < 1e-12);
+        assert!(c.column_bearing(0) > 0.0, "column 0 looks left");
+        let edge = (c.field_of_view / 2.0).tan() * (1.0 - 1.0 / 120.0);
+        assert!((c.column_slope(0) - edge).abs() < 1e-12);
+    }
+}

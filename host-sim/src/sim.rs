@@ -1,0 +1,251 @@
+//! The simulation loop: observe at the start of a step, hold the commanded wheel speeds for one
+//! 64 ms control step along the exact arc, resolve contacts, then let the supervisor act.
+//!
+//! A run is a pure function of (arena, configuration, seed, the controller's commands): the same
+//! inputs give the same trace, bit for bit.
+
+use modrc_core::camera::{preprocess, CameraImage, RedThreshold};
+use modrc_core::rng::{mix64, SplitMix64};
+use modrc_core::{ControlError, Controller, Observation, WheelSpeeds};
+use rand_core::RngCore;
+
+use crate::arena::Arena;
+use crate::robot::{integrate, Pose, RobotSpec};
+use crate::sensors::{sensor_distances, CameraRenderer, CameraSpec, DistanceSensorSpec, SENSOR_COUNT};
+use crate::supervisor::Supervisor;
+use crate::trace::{Collision, StepRecord, Trace};
+use crate::world::World;
+
+/// Everything about a run that is not the arena: robot, sensors, camera, thresholds.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SimConfig {
+    /// Body and drive.
+    pub robot: RobotSpec,
+    /// Long-range distance sensors.
+    pub sensors: DistanceSensorSpec,
+    /// Camera optics.
+    pub camera: CameraSpec,
+    /// Red threshold of the §III preprocessing.
+    pub red: RedThreshold,
+    /// Overrides the arena's catch distance (robot centre to target surface, metres).
+    pub catch_distance: Option<f64>,
+}
+
+impl Default for SimConfig {
+    fn default() -> Self {
+        Self {
+            robot: RobotSpec::EPUCK,
+            sensors: DistanceSensorSpec::PAPER,
+            camera: CameraSpec::PAPER,
+            red: RedThreshold::DEFAULT,
+            catch_distance: None,
+        }
+    }
+}
+
+/// A controller failed during [`Simulation::run`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunError {
+    /// Step at which it failed.
+    pub step: u64,
+    /// The controller's error.
+    pub error: ControlError,
+    /// The trace up to (not including) the failed step.
+    pub partial: Trace,
+}
+
+impl std::fmt::Display for RunError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "controller failed at step {}: {}", self.step, self.error)
+    }
+}
+
+impl std::error::Error for RunError {}
+
+/// The senses at the start of the current step.
+#[derive(Clone, Copy, Debug)]
+struct Senses {
+    observation: Observation,
+    image: CameraImage,
+}
+
+/// One robot in one arena.
+#[derive(Clone, Debug)]
+pub struct Simulation {
+    arena_name: String,
+    seed: u64,
+    config: SimConfig,
+    world: World,
+    supervisor: Supervisor,
+    renderer: CameraRenderer,
+    noise: SplitMix64,
+    pose: Pose,
+    step: u64,
+    in_contact: bool,
+    senses: Option<Senses>,
+}
+
+impl Simulation {
+    /// A simulation of `arena` with the default configuration, seeded with `seed`.
+    pub fn new(arena: &Arena, seed: u64) -> Self {
+        Self::with_config(arena, seed, SimConfig::default())
+    }
+
+    /// A simulation of `arena` with `config`, seeded with `seed`.
+    pub fn with_config(arena: &Arena, seed: u64, config: SimConfig) -> Self {
+        let mut world = arena.initial_world();
+        let catch = config.catch_distance.unwrap_or(arena.catch_distance);
+        let mut supervisor = Supervisor::new(arena, seed, catch);
+        supervisor.start(&mut world, arena.start.position, config.robot.body_radius);
+        Self {
+            arena_name: arena.name.clone(),
+            seed,
+            config,
+            world,
+            supervisor,
+            renderer: CameraRenderer::new(config.camera),
+            noise: SplitMix64::new(mix64(seed ^ 0x4E4F_4953_4530_0001)),
+            pose: arena.start,
+            step: 0,
+            in_contact: false,
+            senses: None,
+        }
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &SimConfig {
+        &self.config
+    }
+
+    /// The world as it is now.
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    /// The robot's pose now.
+    pub fn pose(&self) -> Pose {
+        self.pose
+    }
+
+    /// Index of the current step (number of steps simulated so far).
+    pub fn step_index(&self) -> u64 {
+        self.step
+    }
+
+    /// Simulated time at the start of the current step, seconds.
+    pub fn time(&self) -> f64 {
+        self.step as f64 * self.config.robot.control_step
+    }
+
+    /// Catches so far.
+    pub fn catches(&self) -> u64 {
+        self.supervisor.catches()
+    }
+
+    /// The catch distance in use, metres (robot centre to target surface).
+    pub fn catch_distance(&self) -> f64 {
+        self.supervisor.catch_distance()
+    }
+
+    fn gaussian(&mut self) -> f64 {
+        // Box–Muller on two uniforms in (0, 1].
+        let u = |r: &mut SplitMix64| ((r.next_u64() >> 11) as f64 + 1.0) * (1.0 / (1u64 << 53) as f64);
+        let (u1, u2) = (u(&mut self.noise), u(&mut self.noise));
+        (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+    }
+
+    fn compute_senses(&mut self) -> Senses {
+        let spec = self.config.sensors;
+        let d = sensor_distances(&self.world, self.pose, self.config.robot.body_radius, spec.max_range);
+        let mut distances = [0.0f32; SENSOR_COUNT];
+        for (out, d) in distances.iter_mut().zip(d) {
+            let mut v = spec.value(d);
+            if spec.noise_std > 0.0 {
+                v = (v + spec.noise_std * self.gaussian()).clamp(0.0, 255.0);
+            }
+            *out = v as f32;
+        }
+        let mut image = CameraImage::default();
+        self.renderer.render(&self.world, self.pose, &mut image);
+        let camera = preprocess(&image, &self.config.red);
+        Senses { observation: Observation { distances, camera }, image }
+    }
+
+    fn senses(&mut self) -> &Senses {
+        let senses = match self.senses.take() {
+            Some(s) => s,
+            None => self.compute_senses(),
+        };
+        self.senses.insert(senses)
+    }
+
+    /// The senses at the start of the current step: 8 distance values (0..255) and 8 camera blocks.
+    /// Computed once per step; calling it again returns the same values.
+    pub fn observe(&mut self) -> Observation {
+        self.senses().observation
+    }
+
+    /// The rendered 4×120 camera crop at the start of the current step (what the firmware would
+    /// preprocess itself with `modrc_core::camera::preprocess`).
+    pub fn camera_image(&mut self) -> &CameraImage {
+        &self.senses().image
+    }
+
+    /// Simulates one control step with `speeds` (limited to ±`max_speed`) and returns its record.
+    pub fn step(&mut self, speeds: WheelSpeeds) -> StepRecord {
+        let observation = self.observe();
+        let spec = self.config.robot;
+        let (left, right) = spec.limit(speeds);
+        let (v, omega) = spec.body_velocity(left, right);
+        let start = self.pose;
+        let time = self.time();
+        let proposed = integrate(start, v, omega, spec.control_step);
+        let (position, touched) = self.world.resolve_motion(start.position, proposed.position, spec.body_radius);
+        self.pose = Pose { position, heading: proposed.heading };
+        let contact = touched.is_some();
+        let collision = match touched {
+            Some(solid) if !self.in_contact => Some(Collision { step: self.step, time, position, solid }),
+            _ => None,
+        };
+        self.in_contact = contact;
+        let end_time = time + spec.control_step;
+        let events = self.supervisor.after_step(self.step, end_time, &mut self.world, position, spec.body_radius);
+        let record = StepRecord {
+            step: self.step,
+            time,
+            pose: start,
+            distances: observation.distances,
+            camera: observation.camera,
+            speeds: WheelSpeeds::new(left as f32, right as f32),
+            contact,
+            collision,
+            events,
+        };
+        self.step += 1;
+        self.senses = None;
+        record
+    }
+
+    /// Drives the simulation with `controller` for `steps` steps and returns the trace.
+    /// On a controller error the run stops; the error carries the trace so far.
+    pub fn run<C: Controller + ?Sized>(&mut self, controller: &mut C, steps: usize) -> Result<Trace, RunError> {
+        let mut trace = Trace {
+            arena: self.arena_name.clone(),
+            seed: self.seed,
+            steps: Vec::with_capacity(steps),
+            final_pose: self.pose,
+        };
+        for _ in 0..steps {
+            let observation = self.observe();
+            match controller.control(&observation) {
+                Ok(speeds) => trace.steps.push(self.step(speeds)),
+                Err(error) => {
+                    trace.final_pose = self.pose;
+                    return Err(RunError { step: self.step, error, partial: trace });
+                }
+            }
+        }
+        trace.final_pose = self.pose;
+        Ok(trace)
+    }
+}
