@@ -211,43 +211,177 @@ pub fn dense_q15_product(rows: &[i16], scale: f32, q: &[i16], out: &mut [f32]) {
         return;
     }
     for (acc, row) in out.iter_mut().zip(rows.chunks_exact(n)) {
-        *acc = q15_to_pre(dot_q15(row, q), scale);
+        *acc = q15_to_pre(dot_q15_lanes(row, q), scale);
     }
 }
 
-/// Exact `Σ a_j·b_j` of two Q15 vectors, in pairs (each pair fits `i32`: `|q_j| ≤ 32767`).
+/// Lanes of [`dot_q15_lanes`]: independent `i64` accumulators the compiler maps onto SIMD lanes.
+const Q15_LANES: usize = 16;
+
+/// The exact `Σ a_j·b_j` of [`dot_q15`], computed in [`Q15_LANES`] independent `i64` lanes so it
+/// vectorises on the host (integer sums are exact, so the lane order cannot change the result).
 #[inline]
-pub fn dot_q15(a: &[i16], b: &[i16]) -> i64 {
-    let mut sum = 0i64;
-    let mut pairs_a = a.chunks_exact(2);
-    let mut pairs_b = b.chunks_exact(2);
-    for (pa, pb) in (&mut pairs_a).zip(&mut pairs_b) {
-        let p = i32::from(pa[0]) * i32::from(pb[0]) + i32::from(pa[1]) * i32::from(pb[1]);
-        sum += i64::from(p);
+fn dot_q15_lanes(a: &[i16], b: &[i16]) -> i64 {
+    let mut lanes = [0i64; Q15_LANES];
+    let (chunks_a, chunks_b) = (a.chunks_exact(Q15_LANES), b.chunks_exact(Q15_LANES));
+    let (rest_a, rest_b) = (chunks_a.remainder(), chunks_b.remainder());
+    for (ca, cb) in chunks_a.zip(chunks_b) {
+        for ((lane, &x), &y) in lanes.iter_mut().zip(ca).zip(cb) {
+            *lane += i64::from(i32::from(x) * i32::from(y));
+        }
     }
-    for (&ra, &rb) in pairs_a.remainder().iter().zip(pairs_b.remainder()) {
-        sum += i64::from(i32::from(ra) * i32::from(rb));
+    let mut sum: i64 = lanes.iter().sum();
+    for (&x, &y) in rest_a.iter().zip(rest_b) {
+        sum += i64::from(i32::from(x) * i32::from(y));
     }
     sum
 }
 
-/// One row of the seeded Q15 product: the row's LCG stream against the quantised states.
+/// Exact `Σ a_j·b_j` of two Q15 vectors (the shorter length wins).
+///
+/// Every product fits `i32` (`|a_j·b_j| ≤ 2^30`) and is added to an `i64` on its own, so the sum is
+/// exact for all inputs and the order does not matter.
 #[inline]
+pub fn dot_q15(a: &[i16], b: &[i16]) -> i64 {
+    a.iter().zip(b).fold(0i64, |sum, (&x, &y)| sum + i64::from(i32::from(x) * i32::from(y)))
+}
+
+/// One row of the seeded Q15 product: the row's LCG stream against the quantised states.
+///
+/// Pair `m` of the stream holds the weights of columns `2m` (low half) and `2m + 1` (high half);
+/// the result is the exact `Σ_j W_ij·q_j` in `i64`. With the `arm-dsp` feature on ARM (Cortex-M4/M7)
+/// a word-aligned `q` takes an inline-assembly loop built on `SMLALD`, two products per
+/// instruction (≈ 2 instructions per weight); everywhere else, and for a misaligned `q`, it is
+/// [`seeded_q15_row_portable`]. Integer arithmetic makes the two bit-identical; the firmware's
+/// QEMU run checks it. Never inlined: inside a large caller LLVM re-materialises the LCG constants
+/// every pair; one call per row costs nothing.
+#[inline(never)]
 pub fn seeded_q15_row(seed: u64, row: u32, q: &[i16]) -> i64 {
+    #[cfg(all(target_arch = "arm", feature = "arm-dsp"))]
+    if let Some(sum) = dsp::seeded_q15_row(seed, row, q) {
+        return sum;
+    }
+    seeded_q15_row_portable(seed, row, q)
+}
+
+/// The reference of [`seeded_q15_row`] in plain Rust: each product is widened to `i64` on its own,
+/// so the sum is exact for all inputs (on a Cortex-M4 LLVM makes it `MLA` + `EOR` for the LCG step
+/// and two loads and two `SMLALTB` per pair, ≈ 3.6 instructions per weight).
+pub fn seeded_q15_row_portable(seed: u64, row: u32, q: &[i16]) -> i64 {
     let mut lcg = RowLcg::for_row(seed, row);
     let mut sum = 0i64;
     let mut pairs = q.chunks_exact(2);
     for pair in &mut pairs {
         let w = lcg.next_pair();
-        let p =
-            i32::from(w as u16 as i16) * i32::from(pair[0]) + i32::from((w >> 16) as u16 as i16) * i32::from(pair[1]);
-        sum += i64::from(p);
+        sum += i64::from(i32::from(w as u16 as i16) * i32::from(pair[0]));
+        sum += i64::from(i32::from((w >> 16) as u16 as i16) * i32::from(pair[1]));
     }
     if let [last] = pairs.remainder() {
         let w = lcg.next_pair();
         sum += i64::from(i32::from(w as u16 as i16) * i32::from(*last));
     }
     sum
+}
+
+/// The Cortex-M4 DSP path of [`seeded_q15_row`].
+#[cfg(all(target_arch = "arm", feature = "arm-dsp"))]
+mod dsp {
+    use crate::rng::RowLcg;
+
+    /// `MULTIPLIER⁻¹ mod 2³²` (Newton's iteration doubles the correct low bits each step).
+    const INVERSE_MULTIPLIER: u32 = {
+        let a = RowLcg::MULTIPLIER;
+        let mut inv = a; // correct to 3 bits for odd a
+        let mut k = 0;
+        while k < 5 {
+            inv = inv.wrapping_mul(2u32.wrapping_sub(a.wrapping_mul(inv)));
+            k += 1;
+        }
+        inv
+    };
+    const _: () = assert!(RowLcg::MULTIPLIER.wrapping_mul(INVERSE_MULTIPLIER) == 1);
+
+    /// One LCG step on a bare state: the same arithmetic as [`RowLcg::next_pair`].
+    #[inline(always)]
+    fn step(state: &mut u32) -> u32 {
+        *state = state.wrapping_mul(RowLcg::MULTIPLIER).wrapping_add(RowLcg::INCREMENT);
+        *state ^ (*state >> 16)
+    }
+
+    /// The row's sum, or `None` if `q` is not word-aligned (the caller then runs the portable code).
+    #[allow(unsafe_code)]
+    pub(super) fn seeded_q15_row(seed: u64, row: u32, q: &[i16]) -> Option<i64> {
+        if q.as_ptr() as usize % 4 != 0 {
+            return None;
+        }
+        // `RowLcg` keeps its state private; recover it from the first output. `next_pair` returns
+        // `x = s ^ (s >> 16)` of the stepped state `s`, and `x ^ (x >> 16) = s`; one inverse LCG
+        // step then gives the state before pair 0.
+        let first = RowLcg::for_row(seed, row).next_pair();
+        let stepped = first ^ (first >> 16);
+        let mut state = stepped.wrapping_sub(RowLcg::INCREMENT).wrapping_mul(INVERSE_MULTIPLIER);
+
+        let blocks = q.len() / 8; // 4 pairs of weights per iteration
+        let (mut lo, mut hi) = (0u32, 0u32);
+        if blocks > 0 {
+            let mut ptr = q.as_ptr();
+            let mut count = blocks;
+            // SAFETY: the loop reads `blocks` × 16 bytes from `q.as_ptr()` upwards with `LDRD`,
+            // and `blocks × 8 ≤ q.len()` elements of 2 bytes, so every load is inside `q`; the
+            // pointer is word-aligned (checked above), as `LDRD` requires. The block writes no
+            // memory and no stack (`readonly, nostack`); it clobbers the flags (`SUBS`), which is
+            // allowed because `preserves_flags` is not claimed. Every register it changes is an
+            // operand. `SMLALD`, `MLA` and `EOR` are the exact integer operations of the portable
+            // path: `SMLALD` adds both 16×16 products to the 64-bit `hi:lo` without intermediate
+            // rounding or overflow (|sum| < 2⁶³ for any row of ≤ 8192 Q15 products).
+            unsafe {
+                core::arch::asm!(
+                    "2:",
+                    "ldrd {x0}, {x1}, [{p}], #8",
+                    "mla {s}, {s}, {a}, {c}",
+                    "eor {w}, {s}, {s}, lsr #16",
+                    "smlald {lo}, {hi}, {w}, {x0}",
+                    "mla {s}, {s}, {a}, {c}",
+                    "eor {w}, {s}, {s}, lsr #16",
+                    "smlald {lo}, {hi}, {w}, {x1}",
+                    "ldrd {x0}, {x1}, [{p}], #8",
+                    "mla {s}, {s}, {a}, {c}",
+                    "eor {w}, {s}, {s}, lsr #16",
+                    "smlald {lo}, {hi}, {w}, {x0}",
+                    "mla {s}, {s}, {a}, {c}",
+                    "eor {w}, {s}, {s}, lsr #16",
+                    "smlald {lo}, {hi}, {w}, {x1}",
+                    "subs {n}, {n}, #1",
+                    "bne 2b",
+                    p = inout(reg) ptr,
+                    n = inout(reg) count,
+                    s = inout(reg) state,
+                    lo = inout(reg) lo,
+                    hi = inout(reg) hi,
+                    a = in(reg) RowLcg::MULTIPLIER,
+                    c = in(reg) RowLcg::INCREMENT,
+                    w = out(reg) _,
+                    x0 = out(reg) _,
+                    x1 = out(reg) _,
+                    options(readonly, nostack),
+                );
+            }
+            let _ = (ptr, count);
+        }
+        let mut sum = ((u64::from(hi) << 32) | u64::from(lo)) as i64;
+        let rest = q.get(blocks * 8..).unwrap_or(&[]);
+        let mut pairs = rest.chunks_exact(2);
+        for pair in &mut pairs {
+            let w = step(&mut state);
+            sum += i64::from(i32::from(w as u16 as i16) * i32::from(pair[0]));
+            sum += i64::from(i32::from((w >> 16) as u16 as i16) * i32::from(pair[1]));
+        }
+        if let [last] = pairs.remainder() {
+            let w = step(&mut state);
+            sum += i64::from(i32::from(w as u16 as i16) * i32::from(*last));
+        }
+        Some(sum)
+    }
 }
 
 /// Seeded Q15 product: nothing stored; the microcontroller's default form.
@@ -401,6 +535,19 @@ mod tests {
     }
 
     #[test]
+    fn q15_lane_dot_equals_pair_dot() {
+        for n in [0usize, 1, 15, 16, 17, 45, 300] {
+            let a: Vec<i16> = (0..n).map(|k| ((k * 7919 + 13) % 65536) as u16 as i16).collect();
+            let mut b: Vec<i16> = (0..n).map(|k| (((k * 3119) % 65535) as i32 - 32767) as i16).collect();
+            assert_eq!(dot_q15_lanes(&a, &b), dot_q15(&a, &b), "n = {n}");
+            // The extremes: every product −32768·32767 or 32767·32767.
+            b.iter_mut().for_each(|v| *v = 32767);
+            let worst: Vec<i16> = (0..n).map(|k| if k % 3 == 0 { 32767 } else { -32768 }).collect();
+            assert_eq!(dot_q15_lanes(&worst, &b), dot_q15(&worst, &b));
+        }
+    }
+
+    #[test]
     fn q15_dot_is_exact() {
         let a = [32767i16, -32768, 100];
         let b = [32767i16, 32767, -3];
@@ -409,6 +556,17 @@ mod tests {
         assert_eq!(quantise_q15(-1.0), -32767);
         assert_eq!(quantise_q15(0.5), 16384);
         assert_eq!(quantise_q15(f32::NAN), 0);
+    }
+
+    #[test]
+    fn q15_products_are_exact_at_the_extremes() {
+        // Pairs of (−32768)² would overflow an i32 pair sum; every product is widened on its own.
+        assert_eq!(dot_q15(&[-32768; 5], &[-32768; 5]), 5 << 30);
+        let d = ReservoirDef::paper_oa(3).with_q15();
+        let q = [-32768i16, 32767, -1, 0, 12345, -32768, 32767];
+        let expected: i64 = (0..7).map(|j| i64::from(d.recurrent_q15(5, j)) * i64::from(q[j as usize])).sum();
+        assert_eq!(seeded_q15_row(3, 5, &q), expected);
+        assert_eq!(seeded_q15_row(3, 5, &q[..6]), expected - i64::from(d.recurrent_q15(5, 6)) * 32767);
     }
 
     #[test]
