@@ -6,8 +6,10 @@
 //! * [`BraitenbergAvoidance`] (OA) reads only the 8 long-range distance values (0..255). It cruises
 //!   forward, turns away from obstacles ahead-left/ahead-right and **backs away** (negative wheel
 //!   speeds) from an obstacle straight ahead, unless something is close behind. Its memory is the
-//!   direction it turns while something is in front, chosen when the obstacle first appears, so it
-//!   does not dither in front of a wall.
+//!   direction it turns while something is in front or while it is nearly stopped, chosen when that
+//!   begins, so it neither dithers in front of a wall nor freezes where the pushes balance. A
+//!   symmetric obstacle straight ahead makes it reverse almost straight back (only the small
+//!   `turn_front` term turns it) — which is what lets the vector method's two commands cancel.
 //! * [`RedSeeker`] (GS) reads only the 8 camera blocks. It rotates in place while no block is red
 //!   (towards the side where red was last seen), drives towards red keeping the red blocks centred,
 //!   and stops once at least [`RedSeekerParams::stop_blocks`] blocks are red — the target then
@@ -49,6 +51,10 @@ pub struct BraitenbergParams {
     pub turn_side: f32,
     /// Turn per unit of front proximity, in the remembered direction.
     pub turn_front: f32,
+    /// Forward speeds within ±this count as nearly stopped (a Braitenberg standstill).
+    pub escape_band: f32,
+    /// Turn when fully stopped, in the remembered direction, fading out at ±`escape_band`.
+    pub turn_escape: f32,
     /// Each wheel is limited to ±`max_speed` (≤ [`MAX_WHEEL_SPEED`] is sensible).
     pub max_speed: f32,
 }
@@ -62,7 +68,9 @@ impl BraitenbergParams {
         brake_diagonal: 200.0,
         turn_diagonal: 220.0,
         turn_side: 90.0,
-        turn_front: 200.0,
+        turn_front: 120.0,
+        escape_band: 60.0,
+        turn_escape: 150.0,
         max_speed: MAX_WHEEL_SPEED,
     };
 }
@@ -118,31 +126,36 @@ impl BraitenbergAvoidance {
     fn speeds(&mut self, raw: &[f32; 8]) -> WheelSpeeds {
         let p = raw.map(|r| self.proximity(r));
         let q = &self.params;
-        let left_side = p[FRONT_LEFT] + 0.5 * p[LEFT];
-        let right_side = p[FRONT_RIGHT] + 0.5 * p[RIGHT];
-        let front_turn = if p[FRONT] > 0.0 {
-            // Chosen once, towards the freer side (right on a tie), then kept while the front is blocked.
-            *self.front_turn.get_or_insert(if left_side > right_side {
-                Turn::Right
-            } else if right_side > left_side {
-                Turn::Left
-            } else {
-                Turn::Right
-            })
-        } else {
-            self.front_turn = None;
-            Turn::Right
-        };
-
         let mut forward = q.cruise - q.brake_front * p[FRONT] - q.brake_diagonal * (p[FRONT_LEFT] + p[FRONT_RIGHT]);
         if forward < 0.0 {
             // Never reverse into something behind.
             let rear = p[REAR].max(p[REAR_LEFT]).max(p[REAR_RIGHT]);
             forward *= 1.0 - rear;
         }
-        let mut turn = q.turn_diagonal * (p[FRONT_RIGHT] - p[FRONT_LEFT]) + q.turn_side * (p[RIGHT] - p[LEFT]);
-        if p[FRONT] > 0.0 {
-            turn += q.turn_front * p[FRONT] * front_turn.sign();
+        // Braitenberg part: turn away from the nearer side (positive = counter-clockwise).
+        let side_turn = q.turn_diagonal * (p[FRONT_RIGHT] - p[FRONT_LEFT]) + q.turn_side * (p[RIGHT] - p[LEFT]);
+        let nearly_stopped = forward.abs() < q.escape_band;
+        if p[FRONT] <= 0.0 && !nearly_stopped {
+            self.front_turn = None;
+            return WheelSpeeds::new(forward - side_turn, forward + side_turn).limited(q.max_speed);
+        }
+        // Something ahead, or nearly stopped: turn in one remembered direction, chosen when this
+        // began — the way the sides already push, else towards the freer side, else right.
+        let dir = *self.front_turn.get_or_insert_with(|| {
+            let (left, right) = (p[FRONT_LEFT] + p[LEFT], p[FRONT_RIGHT] + p[RIGHT]);
+            if side_turn > 1.0 || (side_turn.abs() <= 1.0 && right > left) {
+                Turn::Left
+            } else {
+                Turn::Right
+            }
+        });
+        let mut turn = side_turn + q.turn_front * p[FRONT] * dir.sign();
+        if nearly_stopped {
+            // Escape a standstill: at least this much turn in the remembered direction.
+            let need = q.turn_escape * (1.0 - forward.abs() / q.escape_band);
+            if turn * dir.sign() < need {
+                turn = need * dir.sign();
+            }
         }
         WheelSpeeds::new(forward - turn, forward + turn).limited(q.max_speed)
     }
@@ -336,6 +349,19 @@ mod tests {
         assert_eq!(second.left > second.right, first.left > first.right);
         t.reset();
         assert_eq!(t.front_turn, None);
+    }
+
+    #[test]
+    fn oa_never_freezes_where_the_pushes_balance() {
+        // A reading where braking and turning cancelled in an earlier version (recorded in a corridor).
+        let s = oa([176.0, 211.0, 0.0, 97.0, 117.0, 195.0, 184.0, 187.0]);
+        assert!((s.right - s.left).abs() >= 100.0, "must turn decisively: {s:?}");
+        // Symmetric walls ahead-left and ahead-right that stop forward motion: it still turns.
+        let mut d = [0.0; 8];
+        d[FRONT_LEFT] = 223.0;
+        d[FRONT_RIGHT] = 223.0;
+        let s = oa(d);
+        assert!((s.left + s.right).abs() < 120.0 && (s.right - s.left).abs() >= 100.0, "{s:?}");
     }
 
     #[test]
