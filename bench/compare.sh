@@ -35,7 +35,7 @@ if ! "$VENV/bin/python" -c "import reservoirpy, numpy, scipy, sys; sys.exit(not 
 fi
 
 step "building the benches"
-cargo bench -p modrc-bench --no-run --locked 2>&1 | tail -n 3 >&2
+cargo bench -p modrc-bench --no-run 2>&1 | tail -n 3 >&2
 
 machine_json() {
   local model cores l2 l3 bogo lanes
@@ -63,20 +63,20 @@ EOF
 }
 LOAD_BEFORE=$(cut -d' ' -f1-3 /proc/loadavg) machine_json > "$OUT/machine.json"
 
-step "Rust: criterion benches (cases 1, 2, 5, lockstep)"
+step "Rust: criterion benches (cases 1, 2, 3, 5, lockstep)"
 # Fresh samples for the groups this script owns (other crates' criterion results are left alone).
-for g in case1 case2 machine lockstep-scm-f32 lockstep-scm-q15 lockstep-hierarchy-f32 lockstep-hierarchy-q15; do
+for g in case1 case2 case3 case3-lockstep-f32 profile machine lockstep-scm-f32 lockstep-scm-q15 lockstep-hierarchy-f32 lockstep-hierarchy-q15; do
   rm -rf "$CARGO_TARGET_DIR/criterion/$g"
 done
 crit_args=()
 if [ "$QUICK" = 1 ]; then crit_args=(--sample-size 10 --warm-up-time 0.3 --measurement-time 0.5); fi
-for b in machine case1_step case2_hierarchy lockstep; do
-  cargo bench -p modrc-bench --locked --bench "$b" -- "${crit_args[@]}" 2>&1 | grep -E "^[a-z0-9/-]+ +time:|time:" >&2 || true
+for b in machine case1_step case2_hierarchy lockstep case3_closed_loop; do
+  cargo bench -p modrc-bench --bench "$b" -- "${crit_args[@]}" 2>&1 | grep -E "^[a-z0-9/-]+ +time:|time:" >&2 || true
 done
 
 step "Rust: case 4 (training, seconds per run)"
 if [ "$QUICK" = 1 ]; then export MODRC_BENCH_REPEATS=1 MODRC_BENCH_PEER_REPEATS=1; fi
-MODRC_BENCH_OUT=$OUT/case4.json cargo bench -p modrc-bench --locked --bench case4_train >&2
+MODRC_BENCH_OUT=$OUT/case4.json cargo bench -p modrc-bench --bench case4_train >&2
 
 step "ReservoirPy (1 and 2 BLAS threads)"
 py_args=()

@@ -35,10 +35,13 @@ class Fig:
         self.n = len(samples)
 
     def us(self):
-        return f"{self.med * 1e6:,.1f} µs (IQR {self.q1 * 1e6:,.1f}–{self.q3 * 1e6:,.1f}, n={self.n})"
+        return (
+            f"{self.med * 1e6:,.1f} µs (IQR {self.q1 * 1e6:,.1f}–{self.q3 * 1e6:,.1f}, "
+            f"min {min(self.samples) * 1e6:,.1f}, n={self.n})"
+        )
 
     def s(self):
-        return f"{self.med:,.3f} s (IQR {self.q1:,.3f}–{self.q3:,.3f}, n={self.n})"
+        return f"{self.med:,.3f} s (IQR {self.q1:,.3f}–{self.q3:,.3f}, min {min(self.samples):,.3f}, n={self.n})"
 
 
 def load_criterion(root):
@@ -247,6 +250,43 @@ def build(args):
                 )
     lines.append("")
 
+    # Profile.
+    prof = [
+        ("recurrent product, dense f32", "profile/product-f32/1200"),
+        ("recurrent product, dense Q15 (incl. quantising the state)", "profile/product-q15/1200"),
+        ("input term and bias (`add_input_and_bias`)", "profile/input-and-bias/1200x20"),
+        ("leaky update with tanh", "profile/leaky-tanh/1200"),
+        ("readout (2 outputs)", "profile/readout/1200x20x2"),
+        ("normalisation (20 inputs)", "profile/normalise/20"),
+    ]
+    if any(crit.get(k) for _, k in prof):
+        lines += ["### Where a 1200/20 step goes (each part of `Esn::step` alone)", ""]
+        lines += ["| part | time |", "|---|---|"]
+        for name, key in prof:
+            if crit.get(key):
+                lines.append(f"| {name} | {crit[key].us()} |")
+        lines.append("")
+
+    # Case 3.
+    c3 = [(name, crit.get(key), r) for name, key, r in (
+        ("simulator alone (fixed speeds)", "case3/sim-only", 1),
+        ("simulator + hierarchy, dense f32", "case3/sim+hierarchy-f32", 1),
+        ("simulator + hierarchy, dense Q15", "case3/sim+hierarchy-q15", 1),
+        ("4 simulations + lockstep hierarchy (f32), per group step", "case3-lockstep-f32/4", 4),
+        ("8 simulations + lockstep hierarchy (f32), per group step", "case3-lockstep-f32/8", 8),
+    )]
+    best3 = None
+    if any(f for _, f, _ in c3):
+        lines += ["### Case 3 — closed loop: `modrc-sim` + hierarchy, one 64 ms control step per iteration", ""]
+        lines += ["| loop | time per step | robot-steps/s | × real time (per robot) |", "|---|---|---|---|"]
+        for name, fig, r in c3:
+            if fig:
+                rate = r / fig.med
+                lines.append(f"| {name} | {fig.us()} | {rate:,.0f} | {0.064 / fig.med:,.0f}× |")
+                if "hierarchy" in name and r == 1:
+                    best3 = max(best3 or 0, rate)
+        lines += ["", "Readouts are seeded, not trained; the arena is the built-in `hierarchy` (Fig. 8).", ""]
+
     # Case 4.
     lines += ["### Case 4 — training the S&CM readout on 20,000 samples (states + ridge fit)", ""]
     lines += ["| implementation | part | time |", "|---|---|---|"]
@@ -280,7 +320,6 @@ def build(args):
     lines += [
         "### Not compared",
         "",
-        "* Case 3 (closed loop: simulator + hierarchy) is not in this run: the simulator's API was not ready.",
         "* Seeded forms (weights regenerated, nothing stored) and the firmware have no equivalent in "
         "ReservoirPy or reservoir-infer; reservoir-infer has no hierarchy (case 2) and no batch/lockstep API.",
         "",
@@ -297,7 +336,7 @@ def build(args):
         lines.append(f"| case 1 at 1200: within 1.5× of the bandwidth bound | best: {bound_1200[0]} at {bound_1200[1]:,.2f}× | {verdict(bound_1200[1], 1.5, False)} |")
     r2 = ratio(best2, h)
     lines.append(f"| case 2: hierarchy ≥ 2× faster than ReservoirPy's three nodes | {fmt_ratio(r2)} (vs its fastest mode) | {verdict(r2, 2)} |")
-    lines.append("| case 3: ≥ 4,000 closed-loop steps/s | — | not measured (simulator API pending) |")
+    lines.append(f"| case 3: ≥ 4,000 closed-loop steps/s (one robot, paper-size hierarchy) | {best3 or 0:,.0f} steps/s | {verdict(best3, 4000)} |")
     r4 = ratio(best_e2e, case4.get("modrc/end-to-end"))
     lines.append(f"| case 4: end to end ≥ 2× faster | {fmt_ratio(r4)} | {verdict(r4, 2)} |")
     r4f = ratio(best_fit, case4.get("modrc/fit/f64-cholesky"))

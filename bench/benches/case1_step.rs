@@ -14,6 +14,7 @@ use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Through
 use modrc_bench::fixtures::{self, paper_def, paper_def_q15};
 use modrc_bench::split::SplitModule;
 use modrc_core::normalise::ZScore;
+use modrc_core::recurrent::Recurrent;
 use modrc_core::ModuleKind;
 use nalgebra::{DMatrix, DVector};
 use reservoir_core::readout::Readout as _;
@@ -105,10 +106,43 @@ fn peer<S, const I: usize, const N: usize>(
     });
 }
 
+/// Where a 1200/20 step's time goes: each part of `Esn::step` alone, on the same data.
+fn profile(c: &mut Criterion) {
+    const N: usize = 1200;
+    let kind = ModuleKind::SwitchCombination;
+    let def = paper_def(kind);
+    let def_q = paper_def_q15(kind);
+    let dense = fixtures::dense_f32::<N>(&def).expect("paper definition");
+    let dense_q = fixtures::dense_q15::<N>(&def_q).expect("paper definition");
+    let x: [f32; N] = core::array::from_fn(|i| ((i as f32) * 0.37).sin() * 0.8);
+    let mut out = [0.0f32; N];
+    let raw = fixtures::raw_inputs::<20>(kind, 1, 3)[0];
+    let norm: ZScore<20> = fixtures::normaliser(kind);
+    let u = norm.apply(&raw).unwrap_or([0.0; 20]);
+    let codes: Vec<i8> =
+        (0..N).flat_map(|i| (0..20).map(move |j| (i, j))).map(|(i, j)| def.input_code(i as u32, j as u32)).collect();
+    let bias: Vec<f32> = (0..N).map(|i| def.bias_weight(i as u32)).collect();
+    let ro = fixtures::readout::<20, N>(1);
+    let mut g = c.benchmark_group("profile");
+    g.bench_function("product-f32/1200", |b| b.iter(|| dense.product(black_box(&x), &mut out)));
+    g.bench_function("product-q15/1200", |b| b.iter(|| dense_q.product(black_box(&x), &mut out)));
+    g.bench_function("input-and-bias/1200x20", |b| {
+        b.iter(|| modrc_core::kernel::add_input_and_bias(&codes, def.input_magnitude, &bias, black_box(&u), &mut out))
+    });
+    let mut state = x;
+    g.bench_function("leaky-tanh/1200", |b| {
+        b.iter(|| modrc_core::kernel::leaky_update(def.leak_rate, black_box(&x), &mut state))
+    });
+    g.bench_function("readout/1200x20x2", |b| b.iter(|| black_box(ro.output(black_box(&u), &x, &[0.1, 0.2]))));
+    g.bench_function("normalise/20", |b| b.iter(|| black_box(norm.apply(black_box(&raw)))));
+    g.finish();
+}
+
 fn benches(c: &mut Criterion) {
     size::<8, 300>(c, ModuleKind::ObstacleAvoidance);
     size::<8, 800>(c, ModuleKind::GoalSeeking);
     size::<20, 1200>(c, ModuleKind::SwitchCombination);
+    profile(c);
 }
 
 criterion_group! { name = case1; config = config(); targets = benches }

@@ -49,6 +49,98 @@ use crate::normalise::{check_finite, unit_to_speed, InputError, ZScore};
 use crate::readout::Readout;
 use crate::recurrent::{DenseF32, DenseQ15, FormError, FromDefinition, Recurrent, SeededF32, SeededQ15, SparseF32};
 
+/// Rows of a register block of [`dense_f32_product_lockstep`].
+pub const BLOCK_ROWS: usize = 8;
+/// Robots of a register block of [`dense_f32_product_lockstep`].
+pub const BLOCK_ROBOTS: usize = 4;
+
+/// Dense f32 product for several robots on the panel layout of [`kernel::dense_f32_product`]
+/// (`weights.len() = n²`); `xs` and `outs` hold the robots' vectors one after the other
+/// (`xs[r·n + j]`).
+///
+/// Each panel is swept in register blocks of [`BLOCK_ROWS`] rows × [`BLOCK_ROBOTS`] robots: the
+/// block's accumulators stay in registers while its slice of every column is applied to its
+/// robots' states. A panel (at most `32·n` weights, 150 KB at 1200 neurons) is read from memory
+/// once and re-read from L2 by its other blocks. Every element gets the single-robot kernel's
+/// operations in its order (`acc = +0; acc += W_ij·x_j` for `j = 0, 1, …`, then `· scale`).
+pub fn dense_f32_product_lockstep(weights: &[f32], n: usize, scale: f32, xs: &[f32], outs: &mut [f32]) {
+    if n == 0 {
+        return;
+    }
+    let robots = (xs.len() / n).min(outs.len() / n);
+    let mut rest = weights;
+    for (first, height) in kernel::panels(n) {
+        let Some((panel, next)) = rest.split_at_checked(height * n) else {
+            return;
+        };
+        rest = next;
+        let mut row = 0;
+        while row < height {
+            let rows = (height - row).min(BLOCK_ROWS);
+            let at = Block { panel, height, row, first, n, scale };
+            match rows {
+                BLOCK_ROWS => at.robots::<BLOCK_ROWS>(robots, xs, outs),
+                4 => at.robots::<4>(robots, xs, outs),
+                2 => at.robots::<2>(robots, xs, outs),
+                _ => at.robots::<1>(robots, xs, outs),
+            }
+            row += rows;
+        }
+    }
+}
+
+/// Where a register block sits: rows `first + row ..` of the panel starting at row `first`.
+struct Block<'a> {
+    panel: &'a [f32],
+    height: usize,
+    row: usize,
+    first: usize,
+    n: usize,
+    scale: f32,
+}
+
+impl Block<'_> {
+    #[inline(always)]
+    fn robots<const B: usize>(&self, robots: usize, xs: &[f32], outs: &mut [f32]) {
+        let mut r = 0;
+        while r + BLOCK_ROBOTS <= robots {
+            self.apply::<B, BLOCK_ROBOTS>(r, xs, outs);
+            r += BLOCK_ROBOTS;
+        }
+        while r < robots {
+            self.apply::<B, 1>(r, xs, outs);
+            r += 1;
+        }
+    }
+
+    /// `B` rows for robots `r0 .. r0 + G`.
+    #[inline(always)]
+    fn apply<const B: usize, const G: usize>(&self, r0: usize, xs: &[f32], outs: &mut [f32]) {
+        let n = self.n;
+        let states: [&[f32]; G] = core::array::from_fn(|g| xs.get((r0 + g) * n..(r0 + g + 1) * n).unwrap_or(&[]));
+        let mut acc = [[0.0f32; B]; G];
+        for (j, column) in self.panel.chunks_exact(self.height).enumerate() {
+            let Some(w) = column.get(self.row..self.row + B) else {
+                return;
+            };
+            for (acc, state) in acc.iter_mut().zip(&states) {
+                let xj = state.get(j).copied().unwrap_or(0.0);
+                for (a, &w) in acc.iter_mut().zip(w) {
+                    *a += w * xj;
+                }
+            }
+        }
+        for (g, acc) in acc.iter().enumerate() {
+            let start = (r0 + g) * n + self.first + self.row;
+            if let Some(out) = outs.get_mut(start..start + B) {
+                for (o, &a) in out.iter_mut().zip(acc) {
+                    *o = a * self.scale;
+                }
+            }
+        }
+    }
+}
+
 #[inline]
 fn q15_to_pre(acc: i64, scale: f32) -> f32 {
     // The same expression as the single-robot kernel (crate::kernel).
@@ -84,7 +176,7 @@ impl<const N: usize, T: LockstepRecurrent<N> + ?Sized> LockstepRecurrent<N> for 
 
 impl<const N: usize> LockstepRecurrent<N> for DenseF32<N> {
     fn product_lockstep<const R: usize>(&self, xs: &[[f32; N]; R], outs: &mut [[f32; N]; R]) {
-        kernel::dense_f32_product_many::<R>(
+        dense_f32_product_lockstep(
             self.weights.as_flattened(),
             N,
             self.scale,
@@ -421,6 +513,9 @@ mod tests {
         let mut dense = DenseF32::<300>::zeroed();
         dense.fill(&def).unwrap();
         check_products(&dense, 1);
+        // 47 = 32 + 8 + 4 + 2 + 1: every block height.
+        let odd_f32 = ReservoirDef { neurons: 47, scale: 0.1, ..ReservoirDef::paper_gs(12) };
+        check_products(&DenseF32::<47>::from_definition(&odd_f32).unwrap(), 8);
         let small = ReservoirDef { neurons: 40, scale: 0.13, ..ReservoirDef::paper_gs(3) };
         check_products(&SparseF32::<40, 40>::from_definition(&small).unwrap(), 2);
         check_products(&SeededF32::<40>::from_definition(&small).unwrap(), 3);
