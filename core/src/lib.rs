@@ -4,8 +4,9 @@
 //! Multiple Robot Behaviors*: Echo State Networks and everything the e-puck itself runs.
 //!
 //! ## Promises
-//! * `#![no_std]`, no `alloc`, no `unsafe`: the same code runs in the host simulator and on a
-//!   Cortex-M4F, and on the same blob and inputs both produce the same bits.
+//! * `#![no_std]`, no `alloc`, no `unsafe` (but for the opt-in `arm-dsp` loop below): the same
+//!   code runs in the host simulator and on a Cortex-M4F, and on the same blob and inputs both
+//!   produce the same bits.
 //! * Sizes are const generics — neurons `N`, inputs `I`, outputs `O`, sparse in-degree `K` — so a
 //!   shape mismatch does not compile. Large dense forms can be filled in place on the host.
 //! * No panics on any input: untrusted data (blobs, sensor values) is validated into typed errors;
@@ -16,6 +17,8 @@
 //!
 //! ## Features
 //! * `fast-tanh` — a faster `tanh` approximation (see [`activation`]).
+//! * `arm-dsp` — Cortex-M4/M7 only: the seeded Q15 row loop in audited inline assembly on `SMLALD`,
+//!   bit-identical to the portable loop ([`kernel::seeded_q15_row`]); the firmware enables it.
 //!
 //! ## From the paper to the modules
 //! | paper | module |
