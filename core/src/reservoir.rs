@@ -99,7 +99,7 @@ mod tests {
             for (j, &uj) in u.iter().enumerate() {
                 s += (f32::from(def.input_code(i as u32, j as u32)) * 0.1) * uj;
             }
-            let expected = 0.5 * libm::tanhf((0.0 + s) + 0.05);
+            let expected = 0.5 * crate::activation::tanh((0.0 + s) + 0.05);
             assert_eq!(r.state()[i], expected, "neuron {i}");
         }
     }

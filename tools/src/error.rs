@@ -97,7 +97,7 @@ pub enum ToolError {
 
 impl ToolError {
     /// The process exit code for this error: 2 for usage errors, 1 otherwise.
-    pub fn exit_code(&self) -> i32 {
+    pub fn exit_code(&self) -> u8 {
         match self {
             Self::Options(_) | Self::UnknownArena { .. } => 2,
             _ => 1,

@@ -1,0 +1,432 @@
+//! The `modrc` command line: argument parsing (clap derive) and dispatch to the library.
+//!
+//! Every subcommand is a variant of [`Command`] with its own `Args` struct; [`run`] dispatches.
+//! Adding a command is adding a variant, its args and one match arm.
+
+use std::path::{Path, PathBuf};
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use modrc_core::ModuleKind;
+
+use crate::atomic::{read_bytes, write_bytes};
+use crate::dataset::Dataset;
+use crate::dyn_esn::DynEsn;
+use crate::error::ToolError;
+use crate::predict::{predict, write_prediction, Feedback, FirstLayerModules};
+use crate::progress::Progress;
+use crate::scm::{train_scm, Fill, FirstLayer, ScmOptions, SpeedSource};
+use crate::train::{log_grid, split_point, train_module, ReservoirOverrides, Scheme, TrainOptions, TrainReport};
+
+/// Learning robot behaviours by demonstration with modular reservoir networks.
+#[derive(Debug, Parser)]
+#[command(name = "modrc", version, about, long_about = None)]
+pub struct Cli {
+    /// No progress bars and no summaries (errors and warnings still go to stderr).
+    #[arg(long, short, global = true)]
+    pub quiet: bool,
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Run a teacher in its training arena and write the demonstration dataset (CSV).
+    Record(RecordArgs),
+    /// Train a module (OA, GS, or the S&CM on the Fig. 7 construction) and write its weight blob.
+    #[command(subcommand)]
+    Train(TrainCommand),
+    /// Run a trained module open-loop over a dataset and write its outputs (CSV).
+    Predict(PredictArgs),
+    /// Export a trained module to a NumPy .npz archive.
+    Export(ExportArgs),
+    /// Show what a weight blob holds, after validating it.
+    Inspect(InspectArgs),
+}
+
+/// A teacher behaviour of §IV.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Behaviour {
+    /// Obstacle avoidance (Braitenberg teacher, `oa-train` arena).
+    Oa,
+    /// Goal seeking (red-seeking teacher, `gs-train` arena).
+    Gs,
+}
+
+impl Behaviour {
+    /// The module this behaviour trains.
+    pub fn module(self) -> ModuleKind {
+        match self {
+            Self::Oa => ModuleKind::ObstacleAvoidance,
+            Self::Gs => ModuleKind::GoalSeeking,
+        }
+    }
+}
+
+/// `modrc record`.
+#[derive(Debug, Args)]
+pub struct RecordArgs {
+    /// Which teacher.
+    pub behaviour: Behaviour,
+    /// Control steps (64 ms each) to record.
+    #[arg(long, default_value_t = 20_000)]
+    pub steps: usize,
+    /// Built-in arena name or TOML arena file (default: oa-train / gs-train).
+    #[arg(long)]
+    pub arena: Option<String>,
+    /// Seed of the run (sensor noise, random object moves).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Output CSV (default: oa.csv / gs.csv).
+    #[arg(long, short)]
+    pub out: Option<PathBuf>,
+}
+
+/// `modrc train …`.
+#[derive(Debug, Subcommand)]
+pub enum TrainCommand {
+    /// Obstacle avoidance on a recorded OA dataset (§IV-A).
+    Oa(ModuleArgs),
+    /// Goal seeking on a recorded GS dataset (§IV-B).
+    Gs(ModuleArgs),
+    /// The switch-and-combination module on the Fig. 7 construction of both datasets (§V).
+    Scm(ScmArgs),
+}
+
+/// Reservoir overrides of the paper's preset.
+#[derive(Debug, Args, Clone)]
+pub struct ReservoirArgs {
+    /// Neurons (paper: OA 300, GS 800, S&CM 1200).
+    #[arg(long)]
+    pub neurons: Option<u32>,
+    /// Leak rate λ of eq. (3) (paper: OA 0.5, GS and S&CM 0.9).
+    #[arg(long)]
+    pub leak: Option<f32>,
+    /// Spectral radius of the recurrent matrix (paper: 0.9).
+    #[arg(long)]
+    pub spectral_radius: Option<f32>,
+    /// Fraction of recurrent connections (paper: OA 0.9, GS and S&CM 0.8).
+    #[arg(long)]
+    pub connection_fraction: Option<f32>,
+    /// Weight scheme.
+    #[arg(long, value_enum, default_value_t = Scheme::NormalF32)]
+    pub scheme: Scheme,
+    /// Seed of the reservoir's weights and of the training noise.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+}
+
+impl ReservoirArgs {
+    fn overrides(&self) -> ReservoirOverrides {
+        ReservoirOverrides {
+            neurons: self.neurons,
+            leak_rate: self.leak,
+            spectral_radius: self.spectral_radius,
+            connection_fraction: self.connection_fraction,
+            scheme: self.scheme,
+            seed: self.seed,
+        }
+    }
+}
+
+/// How the readout is fitted.
+#[derive(Debug, Args, Clone)]
+pub struct FitArgs {
+    /// Rows discarded at the start of each sequence.
+    #[arg(long, default_value_t = 100)]
+    pub washout: usize,
+    /// Fraction of each sequence held out at its end for validation.
+    #[arg(long, default_value_t = 0.2)]
+    pub validation: f64,
+    /// Candidate ridge values per sample, comma-separated (default: 9 values from 1e-8 to 1).
+    #[arg(long, value_delimiter = ',')]
+    pub ridges: Option<Vec<f64>>,
+    /// Fix W_u = 0: the readout sees only the reservoir, y_prev and the bias.
+    #[arg(long)]
+    pub no_direct_inputs: bool,
+    /// Standard deviation of Gaussian noise on the teacher-forced y_prev (normalised unit).
+    #[arg(long, default_value_t = 0.0)]
+    pub feedback_noise: f32,
+    /// Standard deviation of Gaussian noise on the normalised inputs (z units).
+    #[arg(long, default_value_t = 0.0)]
+    pub input_noise: f32,
+}
+
+impl FitArgs {
+    fn options(&self, seed: u64) -> TrainOptions {
+        TrainOptions {
+            washout: self.washout,
+            validation_fraction: self.validation,
+            ridges: self.ridges.clone().unwrap_or_else(|| log_grid(1e-8, 1.0, 9)),
+            direct_inputs: !self.no_direct_inputs,
+            feedback_noise: self.feedback_noise,
+            input_noise: self.input_noise,
+            noise_seed: seed,
+            ..TrainOptions::default()
+        }
+    }
+}
+
+/// `modrc train oa|gs`.
+#[derive(Debug, Args)]
+pub struct ModuleArgs {
+    /// The demonstration dataset (CSV from `modrc record`).
+    #[arg(long, short)]
+    pub data: PathBuf,
+    /// Output blob (default: oa.blob / gs.blob).
+    #[arg(long, short)]
+    pub out: Option<PathBuf>,
+    /// Reservoir.
+    #[command(flatten)]
+    pub reservoir: ReservoirArgs,
+    /// Readout fit.
+    #[command(flatten)]
+    pub fit: FitArgs,
+}
+
+/// `modrc train scm`.
+#[derive(Debug, Args)]
+pub struct ScmArgs {
+    /// The OA demonstration dataset.
+    #[arg(long)]
+    pub oa_data: PathBuf,
+    /// The GS demonstration dataset.
+    #[arg(long)]
+    pub gs_data: PathBuf,
+    /// The absent module's two speed inputs: a number (paper: 1) or `module` (its own outputs).
+    #[arg(long, default_value = "1")]
+    pub fill: Fill,
+    /// Where the present module's speed inputs come from.
+    #[arg(long, value_enum, default_value_t = SpeedSource::Teachers)]
+    pub speed_source: SpeedSource,
+    /// Trained OA blob (with --speed-source modules).
+    #[arg(long)]
+    pub oa_blob: Option<PathBuf>,
+    /// Trained GS blob (with --speed-source modules).
+    #[arg(long)]
+    pub gs_blob: Option<PathBuf>,
+    /// Output blob (default: scm.blob).
+    #[arg(long, short)]
+    pub out: Option<PathBuf>,
+    /// Reservoir.
+    #[command(flatten)]
+    pub reservoir: ReservoirArgs,
+    /// Readout fit.
+    #[command(flatten)]
+    pub fit: FitArgs,
+}
+
+/// `modrc predict`.
+#[derive(Debug, Args)]
+pub struct PredictArgs {
+    /// The trained module's blob.
+    #[arg(long, short)]
+    pub blob: PathBuf,
+    /// The dataset to run over.
+    #[arg(long, short)]
+    pub data: PathBuf,
+    /// Output CSV.
+    #[arg(long, short)]
+    pub out: PathBuf,
+    /// Feed the module its own previous output instead of the teacher's (closed-loop readout).
+    #[arg(long)]
+    pub free_run: bool,
+    /// OA blob of the first layer (S&CM blobs only).
+    #[arg(long)]
+    pub oa_blob: Option<PathBuf>,
+    /// GS blob of the first layer (S&CM blobs only).
+    #[arg(long)]
+    pub gs_blob: Option<PathBuf>,
+}
+
+/// `modrc export`.
+#[derive(Debug, Args)]
+pub struct ExportArgs {
+    /// The trained module's blob.
+    pub blob: PathBuf,
+    /// Output .npz (default: the blob's name with .npz).
+    #[arg(long, short)]
+    pub out: Option<PathBuf>,
+}
+
+/// `modrc inspect`.
+#[derive(Debug, Args)]
+pub struct InspectArgs {
+    /// The blob to inspect.
+    pub blob: PathBuf,
+}
+
+/// Loads and validates a blob; `expected` rejects another module with a specific error.
+pub fn load_blob(path: &Path, expected: Option<ModuleKind>) -> Result<DynEsn, ToolError> {
+    let bytes = read_bytes(path)?;
+    let esn = DynEsn::from_blob(&bytes).map_err(|source| ToolError::Blob { path: path.to_owned(), source })?;
+    match expected {
+        Some(kind) if esn.kind() != kind => {
+            Err(ToolError::WrongModule { path: path.to_owned(), expected: kind, found: esn.kind() })
+        }
+        _ => Ok(esn),
+    }
+}
+
+/// Prints a training report unless quiet.
+fn summarise(kind: ModuleKind, report: &TrainReport, out: &Path, progress: &Progress) {
+    if progress.is_quiet() {
+        return;
+    }
+    println!("{kind}: ρ(W_raw) = {:.4}, scale = {:.6}", report.raw_spectral_radius, report.scale);
+    println!("  ridge candidates (per sample): teacher-forced / free-run validation NRMSE");
+    for c in &report.candidates {
+        let mark = if c.ridge == report.ridge { "  <- chosen" } else { "" };
+        println!("    λ = {:9.2e}: {:8.4} / {:8.4}{mark}", c.ridge, c.nrmse_validation, c.nrmse_free_run);
+    }
+    println!(
+        "  NRMSE: train {:.4}, validation {:.4}, free-run {:.4} ({} training rows, {} held out)",
+        report.nrmse_train,
+        report.nrmse_validation,
+        report.nrmse_free_run,
+        report.samples_train,
+        report.samples_validation
+    );
+    for b in &report.baselines {
+        println!("  linear fit on {} alone: validation NRMSE {:.4}", b.name, b.nrmse_validation);
+    }
+    println!("  wrote {}", out.display());
+}
+
+fn default_path(given: &Option<PathBuf>, name: &str) -> PathBuf {
+    given.clone().unwrap_or_else(|| PathBuf::from(name))
+}
+
+/// Runs the command line.
+pub fn run(cli: &Cli) -> Result<(), ToolError> {
+    let progress = Progress::new(cli.quiet);
+    match &cli.command {
+        Command::Record(args) => record(args, &progress),
+        Command::Train(TrainCommand::Oa(args)) => train_single(ModuleKind::ObstacleAvoidance, args, &progress),
+        Command::Train(TrainCommand::Gs(args)) => train_single(ModuleKind::GoalSeeking, args, &progress),
+        Command::Train(TrainCommand::Scm(args)) => train_switch(args, &progress),
+        Command::Predict(args) => predict_command(args, &progress),
+        Command::Export(args) => {
+            let esn = load_blob(&args.blob, None)?;
+            let out = args.out.clone().unwrap_or_else(|| args.blob.with_extension("npz"));
+            crate::export::export_npz(&esn, &out)?;
+            progress.note(&format!("wrote {}", out.display()));
+            Ok(())
+        }
+        Command::Inspect(args) => {
+            let bytes = read_bytes(&args.blob)?;
+            let text = crate::inspect::describe(&bytes)
+                .map_err(|source| ToolError::Blob { path: args.blob.clone(), source })?;
+            print!("{text}");
+            Ok(())
+        }
+    }
+}
+
+fn record(args: &RecordArgs, progress: &Progress) -> Result<(), ToolError> {
+    let default_arena = match args.behaviour {
+        Behaviour::Oa => "oa-train",
+        Behaviour::Gs => "gs-train",
+    };
+    let arena = args.arena.as_deref().unwrap_or(default_arena);
+    let data = crate::record::record(args.behaviour.module(), arena, args.steps, args.seed, progress)?;
+    let out = default_path(&args.out, &format!("{}.csv", args.behaviour.module()));
+    data.write_csv(&out)?;
+    if !progress.is_quiet() {
+        let events = data.samples.iter().filter(|s| !s.event.is_empty()).count();
+        println!(
+            "recorded {} steps in {arena} (seed {}), {events} with events; wrote {}",
+            data.len(),
+            args.seed,
+            out.display()
+        );
+    }
+    Ok(())
+}
+
+fn train_single(kind: ModuleKind, args: &ModuleArgs, progress: &Progress) -> Result<(), ToolError> {
+    let data = Dataset::read_csv(&args.data)?;
+    let options = args.fit.options(args.reservoir.seed);
+    let trained = train_module(kind, &data, &args.reservoir.overrides(), &options, progress)?;
+    let out = default_path(&args.out, &format!("{kind}.blob"));
+    write_bytes(&out, &trained.esn.to_blob())?;
+    summarise(kind, &trained.report, &out, progress);
+    Ok(())
+}
+
+fn train_switch(args: &ScmArgs, progress: &Progress) -> Result<(), ToolError> {
+    let uses_modules = args.speed_source == SpeedSource::Modules || args.fill == Fill::Module;
+    if !uses_modules && (args.oa_blob.is_some() || args.gs_blob.is_some()) {
+        return Err(ToolError::Options(
+            "--oa-blob/--gs-blob are only used with --speed-source modules or --fill module".into(),
+        ));
+    }
+    if args.fill == Fill::Module && args.speed_source != SpeedSource::Modules {
+        return Err(ToolError::Options("--fill module needs --speed-source modules".into()));
+    }
+    let oa = Dataset::read_csv(&args.oa_data)?;
+    let gs = Dataset::read_csv(&args.gs_data)?;
+    let modules = if uses_modules {
+        let (Some(oa_path), Some(gs_path)) = (&args.oa_blob, &args.gs_blob) else {
+            return Err(ToolError::Options("--speed-source modules needs --oa-blob and --gs-blob".into()));
+        };
+        Some((
+            load_blob(oa_path, Some(ModuleKind::ObstacleAvoidance))?,
+            load_blob(gs_path, Some(ModuleKind::GoalSeeking))?,
+        ))
+    } else {
+        None
+    };
+    let layer = modules.as_ref().map(|(oa, gs)| FirstLayer { oa, gs });
+    let scm = ScmOptions { fill: args.fill, speed_source: args.speed_source };
+    let options = args.fit.options(args.reservoir.seed);
+    let trained = train_scm(&oa, &gs, &args.reservoir.overrides(), &options, &scm, layer, progress)?;
+    let out = default_path(&args.out, "scm.blob");
+    write_bytes(&out, &trained.trained.esn.to_blob())?;
+    summarise(ModuleKind::SwitchCombination, &trained.trained.report, &out, progress);
+    if let Some(warning) = &trained.degenerate {
+        eprintln!("warning: {warning}");
+    }
+    Ok(())
+}
+
+fn predict_command(args: &PredictArgs, progress: &Progress) -> Result<(), ToolError> {
+    let esn = load_blob(&args.blob, None)?;
+    let layer = match (esn.kind(), &args.oa_blob, &args.gs_blob) {
+        (ModuleKind::SwitchCombination, Some(oa), Some(gs)) => Some(FirstLayerModules {
+            oa: load_blob(oa, Some(ModuleKind::ObstacleAvoidance))?,
+            gs: load_blob(gs, Some(ModuleKind::GoalSeeking))?,
+        }),
+        (ModuleKind::SwitchCombination, _, _) => {
+            return Err(ToolError::Options("predicting with an S&CM blob needs --oa-blob and --gs-blob".into()))
+        }
+        (kind, None, None) => {
+            let _ = kind;
+            None
+        }
+        (kind, _, _) => {
+            return Err(ToolError::Options(format!("--oa-blob/--gs-blob only apply to an S&CM blob, not {kind}")))
+        }
+    };
+    let data = Dataset::read_csv(&args.data)?;
+    let feedback = if args.free_run { Feedback::FreeRun } else { Feedback::TeacherForced };
+    let p = predict(&esn, layer.as_ref(), &data, feedback)?;
+    write_prediction(&args.out, &data, &p)?;
+    if !progress.is_quiet() {
+        let t = esn.training();
+        let washout = (t.washout as usize).min(data.len());
+        let split = split_point(data.len(), 0.2).max(washout);
+        println!(
+            "{} over {} rows ({}): NRMSE after the washout {:.4}; rows {washout}..{split} {:.4}, {split}.. {:.4}",
+            esn.kind(),
+            data.len(),
+            if args.free_run { "free-run" } else { "teacher-forced" },
+            p.nrmse(washout..data.len()),
+            p.nrmse(washout..split),
+            p.nrmse(split..data.len()),
+        );
+        println!("wrote {}", args.out.display());
+    }
+    Ok(())
+}

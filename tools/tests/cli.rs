@@ -1,0 +1,267 @@
+//! The `modrc` binary end to end: record → train → inspect → predict → export, and every error
+//! path a user can hit (specific message, non-zero exit).
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn modrc(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_modrc")).args(args).current_dir(dir).output().expect("run modrc")
+}
+
+fn ok(args: &[&str], dir: &Path) -> String {
+    let out = modrc(args, dir);
+    assert!(out.status.success(), "modrc {args:?} failed: {}", String::from_utf8_lossy(&out.stderr));
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+/// Runs a command that must fail; returns its stderr.
+fn fails(args: &[&str], dir: &Path) -> String {
+    let out = modrc(args, dir);
+    assert!(!out.status.success(), "modrc {args:?} should fail");
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(err.contains("error"), "{err}");
+    err
+}
+
+struct Fixture {
+    dir: tempfile::TempDir,
+}
+
+impl Fixture {
+    fn new() -> Self {
+        Self { dir: tempfile::tempdir().unwrap() }
+    }
+
+    fn path(&self) -> &Path {
+        self.dir.path()
+    }
+
+    fn file(&self, name: &str) -> PathBuf {
+        self.dir.path().join(name)
+    }
+
+    /// Records both datasets and trains small OA and GS modules.
+    fn trained(&self) {
+        let p = self.path();
+        ok(&["record", "oa", "--steps", "1500", "--seed", "3", "--out", "oa.csv", "-q"], p);
+        ok(&["record", "gs", "--steps", "1500", "--seed", "4", "--out", "gs.csv", "-q"], p);
+        for m in ["oa", "gs"] {
+            let (data, blob) = (format!("{m}.csv"), format!("{m}.blob"));
+            ok(&["train", m, "--data", &data, "--out", &blob, "--neurons", "40", "--washout", "50", "-q"], p);
+        }
+    }
+}
+
+#[test]
+fn help_on_every_command() {
+    let f = Fixture::new();
+    for cmd in [
+        vec!["--help"],
+        vec!["record", "--help"],
+        vec!["train", "--help"],
+        vec!["train", "oa", "--help"],
+        vec!["train", "gs", "--help"],
+        vec!["train", "scm", "--help"],
+        vec!["predict", "--help"],
+        vec!["export", "--help"],
+        vec!["inspect", "--help"],
+    ] {
+        let text = ok(&cmd, f.path());
+        assert!(text.contains("Usage"), "{cmd:?}: {text}");
+    }
+    assert!(ok(&["train", "scm", "--help"], f.path()).contains("--speed-source"));
+}
+
+#[test]
+fn record_train_inspect_predict_and_scm() {
+    let f = Fixture::new();
+    f.trained();
+    let p = f.path();
+    let csv = std::fs::read_to_string(f.file("oa.csv")).unwrap();
+    assert!(csv.starts_with("time_s,x_m,y_m,heading_rad,d0,d1,d2,d3,d4,d5,d6,d7,c0,"));
+    assert_eq!(csv.lines().count(), 1501);
+    let text = ok(&["inspect", "oa.blob"], p);
+    assert!(
+        text.contains("module            oa") && text.contains("40 neurons") && text.contains("washout=50"),
+        "{text}"
+    );
+    let out = ok(&["predict", "--blob", "gs.blob", "--data", "gs.csv", "--out", "pred.csv"], p);
+    assert!(out.contains("teacher-forced"), "{out}");
+    let pred = std::fs::read_to_string(f.file("pred.csv")).unwrap();
+    assert!(pred.starts_with("time_s,left_steps_s,right_steps_s,left_unit,right_unit"));
+    assert_eq!(pred.lines().count(), 1501);
+    ok(&["predict", "--blob", "oa.blob", "--data", "oa.csv", "--out", "free.csv", "--free-run", "-q"], p);
+
+    let scm = ok(
+        &[
+            "train",
+            "scm",
+            "--oa-data",
+            "oa.csv",
+            "--gs-data",
+            "gs.csv",
+            "--neurons",
+            "60",
+            "--washout",
+            "50",
+            "--out",
+            "scm.blob",
+        ],
+        p,
+    );
+    assert!(scm.contains("speed_inputs alone"), "{scm}");
+    let text = ok(&["inspect", "scm.blob"], p);
+    assert!(
+        text.contains("fill=1") && text.contains("speed_source=teachers") && text.contains("degenerate="),
+        "{text}"
+    );
+    let args = [
+        "train",
+        "scm",
+        "--oa-data",
+        "oa.csv",
+        "--gs-data",
+        "gs.csv",
+        "--neurons",
+        "60",
+        "--washout",
+        "50",
+        "--speed-source",
+        "modules",
+        "--oa-blob",
+        "oa.blob",
+        "--gs-blob",
+        "gs.blob",
+        "--fill",
+        "0",
+        "--feedback-noise",
+        "0.05",
+        "--out",
+        "scm2.blob",
+        "-q",
+    ];
+    ok(&args, p);
+    let text = ok(&["inspect", "scm2.blob"], p);
+    assert!(text.contains("speed_source=modules") && text.contains("feedback_noise=0.05"), "{text}");
+    ok(
+        &[
+            "predict",
+            "--blob",
+            "scm2.blob",
+            "--oa-blob",
+            "oa.blob",
+            "--gs-blob",
+            "gs.blob",
+            "--data",
+            "gs.csv",
+            "--out",
+            "s.csv",
+            "-q",
+        ],
+        p,
+    );
+}
+
+#[test]
+fn export_loads_in_numpy_and_recomputes_steps() {
+    let f = Fixture::new();
+    let p = f.path();
+    ok(&["record", "oa", "--steps", "400", "--seed", "5", "--out", "oa.csv", "-q"], p);
+    ok(&["train", "oa", "--data", "oa.csv", "--neurons", "30", "--washout", "20", "--out", "oa.blob", "-q"], p);
+    ok(&["predict", "--blob", "oa.blob", "--data", "oa.csv", "--out", "pred.csv", "--free-run", "-q"], p);
+    ok(&["export", "oa.blob", "--out", "oa.npz", "-q"], p);
+    assert!(f.file("oa.npz").exists());
+    let numpy = Command::new("python3").args(["-c", "import numpy"]).output();
+    if !numpy.map(|o| o.status.success()).unwrap_or(false) {
+        println!("notice: python3 with numpy not found; skipping the numpy cross-check of the .npz export");
+        return;
+    }
+    let script = r#"
+import csv, numpy as np
+z = np.load("oa.npz")
+conv = bytes(z["conventions"]).decode()
+assert "W_out @ concat" in conv, conv
+W, W_in, b, W_out = z["W"].astype(np.float64), z["W_in"].astype(np.float64), z["bias"].astype(np.float64), z["W_out"].astype(np.float64)
+assert np.allclose(W, z["scale"] * z["W_raw"])
+rho = max(abs(np.linalg.eigvals(W)))
+assert abs(rho - float(z["spectral_radius"])) < 1e-4, rho
+lr, clip = float(z["leak_rate"]), float(z["clip"])
+rows = list(csv.DictReader(open("oa.csv")))
+pred = list(csv.DictReader(open("pred.csv")))
+x = np.zeros(W.shape[0]); y = np.zeros(2)
+for k in range(5):
+    raw = np.array([float(rows[k][f"d{i}"]) for i in range(8)])
+    u = np.clip((raw - z["mean"]) / z["deviation"], -clip, clip)
+    x = np.clip((1 - lr) * x + lr * np.tanh(W @ x + W_in @ u + b), -1, 1)
+    y = W_out @ np.concatenate([u, x, y, [1.0]])
+    want = np.array([float(pred[k]["left_unit"]), float(pred[k]["right_unit"])])
+    assert np.allclose(y, want, atol=1e-5), (k, y, want)
+print("numpy ok")
+"#;
+    let out = Command::new("python3").args(["-c", script]).current_dir(p).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("numpy ok"));
+}
+
+#[test]
+fn every_error_path_is_specific_and_non_zero() {
+    let f = Fixture::new();
+    let p = f.path();
+    // Missing dataset.
+    let e = fails(&["train", "oa", "--data", "missing.csv", "-q"], p);
+    assert!(e.contains("missing.csv") && e.contains("No such file"), "{e}");
+    // Malformed dataset: line and column.
+    ok(&["record", "oa", "--steps", "300", "--out", "oa.csv", "-q"], p);
+    let text = std::fs::read_to_string(f.file("oa.csv")).unwrap();
+    let mut lines: Vec<String> = text.lines().map(String::from).collect();
+    let mut cells: Vec<String> = lines[2].split(',').map(String::from).collect();
+    cells[5] = "abc".into();
+    lines[2] = cells.join(",");
+    std::fs::write(f.file("bad.csv"), lines.join("\n")).unwrap();
+    let e = fails(&["train", "oa", "--data", "bad.csv", "-q"], p);
+    assert!(e.contains("bad.csv: line 3, column d1") && e.contains("\"abc\" is not a number"), "{e}");
+    // Too short for the washout.
+    let e = fails(&["train", "oa", "--data", "oa.csv", "--washout", "290", "-q"], p);
+    assert!(e.contains("too few"), "{e}");
+    // Unknown arena.
+    let e = fails(&["record", "gs", "--arena", "atlantis", "--steps", "10", "-q"], p);
+    assert!(e.contains("unknown arena \"atlantis\"") && e.contains("gs-train"), "{e}");
+    // Contradictory flags.
+    let e =
+        fails(&["train", "oa", "--data", "oa.csv", "--scheme", "uniform-q15", "--connection-fraction", "0.5", "-q"], p);
+    assert!(e.contains("fully connected"), "{e}");
+    let e = fails(&["train", "scm", "--oa-data", "oa.csv", "--gs-data", "oa.csv", "--fill", "module", "-q"], p);
+    assert!(e.contains("--fill module needs --speed-source modules"), "{e}");
+    let e =
+        fails(&["train", "scm", "--oa-data", "oa.csv", "--gs-data", "oa.csv", "--speed-source", "modules", "-q"], p);
+    assert!(e.contains("needs --oa-blob and --gs-blob"), "{e}");
+    let e = fails(&["train", "scm", "--oa-data", "oa.csv", "--gs-data", "oa.csv", "--oa-blob", "x.blob", "-q"], p);
+    assert!(e.contains("only used with --speed-source modules"), "{e}");
+    let e = fails(&["train", "oa", "--data", "oa.csv", "--validation", "1.5", "-q"], p);
+    assert!(e.contains("--validation 1.5"), "{e}");
+    // A blob for the wrong module.
+    ok(&["train", "oa", "--data", "oa.csv", "--neurons", "20", "--washout", "20", "--out", "oa.blob", "-q"], p);
+    let args = ["train", "scm", "--oa-data", "oa.csv", "--gs-data", "oa.csv", "--speed-source", "modules"];
+    let e = fails(&[&args[..], &["--oa-blob", "oa.blob", "--gs-blob", "oa.blob", "-q"]].concat(), p);
+    assert!(e.contains("oa.blob: blob holds module oa, but gs is needed here"), "{e}");
+    let e = fails(&["predict", "--blob", "oa.blob", "--data", "oa.csv", "--out", "o.csv", "--oa-blob", "oa.blob"], p);
+    assert!(e.contains("only apply to an S&CM"), "{e}");
+    // Corrupt and truncated blobs.
+    let blob = std::fs::read(f.file("oa.blob")).unwrap();
+    let mut corrupt = blob.clone();
+    corrupt[40] ^= 0x10;
+    std::fs::write(f.file("corrupt.blob"), &corrupt).unwrap();
+    let e = fails(&["inspect", "corrupt.blob"], p);
+    assert!(e.contains("corrupt.blob: blob is corrupt: CRC"), "{e}");
+    std::fs::write(f.file("short.blob"), &blob[..blob.len() / 2]).unwrap();
+    let e = fails(&["export", "short.blob"], p);
+    assert!(e.contains("short.blob: blob truncated"), "{e}");
+    std::fs::write(f.file("text.blob"), b"hello, world").unwrap();
+    let e = fails(&["predict", "--blob", "text.blob", "--data", "oa.csv", "--out", "o.csv"], p);
+    assert!(e.contains("bad magic"), "{e}");
+    // Nothing half-written was left behind by the failures.
+    assert!(!f.file("o.csv").exists());
+    // Usage errors exit with 2, others with 1.
+    assert_eq!(modrc(&["record", "gs", "--arena", "atlantis", "-q"], p).status.code(), Some(2));
+    assert_eq!(modrc(&["inspect", "corrupt.blob"], p).status.code(), Some(1));
+}

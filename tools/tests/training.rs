@@ -1,0 +1,162 @@
+//! Learned modules reach a stated NRMSE bound on held-out demonstrations, `predict` reproduces
+//! the training fit, and the S&CM's degenerate fit is detected.
+
+use modrc_core::ModuleKind;
+use modrc_tools::predict::{predict, Feedback};
+use modrc_tools::progress::Progress;
+use modrc_tools::scm::{train_scm, Fill, ScmOptions};
+use modrc_tools::synthetic;
+use modrc_tools::train::{split_point, train_module, ReservoirOverrides, Scheme, TrainOptions};
+
+fn small(neurons: u32, scheme: Scheme) -> ReservoirOverrides {
+    ReservoirOverrides { neurons: Some(neurons), scheme, seed: 7, ..Default::default() }
+}
+
+/// Held-out bounds at 100 neurons and 3000 samples (measured values are printed).
+const OA_BOUND: f64 = 0.2;
+const GS_BOUND: f64 = 0.45;
+
+#[test]
+fn oa_and_gs_learn_below_the_bound_in_both_schemes() {
+    for scheme in [Scheme::NormalF32, Scheme::UniformQ15] {
+        let oa = synthetic::obstacle_avoidance(3000, 1);
+        let t = train_module(
+            ModuleKind::ObstacleAvoidance,
+            &oa,
+            &small(100, scheme),
+            &TrainOptions::default(),
+            &Progress::hidden(),
+        )
+        .unwrap();
+        let r = &t.report;
+        println!(
+            "OA {scheme:?}: train {:.4} val {:.4} free {:.4} ridge {:e}",
+            r.nrmse_train, r.nrmse_validation, r.nrmse_free_run, r.ridge
+        );
+        assert!(r.nrmse_validation < OA_BOUND && r.nrmse_free_run < OA_BOUND, "{r:?}");
+        let gs = synthetic::goal_seeking(3000, 2);
+        let t = train_module(
+            ModuleKind::GoalSeeking,
+            &gs,
+            &small(100, scheme),
+            &TrainOptions::default(),
+            &Progress::hidden(),
+        )
+        .unwrap();
+        let r = &t.report;
+        println!(
+            "GS {scheme:?}: train {:.4} val {:.4} free {:.4} ridge {:e}",
+            r.nrmse_train, r.nrmse_validation, r.nrmse_free_run, r.ridge
+        );
+        assert!(r.nrmse_validation < GS_BOUND && r.nrmse_free_run < GS_BOUND, "{r:?}");
+        assert!((r.scale - 0.9 / r.raw_spectral_radius as f32).abs() < 1e-6);
+    }
+}
+
+#[test]
+fn predict_on_the_training_data_reproduces_the_training_fit() {
+    let data = synthetic::obstacle_avoidance(2000, 3);
+    let options = TrainOptions { washout: 50, ..Default::default() };
+    let t = train_module(
+        ModuleKind::ObstacleAvoidance,
+        &data,
+        &small(60, Scheme::NormalF32),
+        &options,
+        &Progress::hidden(),
+    )
+    .unwrap();
+    let esn = modrc_tools::dyn_esn::DynEsn::from_blob(&t.esn.to_blob()).unwrap();
+    let p = predict(&esn, None, &data, Feedback::TeacherForced).unwrap();
+    let split = split_point(data.len(), options.validation_fraction);
+    assert_eq!(p.nrmse(50..split), t.report.nrmse_train);
+    assert_eq!(p.nrmse(split..data.len()), t.report.nrmse_validation);
+    assert_eq!(esn.training().nrmse_train, t.report.nrmse_train as f32);
+    // Free run from rest over the whole dataset is worse than teacher forcing, but still bounded.
+    let free = predict(&esn, None, &data, Feedback::FreeRun).unwrap();
+    assert!(free.nrmse(split..data.len()).is_finite());
+}
+
+#[test]
+fn noise_and_no_direct_inputs_are_seeded_and_recorded() {
+    let data = synthetic::goal_seeking(1500, 4);
+    let options = TrainOptions {
+        feedback_noise: 0.05,
+        input_noise: 0.1,
+        direct_inputs: false,
+        noise_seed: 9,
+        ..Default::default()
+    };
+    let a = train_module(ModuleKind::GoalSeeking, &data, &small(40, Scheme::NormalF32), &options, &Progress::hidden())
+        .unwrap();
+    let b = train_module(ModuleKind::GoalSeeking, &data, &small(40, Scheme::NormalF32), &options, &Progress::hidden())
+        .unwrap();
+    assert_eq!(a.esn.to_blob(), b.esn.to_blob(), "same seed, same bits");
+    assert!(a.esn.readout().w_u.iter().all(|&w| w == 0.0));
+    let rec = a.esn.training();
+    assert_eq!(rec.option("direct_inputs"), Some("no"));
+    assert_eq!(rec.option("feedback_noise"), Some("0.05"));
+    let c = train_module(
+        ModuleKind::GoalSeeking,
+        &data,
+        &small(40, Scheme::NormalF32),
+        &TrainOptions { noise_seed: 10, ..options },
+        &Progress::hidden(),
+    )
+    .unwrap();
+    assert_ne!(a.esn.to_blob(), c.esn.to_blob(), "another noise seed, other weights");
+}
+
+#[test]
+fn scm_with_teacher_speeds_is_flagged_degenerate() {
+    let oa = synthetic::obstacle_avoidance(1500, 5);
+    let gs = synthetic::goal_seeking(1500, 6);
+    for fill in [1.0, 0.0] {
+        let t = train_scm(
+            &oa,
+            &gs,
+            &small(80, Scheme::NormalF32),
+            &TrainOptions::default(),
+            &ScmOptions { fill: Fill::Constant(fill), ..Default::default() },
+            None,
+            &Progress::hidden(),
+        )
+        .unwrap();
+        println!(
+            "S&CM fill {fill}: val {:.4}, speed-inputs baseline {:.5}",
+            t.trained.report.nrmse_validation, t.speed_inputs_nrmse
+        );
+        assert!(t.speed_inputs_nrmse < 0.01, "the fixed sum y_OA + y_GS − fill fits exactly");
+        let warning = t.degenerate.expect("flagged");
+        assert!(warning.contains("DEGENERATE"));
+        assert_eq!(t.trained.esn.training().option("degenerate"), Some("yes"));
+        assert_eq!(t.trained.esn.training().option("fill"), Some(if fill == 1.0 { "1" } else { "0" }));
+    }
+}
+
+#[test]
+fn scm_with_module_speeds_is_not_degenerate() {
+    let oa = synthetic::obstacle_avoidance(1500, 5);
+    let gs = synthetic::goal_seeking(1500, 6);
+    let p = Progress::hidden();
+    let opt = TrainOptions::default();
+    let oa_m = train_module(ModuleKind::ObstacleAvoidance, &oa, &small(40, Scheme::NormalF32), &opt, &p).unwrap().esn;
+    let gs_m = train_module(ModuleKind::GoalSeeking, &gs, &small(40, Scheme::NormalF32), &opt, &p).unwrap().esn;
+    let layer = modrc_tools::scm::FirstLayer { oa: &oa_m, gs: &gs_m };
+    let scm = ScmOptions { fill: Fill::Module, speed_source: modrc_tools::scm::SpeedSource::Modules };
+    let t = train_scm(
+        &oa,
+        &gs,
+        &small(60, Scheme::NormalF32),
+        &TrainOptions { input_noise: 0.05, ..opt },
+        &scm,
+        Some(layer),
+        &p,
+    )
+    .unwrap();
+    println!(
+        "S&CM modules: val {:.4}, speed-inputs baseline {:.4}",
+        t.trained.report.nrmse_validation, t.speed_inputs_nrmse
+    );
+    assert!(t.speed_inputs_nrmse > 0.05 && t.degenerate.is_none());
+    assert_eq!(t.trained.esn.training().option("speed_source"), Some("modules"));
+}
