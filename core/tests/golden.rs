@@ -130,13 +130,16 @@ fn golden_blob_decodes_to_its_parts() {
     assert_eq!(esn.readout().w_b, g.w_b);
 }
 
-#[cfg(not(feature = "fast-tanh"))]
 #[test]
 fn golden_module_outputs_match_committed_bits() {
     let seeded = Esn::<I, N, O, SeededF32<N>>::from_blob(GOLDEN, ModuleKind::ObstacleAvoidance).expect("decodes");
     let dense = Esn::<I, N, O, DenseF32<N>>::from_blob(GOLDEN, ModuleKind::ObstacleAvoidance).expect("decodes");
-    assert_eq!(outputs_of(seeded), EXPECTED_OUTPUT_BITS, "seeded form");
-    assert_eq!(outputs_of(dense), EXPECTED_OUTPUT_BITS, "dense form");
+    let (seeded, dense) = (outputs_of(seeded), outputs_of(dense));
+    assert_eq!(dense, seeded, "dense and seeded forms disagree");
+    // The committed bits are those of the default `libm::tanhf`; `fast-tanh` changes them.
+    if cfg!(not(feature = "fast-tanh")) {
+        assert_eq!(seeded, EXPECTED_OUTPUT_BITS);
+    }
 }
 
 /// Rewrites the golden file (atomically) and prints the expected output bits.
