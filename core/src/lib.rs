@@ -14,6 +14,19 @@
 //!   rejected without touching the state.
 //! * Determinism: every random choice comes from an explicit seed ([`rng`]); the caller passes
 //!   time and randomness in.
+//! * Same bits in every form: the dense, sparse and seeded forms of one definition give
+//!   bit-identical states ([`kernel`] fixes every summation order), whatever SIMD width the
+//!   compiler uses; `-C target-cpu=native` only makes the host faster.
+//!
+//! ## Non-finite inputs
+//! A NaN or infinite sensor value is **rejected, never sanitised**: [`Esn::step`] returns
+//! [`normalise::InputError::NonFinite`] naming the channel, and [`Hierarchy::step`] /
+//! [`Controller::control`] return [`ControlError::Input`] (distance channels 0–7, camera 8–15)
+//! before any module changes — state, previous output and last input stay exactly as they were,
+//! so the next good step continues as if the bad one never happened. The caller decides what the
+//! wheels do (the firmware stops them). Below that check the reservoir itself cannot be
+//! poisoned: finite inputs of any size keep every state in `[−1, 1]` (a NaN pre-activation from
+//! an overflowing input term counts as `tanh = 0`, see [`kernel::leaky_update`]).
 //!
 //! ## Features
 //! * `fast-tanh` — a faster `tanh` approximation (see [`activation`]).
