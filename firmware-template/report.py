@@ -50,6 +50,7 @@ def main():
     all_text = "".join(open(o).read() for o in outputs)
     m = re.search(r"FOOTPRINT static_ram=(\d+) peak_stack=(\d+)", text)
     peak_stack = int(m.group(2)) if m else None
+    split = re.search(r"boot_peak_stack=(\d+) control_loop_peak_stack=(\d+)", text)
     ram = static_ram + (peak_stack or 0)
     failures = []
 
@@ -61,6 +62,10 @@ def main():
     print(f"| static RAM (data + bss + uninit) | {static_ram} |")
     print(f"| peak stack (painted) | {peak_stack if peak_stack is not None else 'not reported'} |")
     print(f"| **RAM** (static + peak stack) | **{ram}** ({ram / 1024:.1f} KiB of 192) |")
+    if split:
+        boot, loop = int(split.group(1)), int(split.group(2))
+        print(f"| of which: peak stack while decoding the blobs at boot | {boot} |")
+        print(f"| of which: peak stack in the control loop (the hierarchy lives in `main`'s frame) | {loop} |")
     print()
     print("| form | module | neurons | recurrent weights | instructions/step (min / mean / max) | per weight | rate at 168 MHz |")
     print("|---|---|---:|---:|---:|---:|---:|")

@@ -33,7 +33,27 @@ pub fn static_ram_bytes() -> usize {
     data + bss
 }
 
-/// The deepest the stack has been so far, in bytes.
+/// Paints the free stack again, from the bottom up to 256 bytes below the current stack pointer,
+/// so that [`peak_stack_bytes`] afterwards measures the peak of what runs from here on (e.g. the
+/// control loop after the boot-time blob decoding).
+#[allow(unsafe_code)]
+#[inline(never)]
+pub fn repaint() {
+    let (bottom, _) = region();
+    let limit = (cortex_m::register::msp::read() as usize).saturating_sub(256) & !3;
+    let mut at = bottom;
+    while at < limit {
+        // SAFETY: `at` is 4-aligned and in `[_stack_end, sp − 256)`: free stack below every live
+        // frame (this function's own frame is above `sp`, and 256 bytes of headroom cover the
+        // loop's registers). Nothing references this memory; an exception entering meanwhile
+        // pushes its frame below `sp` and may overwrite paint, which only makes the measurement
+        // count that use, as it should.
+        unsafe { core::ptr::write_volatile(at as *mut u32, STACK_PAINT_VALUE) };
+        at += 4;
+    }
+}
+
+/// The deepest the stack has been since boot (or since [`repaint`]), in bytes.
 #[allow(unsafe_code)]
 pub fn peak_stack_bytes() -> usize {
     let (bottom, top) = region();

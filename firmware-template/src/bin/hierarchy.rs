@@ -128,7 +128,16 @@ fn main() -> ! {
         blobs::SCM_BLOB.len(),
         boot_instructions
     );
+    let boot_peak_stack = stack::peak_stack_bytes();
+    stack::repaint();
     let ok = exercise(hierarchy, &counter);
+    println!(
+        "FOOTPRINT static_ram={} peak_stack={} boot_peak_stack={} control_loop_peak_stack={}",
+        stack::static_ram_bytes(),
+        boot_peak_stack.max(stack::peak_stack_bytes()),
+        boot_peak_stack,
+        stack::peak_stack_bytes()
+    );
     println!("{}", if ok { "PASS" } else { "FAIL" });
     exit(ok)
 }
@@ -279,13 +288,6 @@ fn exercise(hierarchy: &mut Shipped, counter: &InstructionCounter) -> bool {
         per_weight_milli / 1000,
         per_weight_milli % 1000,
         168_000_000 / step_stats.max.max(1)
-    );
-    let (bottom, top) = stack::region();
-    println!(
-        "FOOTPRINT static_ram={} peak_stack={} stack_region={}",
-        stack::static_ram_bytes(),
-        stack::peak_stack_bytes(),
-        top - bottom
     );
 
     let ok = checker.mismatches == 0 && step_stats.max <= 10_700_000;
