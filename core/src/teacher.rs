@@ -45,6 +45,9 @@ pub struct BraitenbergParams {
     pub brake_front: f32,
     /// Forward speed removed per unit of front-left plus front-right proximity.
     pub brake_diagonal: f32,
+    /// Forward speed removed per unit of front-left *times* front-right proximity: a gap closing
+    /// in on both sides (a narrow pocket) brakes much harder than one close side (a corridor).
+    pub brake_squeeze: f32,
     /// Turn (half the wheel-speed difference) per unit of front-left − front-right proximity.
     pub turn_diagonal: f32,
     /// Turn per unit of left − right proximity.
@@ -53,8 +56,11 @@ pub struct BraitenbergParams {
     pub turn_front: f32,
     /// Forward speeds within ±this count as nearly stopped (a Braitenberg standstill).
     pub escape_band: f32,
-    /// Turn when fully stopped, in the remembered direction, fading out at ±`escape_band`.
+    /// Extra turn when fully stopped, in the remembered direction, fading out at ±`escape_band`.
     pub turn_escape: f32,
+    /// The remembered turn direction is forgotten once the front is clear and the forward speed
+    /// is back above this.
+    pub release_speed: f32,
     /// Each wheel is limited to ±`max_speed` (≤ [`MAX_WHEEL_SPEED`] is sensible).
     pub max_speed: f32,
 }
@@ -65,12 +71,14 @@ impl BraitenbergParams {
         cruise: 250.0,
         onset: 160.0,
         brake_front: 500.0,
-        brake_diagonal: 200.0,
+        brake_diagonal: 100.0,
+        brake_squeeze: 300.0,
         turn_diagonal: 220.0,
         turn_side: 90.0,
         turn_front: 120.0,
         escape_band: 60.0,
         turn_escape: 150.0,
+        release_speed: 150.0,
         max_speed: MAX_WHEEL_SPEED,
     };
 }
@@ -126,7 +134,9 @@ impl BraitenbergAvoidance {
     fn speeds(&mut self, raw: &[f32; 8]) -> WheelSpeeds {
         let p = raw.map(|r| self.proximity(r));
         let q = &self.params;
-        let mut forward = q.cruise - q.brake_front * p[FRONT] - q.brake_diagonal * (p[FRONT_LEFT] + p[FRONT_RIGHT]);
+        let (fl, fr) = (p[FRONT_LEFT], p[FRONT_RIGHT]);
+        let mut forward =
+            q.cruise - q.brake_front * p[FRONT] - q.brake_diagonal * (fl + fr) - q.brake_squeeze * fl * fr;
         if forward < 0.0 {
             // Never reverse into something behind.
             let rear = p[REAR].max(p[REAR_LEFT]).max(p[REAR_RIGHT]);
@@ -136,27 +146,26 @@ impl BraitenbergAvoidance {
         let side_turn = q.turn_diagonal * (p[FRONT_RIGHT] - p[FRONT_LEFT]) + q.turn_side * (p[RIGHT] - p[LEFT]);
         let nearly_stopped = forward.abs() < q.escape_band;
         if p[FRONT] <= 0.0 && !nearly_stopped {
-            self.front_turn = None;
+            // Plain Braitenberg. The remembered turn is forgotten only once clearly free again, so
+            // a ray grazing an edge (the front flickering on and off) cannot flip it.
+            if forward >= q.release_speed {
+                self.front_turn = None;
+            }
             return WheelSpeeds::new(forward - side_turn, forward + side_turn).limited(q.max_speed);
         }
-        // Something ahead, or nearly stopped: turn in one remembered direction, chosen when this
-        // began — the way the sides already push, else towards the freer side, else right.
+        // Something ahead, or nearly stopped: commit to one turn direction — chosen when this
+        // began, the way the sides push, else towards the freer side, else right — so balanced or
+        // flickering pushes can neither cancel the turn nor make it dither.
         let dir = *self.front_turn.get_or_insert_with(|| {
             let (left, right) = (p[FRONT_LEFT] + p[LEFT], p[FRONT_RIGHT] + p[RIGHT]);
-            if side_turn > 1.0 || (side_turn.abs() <= 1.0 && right > left) {
+            if side_turn > 0.0 || (side_turn == 0.0 && right > left) {
                 Turn::Left
             } else {
                 Turn::Right
             }
         });
-        let mut turn = side_turn + q.turn_front * p[FRONT] * dir.sign();
-        if nearly_stopped {
-            // Escape a standstill: at least this much turn in the remembered direction.
-            let need = q.turn_escape * (1.0 - forward.abs() / q.escape_band);
-            if turn * dir.sign() < need {
-                turn = need * dir.sign();
-            }
-        }
+        let escape = if nearly_stopped { q.turn_escape * (1.0 - forward.abs() / q.escape_band) } else { 0.0 };
+        let turn = side_turn.abs().max(q.turn_front * p[FRONT] + escape) * dir.sign();
         WheelSpeeds::new(forward - turn, forward + turn).limited(q.max_speed)
     }
 }

@@ -545,7 +545,7 @@ impl Arena {
             events,
             shuffles,
         };
-        if arena.initial_world().overlaps(start.position, RobotSpec::EPUCK.body_radius, 0.0) {
+        if arena.initial_world().overlaps(start.position, RobotSpec::EPUCK.body_radius, crate::world::CONTACT_SLACK) {
             return l.err(raw.robot.get_ref().position.span(), ArenaErrorKind::RobotInsideSolid);
         }
         Ok(arena)

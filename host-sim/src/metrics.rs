@@ -82,8 +82,8 @@ pub enum Motion {
     Spinning,
 }
 
-/// Per-step classification (`None` for the first `window − 1` steps, which have no full window),
-/// with `window_steps` poses per window.
+/// Per-step classification of the window of `window_steps` steps ending with step `k` (`None`
+/// for the first `window_steps − 1` steps, which have no full window).
 pub fn classify(trace: &Trace, window_steps: usize) -> Vec<Option<Motion>> {
     let poses: Vec<_> = trace.poses().collect();
     // Unwrapped heading.
@@ -95,12 +95,12 @@ pub fn classify(trace: &Trace, window_steps: usize) -> Vec<Option<Motion>> {
         }
         heading.push(acc);
     }
-    let w = window_steps.max(2);
+    let w = window_steps.max(1);
     (0..trace.steps.len())
         .map(|k| {
-            // The window of `w` poses ending at the pose after step k.
+            // Poses `start..=end`: the `w` steps ending with step k.
             let end = k + 1;
-            let start = (end + 1).checked_sub(w)?;
+            let start = end.checked_sub(w)?;
             let (p0, h0) = (poses[start].position, heading[start]);
             let (mut t, mut r) = (0.0f64, 0.0f64);
             for i in start..=end {
