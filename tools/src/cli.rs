@@ -422,9 +422,9 @@ fn predict_command(args: &PredictArgs, progress: &Progress) -> Result<(), ToolEr
             esn.kind(),
             data.len(),
             if args.free_run { "free-run" } else { "teacher-forced" },
-            p.nrmse(washout..data.len()),
-            p.nrmse(washout..split),
-            p.nrmse(split..data.len()),
+            p.nrmse(washout..data.len(), washout..data.len()),
+            p.nrmse(washout..split, washout..data.len()),
+            p.nrmse(split..data.len(), washout..data.len()),
         );
         println!("wrote {}", args.out.display());
     }

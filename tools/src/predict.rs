@@ -17,7 +17,7 @@ use crate::atomic::write_atomically;
 use crate::dataset::Dataset;
 use crate::dyn_esn::DynEsn;
 use crate::error::ToolError;
-use crate::train::{nrmse, OUTPUTS};
+use crate::train::{nrmse, target_deviation, OUTPUTS};
 
 /// How `y_prev` is chosen.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -47,9 +47,11 @@ pub struct Prediction {
 }
 
 impl Prediction {
-    /// NRMSE over rows `range` (see [`crate::train`] for the definition).
-    pub fn nrmse(&self, range: std::ops::Range<usize>) -> f64 {
-        nrmse(&self.outputs[range.clone()], &self.targets[range])
+    /// NRMSE over rows `range`, each output's RMSE divided by the standard deviation of its
+    /// target over rows `reference` (training uses every row after the washout).
+    pub fn nrmse(&self, range: std::ops::Range<usize>, reference: std::ops::Range<usize>) -> f64 {
+        let sd = target_deviation(&self.targets[reference]);
+        nrmse(&self.outputs[range.clone()], &self.targets[range], sd)
     }
 }
 

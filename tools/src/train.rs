@@ -20,8 +20,10 @@
 //!    **free-run** NRMSE there (the readout fed its own previous outputs from the tail's start, as
 //!    in closed loop), and train, teacher-forced validation and free-run figures are reported.
 //!
-//! NRMSE is the RMSE of each output divided by the standard deviation of its target over the same
-//! rows (the RMSE itself if that deviation is below 1e-9), averaged over the outputs. Every figure
+//! NRMSE is the RMSE of each output divided by the standard deviation of its target over **every
+//! row after the washout** (training and held-out rows together, so a quiet held-out stretch
+//! does not inflate it; the RMSE itself if that deviation is below 1e-9), averaged over the
+//! outputs. Every figure
 //! is computed with the f32 weights through the core's readout kernel, so `modrc predict` over the
 //! same data reproduces it.
 
@@ -305,6 +307,8 @@ pub struct TrainReport {
     pub samples_train: usize,
     /// Held-out rows.
     pub samples_validation: usize,
+    /// Standard deviation of each target over every row after the washout (the NRMSE's unit).
+    pub target_deviation: [f64; OUTPUTS],
     /// Every ridge candidate's figures.
     pub candidates: Vec<RidgeCandidate>,
     /// The chosen ridge.
@@ -575,16 +579,22 @@ impl ErrorSums {
         self.count += 1;
     }
 
-    fn nrmse(&self) -> f64 {
+    fn deviation(&self) -> [f64; OUTPUTS] {
+        let n = self.count.max(1) as f64;
+        core::array::from_fn(|o| {
+            let mean = self.sum[o] / n;
+            (self.sum_sq[o] / n - mean * mean).max(0.0).sqrt()
+        })
+    }
+
+    fn nrmse(&self, deviation: [f64; OUTPUTS]) -> f64 {
         if self.count == 0 {
             return f64::NAN;
         }
         let n = self.count as f64;
         let mut total = 0.0;
-        for o in 0..OUTPUTS {
+        for (o, sd) in deviation.into_iter().enumerate() {
             let rmse = (self.sq_err[o] / n).sqrt();
-            let mean = self.sum[o] / n;
-            let sd = (self.sum_sq[o] / n - mean * mean).max(0.0).sqrt();
             total += if sd < 1e-9 { rmse } else { rmse / sd };
         }
         let v = total / OUTPUTS as f64;
@@ -596,17 +606,33 @@ impl ErrorSums {
     }
 }
 
-/// NRMSE of `[y_o]` against `[t_o]` rows, as [`fit`] defines it.
-pub fn nrmse(outputs: &[[f32; OUTPUTS]], targets: &[[f32; OUTPUTS]]) -> f64 {
+/// Standard deviation of each target over `targets`.
+pub fn target_deviation(targets: &[[f32; OUTPUTS]]) -> [f64; OUTPUTS] {
+    let mut e = ErrorSums::default();
+    for t in targets {
+        e.add(t, t);
+    }
+    e.deviation()
+}
+
+/// NRMSE of `[y_o]` against `[t_o]` rows, each output's RMSE divided by `deviation[o]`.
+pub fn nrmse(outputs: &[[f32; OUTPUTS]], targets: &[[f32; OUTPUTS]], deviation: [f64; OUTPUTS]) -> f64 {
     let mut e = ErrorSums::default();
     for (y, t) in outputs.iter().zip(targets) {
         e.add(y, t);
     }
-    e.nrmse()
+    e.nrmse(deviation)
 }
 
 /// Teacher-forced NRMSE over rows `[from, to)` of every sequence, with the f32 readout.
-fn forced_nrmse(driven: &[Driven], readout: &DynReadout, layout: Layout, washout: usize, train: bool) -> f64 {
+fn forced_nrmse(
+    driven: &[Driven],
+    readout: &DynReadout,
+    layout: Layout,
+    washout: usize,
+    train: bool,
+    sd: [f64; OUTPUTS],
+) -> f64 {
     let (m, n) = (layout.inputs, layout.neurons);
     let mut e = ErrorSums::default();
     let mut y = [0.0f32; OUTPUTS];
@@ -618,12 +644,12 @@ fn forced_nrmse(driven: &[Driven], readout: &DynReadout, layout: Layout, washout
             e.add(&y, &d.targets[r]);
         }
     }
-    e.nrmse()
+    e.nrmse(sd)
 }
 
 /// Free-run NRMSE over every validation tail: `y_prev` starts at the teacher's value before the
 /// tail, then the readout is fed its own outputs (unclamped, exactly as the ESN feeds them back).
-fn free_run_nrmse(driven: &[Driven], readout: &DynReadout, layout: Layout, washout: usize) -> f64 {
+fn free_run_nrmse(driven: &[Driven], readout: &DynReadout, layout: Layout, washout: usize, sd: [f64; OUTPUTS]) -> f64 {
     let (m, n) = (layout.inputs, layout.neurons);
     let mut e = ErrorSums::default();
     for d in driven {
@@ -645,12 +671,19 @@ fn free_run_nrmse(driven: &[Driven], readout: &DynReadout, layout: Layout, washo
             y_prev = y;
         }
     }
-    e.nrmse()
+    e.nrmse(sd)
 }
 
 /// Least-squares fit of the targets on `[u_channels; 1]` over the training rows (tiny ridge),
 /// judged on the validation rows.
-fn input_baseline(driven: &[Driven], inputs: usize, washout: usize, name: &str, channels: &[usize]) -> InputBaseline {
+fn input_baseline(
+    driven: &[Driven],
+    inputs: usize,
+    washout: usize,
+    name: &str,
+    channels: &[usize],
+    sd: [f64; OUTPUTS],
+) -> InputBaseline {
     let f = channels.len() + 1;
     let mut a = DMatrix::<f64>::zeros(f, f);
     let mut b = DMatrix::<f64>::zeros(f, OUTPUTS);
@@ -682,7 +715,7 @@ fn input_baseline(driven: &[Driven], inputs: usize, washout: usize, name: &str, 
     InputBaseline {
         name: name.to_owned(),
         channels: channels.to_vec(),
-        nrmse_validation: e.nrmse(),
+        nrmse_validation: e.nrmse(sd),
         coefficients: (0..OUTPUTS).map(|o| w.column(o).iter().copied().collect()).collect(),
     }
 }
@@ -777,6 +810,9 @@ pub fn fit(
     bar.finish_and_clear();
 
     let layout = Layout { inputs: m, neurons: n, direct: options.direct_inputs };
+    let after_washout: Vec<[f32; OUTPUTS]> =
+        driven.iter().flat_map(|d| d.targets[options.washout..].iter().copied()).collect();
+    let sd = target_deviation(&after_washout);
     let train_rows: usize = driven.iter().map(|d| d.split - options.washout).sum();
     let bar = progress.bar(train_rows as u64, &format!("{kind}: accumulating MᵀM ({} features)", layout.width()));
     let (a, b, rows) = accumulate(&driven, layout, options, &bar);
@@ -791,8 +827,8 @@ pub fn fit(
             let readout = layout.readout(&w);
             let candidate = RidgeCandidate {
                 ridge,
-                nrmse_validation: forced_nrmse(&driven, &readout, layout, options.washout, false),
-                nrmse_free_run: free_run_nrmse(&driven, &readout, layout, options.washout),
+                nrmse_validation: forced_nrmse(&driven, &readout, layout, options.washout, false, sd),
+                nrmse_free_run: free_run_nrmse(&driven, &readout, layout, options.washout, sd),
             };
             bar.inc(1);
             Ok((candidate, readout))
@@ -809,12 +845,12 @@ pub fn fit(
     let candidates: Vec<RidgeCandidate> = solved.iter().map(|(c, _)| *c).collect();
     let (chosen, readout) =
         solved.into_iter().nth(best).ok_or_else(|| ToolError::Solve("no ridge candidate".into()))?;
-    let nrmse_train = forced_nrmse(&driven, &readout, layout, options.washout, true);
+    let nrmse_train = forced_nrmse(&driven, &readout, layout, options.washout, true, sd);
 
     let all: Vec<usize> = (0..m).collect();
-    let mut baselines = vec![input_baseline(&driven, m, options.washout, "inputs", &all)];
+    let mut baselines = vec![input_baseline(&driven, m, options.washout, "inputs", &all, sd)];
     for (name, channels) in extra_baselines {
-        baselines.push(input_baseline(&driven, m, options.washout, name, channels));
+        baselines.push(input_baseline(&driven, m, options.washout, name, channels, sd));
     }
 
     let report = TrainReport {
@@ -822,6 +858,7 @@ pub fn fit(
         scale: def.scale,
         samples_train: rows,
         samples_validation: driven.iter().map(|d| d.targets.len() - d.split).sum(),
+        target_deviation: sd,
         candidates,
         ridge: chosen.ridge,
         nrmse_train,
@@ -838,6 +875,7 @@ pub fn fit(
             text.push_str(part);
         }
     }
+    text.push_str(&format!(" target_sd={:.6},{:.6}", sd[0], sd[1]));
     for bl in &report.baselines {
         text.push_str(&format!(" baseline_{}_nrmse={:.4}", bl.name, bl.nrmse_validation));
     }

@@ -68,12 +68,12 @@ fn predict_on_the_training_data_reproduces_the_training_fit() {
     let esn = modrc_tools::dyn_esn::DynEsn::from_blob(&t.esn.to_blob()).unwrap();
     let p = predict(&esn, None, &data, Feedback::TeacherForced).unwrap();
     let split = split_point(data.len(), options.validation_fraction);
-    assert_eq!(p.nrmse(50..split), t.report.nrmse_train);
-    assert_eq!(p.nrmse(split..data.len()), t.report.nrmse_validation);
+    assert_eq!(p.nrmse(50..split, 50..data.len()), t.report.nrmse_train);
+    assert_eq!(p.nrmse(split..data.len(), 50..data.len()), t.report.nrmse_validation);
     assert_eq!(esn.training().nrmse_train, t.report.nrmse_train as f32);
     // Free run from rest over the whole dataset is worse than teacher forcing, but still bounded.
     let free = predict(&esn, None, &data, Feedback::FreeRun).unwrap();
-    assert!(free.nrmse(split..data.len()).is_finite());
+    assert!(free.nrmse(split..data.len(), 50..data.len()).is_finite());
 }
 
 #[test]
@@ -159,4 +159,34 @@ fn scm_with_module_speeds_is_not_degenerate() {
     );
     assert!(t.speed_inputs_nrmse > 0.05 && t.degenerate.is_none());
     assert_eq!(t.trained.esn.training().option("speed_source"), Some("modules"));
+}
+
+/// Held-out bounds on the simulator's own demonstrations at 100 neurons and 4000 samples. The OA
+/// teacher remembers an escape turn the inputs do not show, so OA is the harder module; a constant
+/// predictor scores 1 and the linear fit on the distances alone ≈ 0.75.
+const SIM_OA_VALIDATION: f64 = 0.6;
+const SIM_OA_FREE_RUN: f64 = 0.85;
+const SIM_GS_BOUND: f64 = 0.05;
+
+#[test]
+fn modules_learn_the_simulator_teachers() {
+    let p = Progress::hidden();
+    let oa = modrc_tools::record::record(ModuleKind::ObstacleAvoidance, "oa-train", 4000, 1, &p).unwrap();
+    let t =
+        train_module(ModuleKind::ObstacleAvoidance, &oa, &small(100, Scheme::NormalF32), &TrainOptions::default(), &p)
+            .unwrap();
+    let r = &t.report;
+    println!(
+        "sim OA: train {:.4} val {:.4} free {:.4}, inputs alone {:.4}",
+        r.nrmse_train, r.nrmse_validation, r.nrmse_free_run, r.baselines[0].nrmse_validation
+    );
+    assert!(r.nrmse_validation < SIM_OA_VALIDATION && r.nrmse_free_run < SIM_OA_FREE_RUN, "{r:?}");
+    assert!(r.nrmse_validation < r.baselines[0].nrmse_validation, "the reservoir beats the inputs alone");
+    let gs = modrc_tools::record::record(ModuleKind::GoalSeeking, "gs-train", 4000, 2, &p).unwrap();
+    assert!(gs.samples.iter().any(|s| s.event.contains("catch")), "the GS teacher catches targets");
+    let t = train_module(ModuleKind::GoalSeeking, &gs, &small(100, Scheme::NormalF32), &TrainOptions::default(), &p)
+        .unwrap();
+    let r = &t.report;
+    println!("sim GS: train {:.4} val {:.4} free {:.4}", r.nrmse_train, r.nrmse_validation, r.nrmse_free_run);
+    assert!(r.nrmse_validation < SIM_GS_BOUND && r.nrmse_free_run < SIM_GS_BOUND, "{r:?}");
 }
