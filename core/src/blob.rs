@@ -384,7 +384,7 @@ impl<'a> BlobView<'a> {
     }
 
     fn check_statistics(&self) -> Result<(), BlobError> {
-        if self.clip.is_nan() || self.clip <= 0.0 {
+        if !(self.clip.is_finite() && self.clip > 0.0) {
             return Err(BlobError::Statistics(StatisticsError::Clip));
         }
         if let Some(channel) = f32s(self.deviation).position(|s| s.is_nan() || s <= 0.0) {

@@ -17,9 +17,13 @@ pub fn speed_to_unit(steps_per_second: f32) -> f32 {
     steps_per_second / MAX_WHEEL_SPEED
 }
 
-/// A normalised network output back to steps/s (`· 300`), limited to `±300`.
+/// A normalised network output back to steps/s (`· 300`), limited to `±300`; NaN (a diverged
+/// readout) becomes 0, a stopped wheel.
 #[inline]
 pub fn unit_to_speed(unit: f32) -> f32 {
+    if unit.is_nan() {
+        return 0.0;
+    }
     (unit * MAX_WHEEL_SPEED).clamp(-MAX_WHEEL_SPEED, MAX_WHEEL_SPEED)
 }
 
@@ -150,7 +154,7 @@ pub fn validate(mean: &[f32], deviation: &[f32], clip: f32) -> Result<(), Statis
     if let Some(channel) = deviation.iter().position(|s| !(s.is_finite() && *s > 0.0)) {
         return Err(StatisticsError::Deviation { channel });
     }
-    if clip.is_nan() || clip <= 0.0 {
+    if !(clip.is_finite() && clip > 0.0) {
         return Err(StatisticsError::Clip);
     }
     Ok(())
@@ -192,6 +196,7 @@ mod tests {
         assert_eq!(ZScore::new([0.0], [0.0], 1.0), Err(StatisticsError::Deviation { channel: 0 }));
         assert_eq!(ZScore::new([f32::NAN], [1.0], 1.0), Err(StatisticsError::Mean { channel: 0 }));
         assert_eq!(ZScore::new([0.0], [1.0], f32::NAN), Err(StatisticsError::Clip));
+        assert_eq!(ZScore::new([0.0], [1.0], f32::INFINITY), Err(StatisticsError::Clip));
     }
 
     #[test]
@@ -200,5 +205,7 @@ mod tests {
         assert_eq!(unit_to_speed(0.5), 150.0);
         assert_eq!(unit_to_speed(2.0), 300.0);
         assert_eq!(unit_to_speed(-2.0), -300.0);
+        assert_eq!(unit_to_speed(f32::NAN), 0.0);
+        assert_eq!(unit_to_speed(f32::INFINITY), 300.0);
     }
 }
