@@ -10,7 +10,11 @@ elf_dir="$target_dir/thumbv7em-none-eabihf/release"
 out_dir="$(mktemp -d)"
 trap 'rm -rf "$out_dir"' EXIT
 
-cargo build --release --locked --bins
+if ! cargo build --release --locked --bins; then
+  echo "firmware build failed. If modrc-core's dependencies changed, refresh this crate's own lock file:"
+  echo "  (cd firmware-template && cargo update --workspace) and commit firmware-template/Cargo.lock"
+  exit 1
+fi
 
 qemu() {
   # Same command as the cargo runner in .cargo/config.toml.

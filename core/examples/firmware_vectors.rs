@@ -80,6 +80,7 @@ fn main() -> Result<(), Box<dyn Error>> {
     }
     let vector = vector_file(&mut hierarchy);
     write_atomically(&out.join("hierarchy.vec"), &vector)?;
+    let out = out.canonicalize().unwrap_or(out);
     println!(
         "wrote {} (blobs {} + {} + {} bytes, vector {} bytes, {STEPS} steps)",
         out.display(),
