@@ -40,7 +40,12 @@ impl Vec2 {
 
     /// Euclidean length.
     pub fn length(self) -> f64 {
-        self.x.hypot(self.y)
+        self.dot(self).sqrt()
+    }
+
+    /// Squared length.
+    pub fn length_squared(self) -> f64 {
+        self.dot(self)
     }
 
     /// Rotated 90° counter-clockwise.
@@ -114,13 +119,17 @@ impl Segment {
     pub fn ray_hit(&self, origin: Vec2, dir: Vec2) -> Option<f64> {
         let e = self.b - self.a;
         let denom = dir.cross(e);
-        if denom == 0.0 {
-            return None;
-        }
         let w = self.a - origin;
-        let s = w.cross(e) / denom;
-        let t = w.cross(dir) / denom;
-        (s >= 0.0 && (0.0..=1.0).contains(&t)).then_some(s)
+        // s = w×e / denom ≥ 0 and t = w×dir / denom ∈ [0, 1], tested before dividing.
+        let (s_num, t_num) = (w.cross(e), w.cross(dir));
+        let hit = if denom > 0.0 {
+            s_num >= 0.0 && t_num >= 0.0 && t_num <= denom
+        } else if denom < 0.0 {
+            s_num <= 0.0 && t_num <= 0.0 && t_num >= denom
+        } else {
+            false
+        };
+        hit.then(|| s_num / denom)
     }
 }
 

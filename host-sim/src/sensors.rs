@@ -59,12 +59,27 @@ pub fn sensor_bearing(i: usize) -> f64 {
     i as f64 * std::f64::consts::FRAC_PI_4
 }
 
+const D: f64 = std::f64::consts::FRAC_1_SQRT_2;
+/// Unit directions of the sensors in the robot frame (x forward, y left).
+const SENSOR_DIRECTIONS: [Vec2; SENSOR_COUNT] = [
+    Vec2::new(1.0, 0.0),
+    Vec2::new(D, D),
+    Vec2::new(0.0, 1.0),
+    Vec2::new(-D, D),
+    Vec2::new(-1.0, 0.0),
+    Vec2::new(-D, -D),
+    Vec2::new(0.0, -1.0),
+    Vec2::new(D, -D),
+];
+
 /// Distance (m) from the body surface along each sensor ray to the first solid, `None` beyond
 /// `max_range`.
 pub fn sensor_distances(world: &World, pose: Pose, body_radius: f64, max_range: f64) -> [Option<f64>; SENSOR_COUNT] {
     let mut out = [None; SENSOR_COUNT];
+    let forward = Vec2::from_angle(pose.heading);
     for (i, o) in out.iter_mut().enumerate() {
-        let dir = Vec2::from_angle(pose.heading + sensor_bearing(i));
+        let dir = SENSOR_DIRECTIONS[i];
+        let dir = Vec2::new(forward.x * dir.x - forward.y * dir.y, forward.y * dir.x + forward.x * dir.y);
         let origin = pose.position + dir * body_radius;
         *o = world.cast(origin, dir, max_range).map(|h| h.distance);
     }
@@ -106,6 +121,7 @@ impl Default for CameraSpec {
 #[derive(Clone, Debug)]
 pub struct CameraRenderer {
     spec: CameraSpec,
+    half_tan: f64,
     slopes: [f64; CAMERA_COLUMNS],
     depth: [f64; CAMERA_COLUMNS],
     colour: [[u8; 3]; CAMERA_COLUMNS],
@@ -121,7 +137,13 @@ impl CameraRenderer {
         for (c, s) in slopes.iter_mut().enumerate() {
             *s = spec.column_slope(c);
         }
-        Self { spec, slopes, depth: [f64::INFINITY; CAMERA_COLUMNS], colour: [BACKGROUND_COLOUR; CAMERA_COLUMNS] }
+        Self {
+            spec,
+            half_tan: (spec.field_of_view / 2.0).tan(),
+            slopes,
+            depth: [f64::INFINITY; CAMERA_COLUMNS],
+            colour: [BACKGROUND_COLOUR; CAMERA_COLUMNS],
+        }
     }
 
     /// The optics.
@@ -131,8 +153,7 @@ impl CameraRenderer {
 
     /// Fractional column position of a camera-frame slope `l / f` (0 = left edge, 120 = right edge).
     fn column_of(&self, slope: f64) -> f64 {
-        let half = (self.spec.field_of_view / 2.0).tan();
-        (half - slope) / (2.0 * half) * CAMERA_COLUMNS as f64
+        (self.half_tan - slope) / (2.0 * self.half_tan) * CAMERA_COLUMNS as f64
     }
 
     /// Range of columns whose centres lie within the slope interval `[lo, hi]`.
@@ -159,6 +180,12 @@ impl CameraRenderer {
         self.colour = [BACKGROUND_COLOUR; CAMERA_COLUMNS];
 
         for s in &world.segments {
+            if s.one_sided {
+                let e = s.segment.b - s.segment.a;
+                if (eye - s.segment.a).dot(Vec2::new(e.y, -e.x)) <= 0.0 {
+                    continue; // a box face turned away: hidden behind the box's front faces
+                }
+            }
             let (mut a, mut b) = (to_cam(s.segment.a), to_cam(s.segment.b));
             if a.x < NEAR && b.x < NEAR {
                 continue;

@@ -62,13 +62,6 @@ impl std::fmt::Display for RunError {
 
 impl std::error::Error for RunError {}
 
-/// The senses at the start of the current step.
-#[derive(Clone, Copy, Debug)]
-struct Senses {
-    observation: Observation,
-    image: CameraImage,
-}
-
 /// One robot in one arena.
 #[derive(Clone, Debug)]
 pub struct Simulation {
@@ -82,7 +75,9 @@ pub struct Simulation {
     pose: Pose,
     step: u64,
     in_contact: bool,
-    senses: Option<Senses>,
+    /// The senses at the start of the current step, once computed; `image` is rendered with them.
+    senses: Option<Observation>,
+    image: CameraImage,
 }
 
 impl Simulation {
@@ -109,6 +104,7 @@ impl Simulation {
             step: 0,
             in_contact: false,
             senses: None,
+            image: CameraImage::default(),
         }
     }
 
@@ -154,7 +150,7 @@ impl Simulation {
         (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
     }
 
-    fn compute_senses(&mut self) -> Senses {
+    fn compute_senses(&mut self) -> Observation {
         let spec = self.config.sensors;
         let d = sensor_distances(&self.world, self.pose, self.config.robot.body_radius, spec.max_range);
         let mut distances = [0.0f32; SENSOR_COUNT];
@@ -165,30 +161,29 @@ impl Simulation {
             }
             *out = v as f32;
         }
-        let mut image = CameraImage::default();
-        self.renderer.render(&self.world, self.pose, &mut image);
-        let camera = preprocess(&image, &self.config.red);
-        Senses { observation: Observation { distances, camera }, image }
-    }
-
-    fn senses(&mut self) -> &Senses {
-        let senses = match self.senses.take() {
-            Some(s) => s,
-            None => self.compute_senses(),
-        };
-        self.senses.insert(senses)
+        self.renderer.render(&self.world, self.pose, &mut self.image);
+        let camera = preprocess(&self.image, &self.config.red);
+        Observation { distances, camera }
     }
 
     /// The senses at the start of the current step: 8 distance values (0..255) and 8 camera blocks.
     /// Computed once per step; calling it again returns the same values.
     pub fn observe(&mut self) -> Observation {
-        self.senses().observation
+        match self.senses {
+            Some(o) => o,
+            None => {
+                let o = self.compute_senses();
+                self.senses = Some(o);
+                o
+            }
+        }
     }
 
     /// The rendered 4×120 camera crop at the start of the current step (what the firmware would
     /// preprocess itself with `modrc_core::camera::preprocess`).
     pub fn camera_image(&mut self) -> &CameraImage {
-        &self.senses().image
+        self.observe();
+        &self.image
     }
 
     /// Simulates one control step with `speeds` (limited to ±`max_speed`) and returns its record.

@@ -79,7 +79,7 @@ impl Object {
                 let local = (p - self.center).rotated(-angle);
                 let dx = (local.x.abs() - size.x / 2.0).max(0.0);
                 let dy = (local.y.abs() - size.y / 2.0).max(0.0);
-                dx.hypot(dy)
+                (dx * dx + dy * dy).sqrt()
             }
         }
     }
@@ -107,6 +107,8 @@ pub(crate) struct SolidSegment {
     pub segment: Segment,
     pub owner: Solid,
     pub colour: Colour,
+    /// Seen only from its outer side (a box edge, counter-clockwise: outside is on the right).
+    pub one_sided: bool,
 }
 
 /// A circle of the cache with its owner and colour.
@@ -190,7 +192,12 @@ impl World {
         self.segments.clear();
         self.circles.clear();
         for (i, w) in self.walls.iter().enumerate() {
-            self.segments.push(SolidSegment { segment: *w, owner: Solid::Wall(i), colour: shade(WALL_COLOUR, w) });
+            self.segments.push(SolidSegment {
+                segment: *w,
+                owner: Solid::Wall(i),
+                colour: shade(WALL_COLOUR, w),
+                one_sided: false,
+            });
         }
         for (i, o) in self.objects.iter().enumerate().filter(|(_, o)| o.present) {
             match o.shape {
@@ -207,6 +214,7 @@ impl World {
                             segment,
                             owner: Solid::Object(i),
                             colour: shade(o.colour(), &segment),
+                            one_sided: true,
                         });
                     }
                 }
@@ -260,7 +268,11 @@ impl World {
         let mut best: Option<(f64, Vec2, Solid)> = None;
         let mut consider = |closest: Vec2, solid: Solid| {
             let away = center - closest;
-            let dist = away.length();
+            let d2 = away.length_squared();
+            if d2 >= radius * radius {
+                return;
+            }
+            let dist = d2.sqrt();
             let depth = radius - dist;
             if depth > tolerance && best.is_none_or(|(b, _, _)| depth > b) {
                 let normal = if dist > 0.0 { away * (1.0 / dist) } else { Vec2::new(1.0, 0.0) };
