@@ -107,60 +107,6 @@ fn panel_f32<const H: usize>(weights: &[f32], scale: f32, x: &[f32], out: &mut [
     }
 }
 
-/// [`dense_f32_product`] for `R` state vectors at once, in one pass over the weights.
-///
-/// `xs` and `outs` hold the vectors one after the other (`xs[r·n + j]`, `n` neurons). Every
-/// element is computed with exactly the operations of [`dense_f32_product`], in the same order, so
-/// vector `r` gets the bits a single product of `xs[r]` gets. Rows of a vector missing from `outs`
-/// are not written; a missing state counts as zero.
-pub fn dense_f32_product_many<const R: usize>(weights: &[f32], n: usize, scale: f32, xs: &[f32], outs: &mut [f32]) {
-    let states: [&[f32]; R] = core::array::from_fn(|r| xs.get(r * n..(r + 1) * n).unwrap_or(&[]));
-    let mut rest_w = weights;
-    for (first, height) in panels(n) {
-        let Some((w, next_w)) = rest_w.split_at_checked(height * n) else {
-            return;
-        };
-        match height {
-            PANEL_ROWS => panel_f32_many::<PANEL_ROWS, R>(w, n, first, scale, &states, outs),
-            16 => panel_f32_many::<16, R>(w, n, first, scale, &states, outs),
-            8 => panel_f32_many::<8, R>(w, n, first, scale, &states, outs),
-            4 => panel_f32_many::<4, R>(w, n, first, scale, &states, outs),
-            2 => panel_f32_many::<2, R>(w, n, first, scale, &states, outs),
-            _ => panel_f32_many::<1, R>(w, n, first, scale, &states, outs),
-        }
-        rest_w = next_w;
-    }
-}
-
-/// One panel of `H` rows for `R` vectors; see [`panel_f32`].
-#[inline(always)]
-fn panel_f32_many<const H: usize, const R: usize>(
-    weights: &[f32],
-    n: usize,
-    first: usize,
-    scale: f32,
-    states: &[&[f32]; R],
-    outs: &mut [f32],
-) {
-    let mut acc = [[0.0f32; H]; R];
-    for (j, column) in weights.chunks_exact(H).enumerate() {
-        for (acc, state) in acc.iter_mut().zip(states) {
-            let xj = state.get(j).copied().unwrap_or(0.0);
-            for (a, &w) in acc.iter_mut().zip(column) {
-                *a += w * xj;
-            }
-        }
-    }
-    for (r, acc) in acc.iter().enumerate() {
-        let start = r * n + first;
-        if let Some(out) = outs.get_mut(start..start + H) {
-            for (o, &a) in out.iter_mut().zip(acc) {
-                *o = a * scale;
-            }
-        }
-    }
-}
-
 /// Sparse f32 product with fixed in-degree `k`: row `i` holds `(indices, weights)[i·k .. i·k + k]`,
 /// kept connections in increasing column order, padded with zero weights.
 pub fn sparse_f32_product(indices: &[u16], weights: &[f32], k: usize, scale: f32, x: &[f32], out: &mut [f32]) {
@@ -505,23 +451,6 @@ mod tests {
             }
         }
         assert_eq!(panels(300).map(|(_, h)| h).filter(|&h| h < PANEL_ROWS).collect::<Vec<_>>(), [8, 4]);
-    }
-
-    #[test]
-    fn many_vectors_match_single_products() {
-        let n = 45;
-        let w: std::vec::Vec<f32> = (0..n * n).map(|k| ((k * 7919) % 201) as f32 / 100.0 - 1.0).collect();
-        let xs: std::vec::Vec<f32> = (0..3 * n).map(|k| ((k * 31) % 17) as f32 / 8.0 - 1.0).collect();
-        let mut outs = std::vec![0.0f32; 3 * n];
-        dense_f32_product_many::<3>(&w, n, 0.7, &xs, &mut outs);
-        for r in 0..3 {
-            let mut single = std::vec![0.0f32; n];
-            dense_f32_product(&w, 0.7, &xs[r * n..(r + 1) * n], &mut single);
-            assert_eq!(
-                single.iter().map(|v| v.to_bits()).collect::<std::vec::Vec<_>>(),
-                outs[r * n..(r + 1) * n].iter().map(|v| v.to_bits()).collect::<std::vec::Vec<_>>()
-            );
-        }
     }
 
     #[test]
