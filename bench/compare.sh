@@ -4,8 +4,9 @@
 # modrc-bench, the case 4 training harness and bench/reservoirpy_bench.py (1 and 2 BLAS threads),
 # then rewrites the "Host performance vs ReservoirPy" section of BENCHMARKS.md.
 #
-#   bench/compare.sh           # the full run (about 15-20 minutes on 2 cores)
-#   bench/compare.sh --quick   # a short smoke run (few samples; numbers not for publishing)
+#   bench/compare.sh              # the full run (about 30 minutes on 2 cores)
+#   bench/compare.sh --no-native  # without the second build with -C target-cpu=native
+#   bench/compare.sh --quick      # a short smoke run (few samples, no native build; not for publishing)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
@@ -15,7 +16,14 @@ NUMPY_VERSION=2.4.6
 SCIPY_VERSION=1.17.1
 
 QUICK=0
-[ "${1:-}" = "--quick" ] && QUICK=1
+NATIVE=1
+for arg in "$@"; do
+  case $arg in
+    --quick) QUICK=1; NATIVE=0 ;;
+    --no-native) NATIVE=0 ;;
+    *) echo "usage: bench/compare.sh [--quick] [--no-native]" >&2; exit 2 ;;
+  esac
+done
 
 export CARGO_TARGET_DIR=${CARGO_TARGET_DIR:-$ROOT/target}
 OUT=$CARGO_TARGET_DIR/modrc-bench
@@ -74,6 +82,20 @@ for b in machine case1_step case2_hierarchy lockstep case3_closed_loop; do
   cargo bench -p modrc-bench --bench "$b" -- "${crit_args[@]}" 2>&1 | grep -E "^[a-z0-9/-]+ +time:|time:" >&2 || true
 done
 
+NATIVE_DIR=$CARGO_TARGET_DIR/native
+native_args=()
+if [ "$NATIVE" = 1 ]; then
+  step "Rust, -C target-cpu=native: cases 1, 5 and lockstep (same sources, bits unchanged)"
+  for g in case1 profile machine lockstep-scm-f32 lockstep-scm-q15 lockstep-hierarchy-f32 lockstep-hierarchy-q15; do
+    rm -rf "$NATIVE_DIR/criterion/$g"
+  done
+  for b in machine case1_step lockstep; do
+    CARGO_TARGET_DIR=$NATIVE_DIR RUSTFLAGS="-C target-cpu=native" \
+      cargo bench -p modrc-bench --bench "$b" -- "${crit_args[@]}" 2>&1 | grep -E "time:" >&2 || true
+  done
+  native_args=(--criterion-native "$NATIVE_DIR/criterion")
+fi
+
 step "Rust: case 4 (training, seconds per run)"
 if [ "$QUICK" = 1 ]; then export MODRC_BENCH_REPEATS=1 MODRC_BENCH_PEER_REPEATS=1; fi
 MODRC_BENCH_OUT=$OUT/case4.json cargo bench -p modrc-bench --bench case4_train >&2
@@ -95,5 +117,6 @@ m["load_after"] = " ".join(open("/proc/loadavg").read().split()[:3])
 json.dump(m, open(p, "w"))
 EOF
 python3 bench/report.py --criterion "$CARGO_TARGET_DIR/criterion" --case4 "$OUT/case4.json" \
-  --python "$OUT/reservoirpy-1.json" "$OUT/reservoirpy-2.json" --machine "$OUT/machine.json" --out BENCHMARKS.md
+  --python "$OUT/reservoirpy-1.json" "$OUT/reservoirpy-2.json" --machine "$OUT/machine.json" \
+  "${native_args[@]}" --notes bench/NOTES.md --out BENCHMARKS.md
 echo "wrote BENCHMARKS.md" >&2

@@ -82,6 +82,7 @@ def verdict(value, goal, higher_is_better=True):
 
 def build(args):
     crit = load_criterion(args.criterion)
+    native = load_criterion(args.criterion_native) if args.criterion_native else {}
     _, case4 = load_results(args.case4)
     py = {}
     py_meta = {}
@@ -113,8 +114,13 @@ def build(args):
         f"{next(iter(py_meta.values()), {}).get('numpy', '?')}, scipy "
         f"{next(iter(py_meta.values()), {}).get('scipy', '?')} (pinned in `bench/compare.sh`); BLAS threads "
         "set with OMP_NUM_THREADS/OPENBLAS_NUM_THREADS.",
-        "* Figures are medians with the interquartile range over samples (criterion samples, or repeats "
-        "of the seconds-long cases). Ratios compare medians measured in this same run.",
+        "* Figures are medians with the interquartile range (and minimum) over samples (criterion samples, "
+        "or repeats of the seconds-long cases). Ratios compare medians measured in this same run.",
+        "* **Clocks**: every one-thread figure, Rust and Python alike, is *thread CPU time* (the time the "
+        "thread actually ran: `CLOCK_THREAD_CPUTIME_ID` through criterion's custom measurement, "
+        "`time.thread_time()` in Python), so time-slicing by other jobs drops out; contention for caches and "
+        "memory bandwidth does not. Two-thread figures (ReservoirPy with 2 BLAS threads, modrc's two-core "
+        "split) are wall clock and suffer from the shared machine most.",
         "* **Caveat**: the machine has 2 cores and was shared with other builds and benchmarks while this "
         "ran (see the load averages); absolute numbers are noisy, two-thread figures most of all.",
         "* Networks: the paper's definitions (seeded; spectral-radius scale from the circular law), dense "
@@ -136,6 +142,9 @@ def build(args):
             ("modrc dense f32, 1 core", base),
             ("modrc dense Q15 (UniformQ15 scheme), 1 core", crit.get(f"case1/modrc-dense-q15/{n}")),
             ("modrc dense Q15, 2 cores (rows split)", crit.get(f"case1/modrc-2core-q15/{n}")),
+            ("modrc dense f32, 1 core, `-C target-cpu=native`", native.get(f"case1/modrc-dense-f32/{n}")),
+            ("modrc dense Q15, 1 core, `-C target-cpu=native`", native.get(f"case1/modrc-dense-q15/{n}")),
+            ("modrc dense Q15, 2 cores, `-C target-cpu=native`", native.get(f"case1/modrc-2core-q15/{n}")),
             ("reservoir-infer 0.1.0 f32 (nalgebra)", crit.get(f"case1/reservoir-infer-f32/{n}")),
             ("reservoir-infer 0.1.0 f64", crit.get(f"case1/reservoir-infer-f64/{n}")),
             ("ReservoirPy dense W f64, 1 BLAS thread", rpy(f"reservoirpy/dense/f64/{n}x{m}")),
@@ -148,9 +157,9 @@ def build(args):
             if fig is None:
                 continue
             lines.append(f"| {n}/{m} ({label}) | {name} | {fig.us()} | {fmt_ratio(ratio(fig, base))} |")
-        candidates = [f for f in (rows[5][1], rows[6][1], rows[8][1], rows[9][1]) if f]
+        candidates = [f for name, f in rows if f and name.startswith("ReservoirPy dense")]
         best_py = min(candidates, key=lambda f: f.med) if candidates else None
-        best_modrc = min([f for f in (rows[0][1], rows[1][1], rows[2][1]) if f], key=lambda f: f.med, default=None)
+        best_modrc = min([f for name, f in rows if f and name.startswith("modrc")], key=lambda f: f.med, default=None)
         goals.append((n, ratio(best_py, base), ratio(best_py, best_modrc)))
     lines.append("")
 
@@ -159,6 +168,8 @@ def build(args):
     axpy = next((v for k, v in crit.items() if k.startswith("machine/axpy-l1/")), None)
     axpy_n = int(next((k for k in crit if k.startswith("machine/axpy-l1/")), "x/x/1024").split("/")[-1])
     madd_rate = (axpy_n * 64) / axpy.med if axpy else None
+    axpy_native = native.get(f"machine/axpy-l1/{axpy_n}")
+    native_madd = (axpy_n * 64) / axpy_native.med if axpy_native else None
     if madd_rate:
         lines.append(
             f"The dense kernel's inner loop on L1-resident data runs {madd_rate / 1e9:,.2f} G multiply-adds/s "
@@ -166,6 +177,11 @@ def build(args):
             f"nominal peak of one core is {machine.get('nominal_fma', '?')} (AVX-512 FMA, which the summation "
             "contract — separate multiply and add — and the default target do not use)."
         )
+        if native_madd:
+            lines.append(
+                f"Built with `-C target-cpu=native` the same loop runs {native_madd / 1e9:,.2f} G multiply-adds/s "
+                "(wider SIMD, still separate multiply and add: Rust never contracts to FMA, so the bits are unchanged)."
+            )
         lines.append("")
     lines += [
         "| neurons | weights | bytes streamed | read bandwidth at that size | bandwidth bound | compute bound | modrc | × bandwidth bound | × compute bound |",
@@ -173,18 +189,23 @@ def build(args):
     ]
     bound_1200 = None
     for n, _, _ in SIZES:
-        for form, width, key, stream in (
-            ("f32", 4, f"case1/modrc-dense-f32/{n}", f"machine/stream-f32/{n * n * 4}"),
-            ("Q15", 2, f"case1/modrc-dense-q15/{n}", f"machine/stream-i16/{n * n * 2}"),
-            ("Q15, 2 cores (½ each)", 2, f"case1/modrc-2core-q15/{n}", f"machine/stream-i16/{n * n}"),
+        for form, width, key, stream, src in (
+            ("f32", 4, f"case1/modrc-dense-f32/{n}", f"machine/stream/{n * n * 4}", crit),
+            ("Q15", 2, f"case1/modrc-dense-q15/{n}", f"machine/stream/{n * n * 2}", crit),
+            ("Q15, 2 cores (½ each)", 2, f"case1/modrc-2core-q15/{n}", f"machine/stream/{n * n}", crit),
+            ("f32, native", 4, f"case1/modrc-dense-f32/{n}", f"machine/stream/{n * n * 4}", native),
+            ("Q15, native", 2, f"case1/modrc-dense-q15/{n}", f"machine/stream/{n * n * 2}", native),
+            ("Q15, 2 cores, native", 2, f"case1/modrc-2core-q15/{n}", f"machine/stream/{n * n}", native),
         ):
-            t, bw = crit.get(key), crit.get(stream)
+            t, bw = src.get(key), src.get(stream)
             if not t or not bw:
                 continue
             streamed = n * n * width if "2 cores" not in form else n * n
             gbps = streamed / bw.med / 1e9
             bound = bw.med
             comp = n * n / madd_rate if madd_rate and form == "f32" else None
+            if form == "f32, native" and native_madd:
+                comp = n * n / native_madd
             comp_s = f"{comp * 1e6:,.1f} µs" if comp else "—"
             multiple = t.med / bound
             if n == 1200:
@@ -196,7 +217,7 @@ def build(args):
     lines += [
         "",
         "The bandwidth bound is the time of one streaming read of a buffer as large as the weights a step "
-        "reads (`machine/stream-*`, same run); for the two-core row split it is one core's half, read while "
+        "reads (`machine/stream/<bytes>`, same run); for the two-core row split it is one core's half, read while "
         "the other core reads the other half.",
         "",
     ]
@@ -233,10 +254,11 @@ def build(args):
     best_py_scm = min(py_scm, key=lambda f: f.med) if py_scm else None
     lock_best = {}
     for net, ref in (("scm", best_py_scm), ("hierarchy", best2)):
-        for form in ("f32", "q15"):
-            one_fig = crit.get(f"lockstep-{net}-{form}/1")
+        for form, src in (("f32", crit), ("q15", crit), ("f32, native", native), ("q15, native", native)):
+            key_form = form.split(",")[0]
+            one_fig = src.get(f"lockstep-{net}-{key_form}/1")
             for r in (1, 2, 4, 8, 16):
-                fig = crit.get(f"lockstep-{net}-{form}/{r}")
+                fig = src.get(f"lockstep-{net}-{key_form}/{r}")
                 if not fig:
                     continue
                 per = fig.med / r
@@ -346,6 +368,8 @@ def build(args):
     if "hierarchy" in lock_best:
         lines.append(f"| lockstep: the same for the whole hierarchy | {lock_best['hierarchy']:,.1f}× | {verdict(lock_best['hierarchy'], 10)} |")
     lines.append("")
+    if args.notes and os.path.exists(args.notes):
+        lines += [open(args.notes).read().rstrip("\n"), ""]
     return "\n".join(lines)
 
 
@@ -366,9 +390,11 @@ def splice(path, section):
 def main():
     ap = argparse.ArgumentParser(description="write the host benchmark section of BENCHMARKS.md")
     ap.add_argument("--criterion", required=True)
+    ap.add_argument("--criterion-native", help="criterion dir of a `-C target-cpu=native` build")
     ap.add_argument("--case4")
     ap.add_argument("--python", nargs="*", default=[])
     ap.add_argument("--machine", required=True)
+    ap.add_argument("--notes", help="hand-written analysis appended to the section")
     ap.add_argument("--out", required=True)
     args = ap.parse_args()
     splice(args.out, build(args))

@@ -58,12 +58,20 @@ def prime(node, x, dtype):
         node.state = {"out": node.state["out"].astype(dtype)}
 
 
+# With one BLAS thread everything runs on this thread: time it in thread CPU time, immune to
+# time-slicing by other jobs on a shared machine (as the Rust side does). With more threads the
+# BLAS workers' time would be missed, so those runs use the wall clock.
+THREADS = os.environ.get("OPENBLAS_NUM_THREADS") or os.environ.get("OMP_NUM_THREADS") or "default"
+CLOCK = time.thread_time if THREADS == "1" else time.perf_counter
+CLOCK_NAME = "thread CPU time" if THREADS == "1" else "wall clock"
+
+
 def timed(fn, repeats):
     out = []
     for _ in range(repeats):
-        t0 = time.perf_counter()
+        t0 = CLOCK()
         fn()
-        out.append(time.perf_counter() - t0)
+        out.append(CLOCK() - t0)
     return out
 
 
@@ -75,12 +83,14 @@ def case1(rng, steps, repeats, results):
             for name, n, m, cf, lr in SIZES:
                 res, ridge = make_pair(rng, n, m, cf, lr, dtype, dense=(layout == "dense"))
                 model = res >> ridge
-                u = rng.standard_normal((steps, m)).astype(dtype)
+                # The CSR setup is several times slower: a shorter input keeps the run short.
+                run_steps = steps if layout == "dense" else max(steps // 4, 50)
+                u = rng.standard_normal((run_steps, m)).astype(dtype)
                 model.run(u[:10])
                 prime(res, u, dtype)
                 prime(ridge, res.state["out"][None, :], dtype)
                 model.run(u[:10])
-                samples = [t / steps for t in timed(lambda: model.run(u), repeats)]
+                samples = [t / run_steps for t in timed(lambda: model.run(u), repeats)]
                 results.append(
                     {
                         "case": 1,
@@ -139,11 +149,11 @@ def case4(rng, samples_n, repeats, results):
     for _ in range(repeats):
         res = Reservoir(units=n, lr=lr, W=dense_w(rng, n, cf, dtype), Win=rng.choice([-0.1, 0.1], size=(n, m)), bias=0.05)
         ridge = Ridge(ridge=1e-6)
-        t0 = time.perf_counter()
+        t0 = CLOCK()
         states = res.run(u)
-        t1 = time.perf_counter()
+        t1 = CLOCK()
         ridge.fit(states, y)
-        t2 = time.perf_counter()
+        t2 = CLOCK()
         harvest.append(t1 - t0)
         fit.append(t2 - t1)
         total.append(t2 - t0)
@@ -170,8 +180,9 @@ def main():
         case2(rng, args.steps, args.repeats, results)
     if 4 in cases:
         case4(rng, args.train_samples, args.train_repeats, results)
-    threads = os.environ.get("OPENBLAS_NUM_THREADS") or os.environ.get("OMP_NUM_THREADS") or "default"
+    threads = THREADS
     meta = {
+        "clock": CLOCK_NAME,
         "python": platform.python_version(),
         "numpy": np.__version__,
         "reservoirpy": reservoirpy.__version__,

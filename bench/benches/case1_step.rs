@@ -4,13 +4,15 @@
 //! Ids: `case1/<variant>/<neurons>`. Variants: `modrc-dense-f32` (the default host form, one
 //! core), `modrc-dense-q15` (UniformQ15 scheme, i16 weights), `modrc-2core-q15` (rows split over
 //! both cores, bit-identical), `reservoir-infer-f32`/`-f64` (nalgebra `DenseReservoir` +
-//! `RidgeReadout`). Throughput is reported in recurrent weights streamed per second.
+//! `RidgeReadout`). One-thread cases are timed in thread CPU time ([`ThreadCpuTime`]), the
+//! two-core case on the wall clock. Throughput is reported in recurrent weights streamed per second.
 #![allow(missing_docs)] // criterion_group! generates undocumented items
 
 use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use modrc_bench::cputime::ThreadCpuTime;
 use modrc_bench::fixtures::{self, paper_def, paper_def_q15};
 use modrc_bench::split::SplitModule;
 use modrc_core::normalise::ZScore;
@@ -25,8 +27,9 @@ use reservoir_infer::{DenseReservoir, RidgeReadout};
 /// Steps in the input cycle (long enough that nothing repeats within a sample's warm cache).
 const STEPS: usize = 4096;
 
-fn config() -> Criterion {
+fn config() -> Criterion<ThreadCpuTime> {
     Criterion::default()
+        .with_measurement(ThreadCpuTime)
         .sample_size(30)
         .warm_up_time(Duration::from_secs(1))
         .measurement_time(Duration::from_secs(3))
@@ -38,7 +41,7 @@ fn normalised<const I: usize>(kind: ModuleKind) -> Vec<[f32; I]> {
     fixtures::raw_inputs::<I>(kind, STEPS, 7).iter().map(|raw| norm.apply(raw).unwrap_or([0.0; I])).collect()
 }
 
-fn size<const I: usize, const N: usize>(c: &mut Criterion, kind: ModuleKind) {
+fn size<const I: usize, const N: usize>(c: &mut Criterion<ThreadCpuTime>, kind: ModuleKind) {
     let mut g = c.benchmark_group("case1");
     g.throughput(Throughput::Elements((N * N) as u64));
     let raw = fixtures::raw_inputs::<I>(kind, STEPS, 7);
@@ -65,14 +68,6 @@ fn size<const I: usize, const N: usize>(c: &mut Criterion, kind: ModuleKind) {
         })
     });
 
-    let mut split = SplitModule::new(&def_q, &fixtures::readout::<I, N>(def_q.seed ^ kind as u64)).expect("Q15");
-    g.bench_function(BenchmarkId::new("modrc-2core-q15", N), |b| {
-        b.iter(|| {
-            k = (k + 1) % STEPS;
-            black_box(split.step_normalised(&us[k]))
-        })
-    });
-
     peer::<f32, I, N>(&mut g, &def, &us);
     peer::<f64, I, N>(&mut g, &def, &us);
     g.finish();
@@ -81,7 +76,7 @@ fn size<const I: usize, const N: usize>(c: &mut Criterion, kind: ModuleKind) {
 /// The `reservoir-infer` 0.1.0 peer on the same weights: nalgebra `DenseReservoir` (pre =
 /// W·r + W_in·u, leaky tanh, extended state `[1; u; r]`) and `RidgeReadout` (`W_out · state`).
 fn peer<S, const I: usize, const N: usize>(
-    g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    g: &mut criterion::BenchmarkGroup<'_, ThreadCpuTime>,
     def: &modrc_core::ReservoirDef,
     us: &[[f32; I]],
 ) where
@@ -106,8 +101,39 @@ fn peer<S, const I: usize, const N: usize>(
     });
 }
 
+/// The two-core row split (Q15), on the wall clock: thread CPU time would miss the second core.
+fn two_core<const I: usize, const N: usize>(c: &mut Criterion, kind: ModuleKind) {
+    let us = normalised::<I>(kind);
+    let def_q = paper_def_q15(kind);
+    let mut split = SplitModule::new(&def_q, &fixtures::readout::<I, N>(def_q.seed ^ kind as u64)).expect("Q15");
+    let mut g = c.benchmark_group("case1");
+    g.throughput(Throughput::Elements((N * N) as u64));
+    let mut k = 0;
+    g.bench_function(BenchmarkId::new("modrc-2core-q15", N), |b| {
+        b.iter(|| {
+            k = (k + 1) % STEPS;
+            black_box(split.step_normalised(&us[k]))
+        })
+    });
+    g.finish();
+}
+
+fn wall_config() -> Criterion {
+    Criterion::default()
+        .sample_size(30)
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(3))
+        .configure_from_args()
+}
+
+fn two_core_benches(c: &mut Criterion) {
+    two_core::<8, 300>(c, ModuleKind::ObstacleAvoidance);
+    two_core::<8, 800>(c, ModuleKind::GoalSeeking);
+    two_core::<20, 1200>(c, ModuleKind::SwitchCombination);
+}
+
 /// Where a 1200/20 step's time goes: each part of `Esn::step` alone, on the same data.
-fn profile(c: &mut Criterion) {
+fn profile(c: &mut Criterion<ThreadCpuTime>) {
     const N: usize = 1200;
     let kind = ModuleKind::SwitchCombination;
     let def = paper_def(kind);
@@ -138,7 +164,7 @@ fn profile(c: &mut Criterion) {
     g.finish();
 }
 
-fn benches(c: &mut Criterion) {
+fn benches(c: &mut Criterion<ThreadCpuTime>) {
     size::<8, 300>(c, ModuleKind::ObstacleAvoidance);
     size::<8, 800>(c, ModuleKind::GoalSeeking);
     size::<20, 1200>(c, ModuleKind::SwitchCombination);
@@ -146,4 +172,5 @@ fn benches(c: &mut Criterion) {
 }
 
 criterion_group! { name = case1; config = config(); targets = benches }
-criterion_main!(case1);
+criterion_group! { name = case1_two_core; config = wall_config(); targets = two_core_benches }
+criterion_main!(case1, case1_two_core);

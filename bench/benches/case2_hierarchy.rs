@@ -8,20 +8,22 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use modrc_bench::cputime::ThreadCpuTime;
 use modrc_bench::fixtures::{self, paper_def, paper_def_q15};
 use modrc_core::{Hierarchy, ModuleKind};
 
 const STEPS: usize = 4096;
 
-fn config() -> Criterion {
+fn config() -> Criterion<ThreadCpuTime> {
     Criterion::default()
+        .with_measurement(ThreadCpuTime)
         .sample_size(30)
         .warm_up_time(Duration::from_secs(1))
         .measurement_time(Duration::from_secs(4))
         .configure_from_args()
 }
 
-fn benches(c: &mut Criterion) {
+fn benches(c: &mut Criterion<ThreadCpuTime>) {
     let obs = fixtures::observations(STEPS, 11);
     let mut g = c.benchmark_group("case2");
     let (oa, gs, scm) = (

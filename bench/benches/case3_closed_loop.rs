@@ -12,6 +12,7 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use modrc_bench::cputime::ThreadCpuTime;
 use modrc_bench::fixtures::{self, paper_def, paper_def_q15};
 use modrc_core::batch::{LockstepEsn, LockstepHierarchy};
 use modrc_core::{Controller, Hierarchy, ModuleKind, ReservoirDef, WheelSpeeds};
@@ -19,8 +20,9 @@ use modrc_sim::{Arena, Simulation};
 
 const ARENA: &str = "hierarchy";
 
-fn config() -> Criterion {
+fn config() -> Criterion<ThreadCpuTime> {
     Criterion::default()
+        .with_measurement(ThreadCpuTime)
         .sample_size(20)
         .warm_up_time(Duration::from_secs(1))
         .measurement_time(Duration::from_secs(3))
@@ -36,7 +38,7 @@ fn defs(q15: bool) -> [ReservoirDef; 3] {
     }
 }
 
-fn lockstep<const R: usize>(c: &mut Criterion, arena: &Arena) {
+fn lockstep<const R: usize>(c: &mut Criterion<ThreadCpuTime>, arena: &Arena) {
     let [oa, gs, scm] = defs(false);
     let wo = fixtures::dense_f32::<300>(&oa).expect("oa");
     let wg = fixtures::dense_f32::<800>(&gs).expect("gs");
@@ -83,7 +85,7 @@ fn lockstep<const R: usize>(c: &mut Criterion, arena: &Arena) {
     g.finish();
 }
 
-fn benches(c: &mut Criterion) {
+fn benches(c: &mut Criterion<ThreadCpuTime>) {
     let arena = modrc_sim::builtin::arena(ARENA).expect("built-in arena");
     let mut g = c.benchmark_group("case3");
     let mut sim = Simulation::new(&arena, 1);

@@ -2,11 +2,12 @@
 //! to end — reservoir states, then the ridge fit — for modrc and the `reservoir-train` peer.
 //!
 //! A single run takes seconds, so this is a plain timing harness (`harness = false`, no
-//! criterion): each figure is repeated `MODRC_BENCH_REPEATS` times (default 3; the peer
+//! criterion), in thread CPU time (everything here runs on one thread; see
+//! `modrc_bench::cputime`): each figure is repeated `MODRC_BENCH_REPEATS` times (default 3; the peer
 //! `MODRC_BENCH_PEER_REPEATS`, default 2) and every repeat is written to the JSON file named by
 //! `MODRC_BENCH_OUT` (default `target/modrc-bench/case4.json`) for `bench/report.py`.
 
-use std::time::Instant;
+use cpu_time::ThreadTime;
 
 use modrc_bench::fixtures::{self, paper_def};
 use modrc_bench::train;
@@ -43,7 +44,7 @@ fn main() {
     let (mut harvest, mut fit, mut total) = (vec![], vec![], vec![]);
     for rep in 0..repeats {
         let mut reservoir = Reservoir::<20, 1200, _>::with_weights(&def, &*weights).expect("reservoir");
-        let t0 = Instant::now();
+        let t0 = ThreadTime::now();
         let (w, timings) = train::train(&mut reservoir, &inputs, &targets, RIDGE).expect("fit");
         let elapsed = t0.elapsed().as_secs_f64();
         assert_eq!(w.shape(), (20 + 1200 + 2 + 1, 2));
@@ -72,7 +73,7 @@ fn main() {
         let mut reservoir = DenseReservoir::create(w_in.clone(), w.clone(), f64::from(def.leak_rate), 20, 1200);
         let mut readout = RidgeReadout::create(DMatrix::zeros(2, 1 + 20 + 1200));
         let mut trainer = RidgeTrainer { ridge: RIDGE };
-        let t0 = Instant::now();
+        let t0 = ThreadTime::now();
         trainer.fit(&mut reservoir, &mut readout, &peer_inputs, &peer_targets, 0).expect("peer fit");
         let elapsed = t0.elapsed().as_secs_f64();
         peer_total.push(elapsed);

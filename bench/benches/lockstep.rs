@@ -9,14 +9,16 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use modrc_bench::cputime::ThreadCpuTime;
 use modrc_bench::fixtures::{self, paper_def, paper_def_q15};
 use modrc_core::batch::{LockstepEsn, LockstepHierarchy, LockstepRecurrent};
 use modrc_core::{ModuleKind, Observation, ReservoirDef};
 
 const STEPS: usize = 1024;
 
-fn config() -> Criterion {
+fn config() -> Criterion<ThreadCpuTime> {
     Criterion::default()
+        .with_measurement(ThreadCpuTime)
         .sample_size(20)
         .warm_up_time(Duration::from_secs(1))
         .measurement_time(Duration::from_secs(3))
@@ -24,7 +26,7 @@ fn config() -> Criterion {
 }
 
 fn scm_group<const R: usize, W: LockstepRecurrent<1200> + Copy>(
-    c: &mut Criterion,
+    c: &mut Criterion<ThreadCpuTime>,
     name: &str,
     def: &ReservoirDef,
     w: W,
@@ -56,8 +58,12 @@ fn scm_group<const R: usize, W: LockstepRecurrent<1200> + Copy>(
 }
 
 #[allow(clippy::type_complexity)]
-fn hierarchy_group<const R: usize, WO, WG, WS>(c: &mut Criterion, name: &str, defs: [ReservoirDef; 3], w: (WO, WG, WS))
-where
+fn hierarchy_group<const R: usize, WO, WG, WS>(
+    c: &mut Criterion<ThreadCpuTime>,
+    name: &str,
+    defs: [ReservoirDef; 3],
+    w: (WO, WG, WS),
+) where
     WO: LockstepRecurrent<300>,
     WG: LockstepRecurrent<800>,
     WS: LockstepRecurrent<1200>,
@@ -116,7 +122,7 @@ macro_rules! for_hierarchies {
     };
 }
 
-fn benches(c: &mut Criterion) {
+fn benches(c: &mut Criterion<ThreadCpuTime>) {
     let kind = ModuleKind::SwitchCombination;
     let raw = fixtures::raw_inputs::<20>(kind, STEPS, 5);
     let def = paper_def(kind);

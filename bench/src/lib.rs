@@ -10,10 +10,12 @@
 //! * [`split`]: one reservoir step spread over two cores (rows split in halves), bit-identical to
 //!   the one-core step;
 //! * [`train`]: harvesting S&CM states and the ridge fit (f64 `MᵀM`, Cholesky);
-//! * [`machine`]: streaming-read bandwidth and the mul-add rate of the compiled inner loop.
+//! * [`machine`]: streaming-read bandwidth and the mul-add rate of the compiled inner loop;
+//! * [`cputime`]: thread CPU time as a criterion measurement (the machine is shared).
 //!
 //! Everything is seeded; nothing here is used by the robot.
 
+pub mod cputime;
 pub mod fixtures;
 pub mod machine;
 pub mod split;

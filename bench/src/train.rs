@@ -6,7 +6,9 @@
 //! kernel). The fit solves `(MᵀM + λI) W = MᵀY` by Cholesky. This is the benchmark's own trainer;
 //! the CLI's trainer (`modrc-tools`) may differ in details, not in the work done.
 
-use std::time::{Duration, Instant};
+use std::time::Duration;
+
+use cpu_time::ThreadTime;
 
 use modrc_core::recurrent::Recurrent;
 use modrc_core::reservoir::Reservoir;
@@ -25,7 +27,7 @@ pub struct Normal {
     pub samples: usize,
 }
 
-/// How long each part took.
+/// How long each part took, in thread CPU time (see [`crate::cputime`]).
 #[derive(Clone, Copy, Debug)]
 pub struct Timings {
     /// Reservoir updates and Gram accumulation.
@@ -111,19 +113,19 @@ pub fn fit(normal: Normal, ridge: f64) -> Result<DMatrix<f64>, FitError> {
     Ok(chol.solve(&normal.mty))
 }
 
-/// Harvest + fit, timed separately.
+/// Harvest + fit, timed separately (single-threaded: nalgebra's products run on this thread).
 pub fn train<const I: usize, const N: usize, const O: usize, W: Recurrent<N>>(
     reservoir: &mut Reservoir<I, N, W>,
     inputs: &[[f32; I]],
     targets: &[[f32; O]],
     ridge: f64,
 ) -> Result<(DMatrix<f64>, Timings), FitError> {
-    let t0 = Instant::now();
+    let t0 = ThreadTime::now();
     let normal = harvest(reservoir, inputs, targets)?;
-    let t1 = Instant::now();
+    let harvest = t0.elapsed();
+    let t1 = ThreadTime::now();
     let w = fit(normal, ridge)?;
-    let t2 = Instant::now();
-    Ok((w, Timings { harvest: t1 - t0, fit: t2 - t1 }))
+    Ok((w, Timings { harvest, fit: t1.elapsed() }))
 }
 
 #[cfg(test)]

@@ -37,6 +37,20 @@
 //! [`LockstepHierarchy`] does the same for Fig. 6 (OA + GS → S&CM); it implements no
 //! [`Controller`](crate::Controller) itself but [`LockstepHierarchy::control`] returns one
 //! [`WheelSpeeds`] per robot.
+//!
+//! ## Run-time sizes (the CLI)
+//! Host code whose sizes are chosen at run time (e.g. `modrc reproduce` running Table I's five
+//! runs per scenario) calls the slice kernels on the weights it already holds — the dense f32
+//! panel layout of [`kernel::dense_f32_product`] or the row-major Q15 rows of
+//! [`kernel::dense_q15_product`] — with the robots' states one after the other:
+//! [`dense_f32_product_lockstep`] / [`dense_q15_product_lockstep`], then per robot
+//! [`kernel::add_input_and_bias`], [`kernel::leaky_update`] and [`kernel::readout`] exactly as a
+//! single-robot step does. Robot `r` then matches its own single-robot run bit for bit.
+//!
+//! ## What it buys
+//! One pass over the weights serves `R` robots, so once a step is bound by reading the weights
+//! (the 1200-neuron f32 matrix lives beyond L2) the cost per robot-step falls until the arithmetic
+//! becomes the bound; `BENCHMARKS.md` reports robot-steps per second for `R` = 1…16.
 
 use core::fmt;
 
