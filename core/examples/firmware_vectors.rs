@@ -38,7 +38,7 @@ use modrc_core::rng::SplitMix64;
 use modrc_core::{Esn, Hierarchy, ModuleKind, Observation, ReservoirDef};
 
 /// The firmware's hierarchy type (paper sizes, seeded Q15 form).
-type Firmware = Hierarchy<300, 800, 1200, SeededQ15<300>, SeededQ15<800>, SeededQ15<1200>>;
+pub type Firmware = Hierarchy<300, 800, 1200, SeededQ15<300>, SeededQ15<800>, SeededQ15<1200>>;
 
 /// Seeds of the demo modules.
 const SEEDS: [u64; 3] = [0x0A_2024, 0x65_2024, 0x5C_2024];
@@ -70,11 +70,7 @@ fn main() -> Result<(), Box<dyn Error>> {
             demo_blob(ModuleKind::SwitchCombination)?,
         ],
     };
-    let mut hierarchy = Box::new(Firmware::new(
-        Esn::from_blob(&blobs[0], ModuleKind::ObstacleAvoidance).map_err(|e| format!("oa.blob: {e}"))?,
-        Esn::from_blob(&blobs[1], ModuleKind::GoalSeeking).map_err(|e| format!("gs.blob: {e}"))?,
-        Esn::from_blob(&blobs[2], ModuleKind::SwitchCombination).map_err(|e| format!("scm.blob: {e}"))?,
-    ));
+    let mut hierarchy = load(&blobs)?;
     for (name, bytes) in ["oa.blob", "gs.blob", "scm.blob"].iter().zip(&blobs) {
         write_atomically(&out.join(name), bytes)?;
     }
@@ -92,8 +88,17 @@ fn main() -> Result<(), Box<dyn Error>> {
     Ok(())
 }
 
+/// The firmware's hierarchy from its three blobs (OA, GS, S&CM), as the firmware loads it.
+pub fn load(blobs: &[Vec<u8>; 3]) -> Result<Box<Firmware>, Box<dyn Error>> {
+    Ok(Box::new(Firmware::new(
+        Esn::from_blob(&blobs[0], ModuleKind::ObstacleAvoidance).map_err(|e| format!("oa.blob: {e}"))?,
+        Esn::from_blob(&blobs[1], ModuleKind::GoalSeeking).map_err(|e| format!("gs.blob: {e}"))?,
+        Esn::from_blob(&blobs[2], ModuleKind::SwitchCombination).map_err(|e| format!("scm.blob: {e}"))?,
+    )))
+}
+
 /// A paper-size module in the Q15 scheme with fixed pseudo-random readout and statistics.
-fn demo_blob(kind: ModuleKind) -> Result<Vec<u8>, Box<dyn Error>> {
+pub fn demo_blob(kind: ModuleKind) -> Result<Vec<u8>, Box<dyn Error>> {
     let index = kind as usize;
     let mut def = ReservoirDef::paper(kind, SEEDS[index]).with_q15();
     // Weights uniform on [−1, 1) have variance 1/3, so the circular law puts the spectral radius
@@ -186,7 +191,8 @@ pub fn camera_image(columns: &[Rgb; CAMERA_COLUMNS]) -> CameraImage {
     image
 }
 
-fn vector_file(hierarchy: &mut Firmware) -> Vec<u8> {
+/// The vector file (format in the module docs) of the hierarchy's run on the fixed sequence.
+pub fn vector_file(hierarchy: &mut Firmware) -> Vec<u8> {
     let mut v = Vec::new();
     v.extend_from_slice(b"MRCV");
     v.extend_from_slice(&1u16.to_le_bytes());
