@@ -161,24 +161,47 @@ pub fn dense_q15_product(rows: &[i16], scale: f32, q: &[i16], out: &mut [f32]) {
     }
 }
 
-/// Lanes of [`dot_q15_lanes`]: independent `i64` accumulators the compiler maps onto SIMD lanes.
+/// Lanes of [`dot_q15_lanes`]: independent accumulators the compiler maps onto SIMD lanes.
 const Q15_LANES: usize = 16;
 
-/// The exact `Σ a_j·b_j` of [`dot_q15`], computed in [`Q15_LANES`] independent `i64` lanes so it
-/// vectorises on the host (integer sums are exact, so the lane order cannot change the result).
+/// Products per lane and block of [`dot_q15_lanes`]; bounds the `f32` error (see there).
+const Q15_LANE_BLOCK: usize = 512;
+
+/// The exact `Σ a_j·b_j` of [`dot_q15`], in 32-bit lanes only, so it vectorises on the host's
+/// baseline SIMD (64-bit lane multiplies, which an `i64` accumulation turns into, do not exist
+/// before AVX-512; LLVM then leaves the plain loop scalar).
+///
+/// Each lane keeps its partial sum twice: `wrapped`, the exact sum modulo 2³² (wrapping `i32`
+/// adds), and `approx`, the same sum in `f32`. Every product is an integer with `|p| ≤ 2³⁰`, so
+/// `approx` is integer-valued, and after `c` products it is within `c·2⁶ + c²·2⁵` of the true sum
+/// (one rounding of each product, one of each addition, `ulp/2 ≤ 2⁻²⁴·|s|`). Blocks of at most
+/// [`Q15_LANE_BLOCK`] products per lane keep that below `2²⁴`, far under `2³¹`, so the true sum is
+/// the unique value `≡ wrapped (mod 2³²)` within `2³¹` of `approx`:
+/// `wrapped + 2³²·⌊(approx − wrapped + 2³¹) / 2³²⌋`. The result is bit-identical to [`dot_q15`]
+/// (tests compare them on random and extreme rows).
 #[inline]
 fn dot_q15_lanes(a: &[i16], b: &[i16]) -> i64 {
-    let mut lanes = [0i64; Q15_LANES];
-    let (chunks_a, chunks_b) = (a.chunks_exact(Q15_LANES), b.chunks_exact(Q15_LANES));
-    let (rest_a, rest_b) = (chunks_a.remainder(), chunks_b.remainder());
-    for (ca, cb) in chunks_a.zip(chunks_b) {
-        for ((lane, &x), &y) in lanes.iter_mut().zip(ca).zip(cb) {
-            *lane += i64::from(i32::from(x) * i32::from(y));
+    let mut sum = 0i64;
+    for (block_a, block_b) in a.chunks(Q15_LANES * Q15_LANE_BLOCK).zip(b.chunks(Q15_LANES * Q15_LANE_BLOCK)) {
+        let mut wrapped = [0i32; Q15_LANES];
+        let mut approx = [0f32; Q15_LANES];
+        let (chunks_a, chunks_b) = (block_a.chunks_exact(Q15_LANES), block_b.chunks_exact(Q15_LANES));
+        let (rest_a, rest_b) = (chunks_a.remainder(), chunks_b.remainder());
+        for (ca, cb) in chunks_a.zip(chunks_b) {
+            for (((w, s), &x), &y) in wrapped.iter_mut().zip(approx.iter_mut()).zip(ca).zip(cb) {
+                let p = i32::from(x) * i32::from(y);
+                *w = w.wrapping_add(p);
+                *s += p as f32;
+            }
         }
-    }
-    let mut sum: i64 = lanes.iter().sum();
-    for (&x, &y) in rest_a.iter().zip(rest_b) {
-        sum += i64::from(i32::from(x) * i32::from(y));
+        for (&w, &s) in wrapped.iter().zip(&approx) {
+            let w = i64::from(w);
+            let wraps = (s as i64 - w + (1 << 31)) >> 32;
+            sum += w + (wraps << 32);
+        }
+        for (&x, &y) in rest_a.iter().zip(rest_b) {
+            sum += i64::from(i32::from(x) * i32::from(y));
+        }
     }
     sum
 }
@@ -465,7 +488,7 @@ mod tests {
 
     #[test]
     fn q15_lane_dot_equals_pair_dot() {
-        for n in [0usize, 1, 15, 16, 17, 45, 300] {
+        for n in [0usize, 1, 15, 16, 17, 45, 300, 1200, 8192, 8193, 20_000] {
             let a: Vec<i16> = (0..n).map(|k| ((k * 7919 + 13) % 65536) as u16 as i16).collect();
             let mut b: Vec<i16> = (0..n).map(|k| (((k * 3119) % 65535) as i32 - 32767) as i16).collect();
             assert_eq!(dot_q15_lanes(&a, &b), dot_q15(&a, &b), "n = {n}");
@@ -473,6 +496,29 @@ mod tests {
             b.iter_mut().for_each(|v| *v = 32767);
             let worst: Vec<i16> = (0..n).map(|k| if k % 3 == 0 { 32767 } else { -32768 }).collect();
             assert_eq!(dot_q15_lanes(&worst, &b), dot_q15(&worst, &b));
+            // Every product +2³⁰: the largest sums, and the most f32 rounding.
+            let min = std::vec![i16::MIN; n];
+            assert_eq!(dot_q15_lanes(&min, &min), dot_q15(&min, &min));
+            assert_eq!(dot_q15_lanes(&min, &min), n as i64 * (1 << 30));
+        }
+        // Random rows, values drawn near the extremes half of the time.
+        use rand_core::RngCore;
+        let mut rng = crate::rng::SplitMix64::new(99);
+        for _ in 0..200 {
+            let n = (rng.next_u32() % 10_000) as usize;
+            let mut draw = || {
+                let v = rng.next_u32();
+                if v & 1 == 0 {
+                    (v >> 16) as u16 as i16
+                } else if v & 2 == 0 {
+                    i16::MAX - (v >> 28) as i16
+                } else {
+                    i16::MIN + (v >> 28) as i16
+                }
+            };
+            let a: Vec<i16> = (0..n).map(|_| draw()).collect();
+            let b: Vec<i16> = (0..n).map(|_| draw()).collect();
+            assert_eq!(dot_q15_lanes(&a, &b), dot_q15(&a, &b), "n = {n}");
         }
     }
 
