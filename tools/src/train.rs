@@ -321,6 +321,8 @@ pub struct TrainReport {
     pub nrmse_free_run: f64,
     /// Linear fits on inputs alone, for comparison (the first uses every input).
     pub baselines: Vec<InputBaseline>,
+    /// Wall-clock seconds of each stage (eigensolver, reservoir, accumulation, solves).
+    pub timings: Vec<(&'static str, f64)>,
 }
 
 /// A trained module and how it was judged.
@@ -767,9 +769,16 @@ pub fn fit(
         return Err(ToolError::DatasetContent { what: kind.to_string(), message: "no sequences".into() });
     }
 
+    let mut timings = Vec::new();
+    let mut clock = std::time::Instant::now();
+    let mut lap = |name: &'static str, timings: &mut Vec<(&'static str, f64)>| {
+        timings.push((name, clock.elapsed().as_secs_f64()));
+        clock = std::time::Instant::now();
+    };
     let spinner = progress.spinner(&format!("{kind}: spectral radius of {} neurons", def.neurons));
     let (def, rho) = spectral::with_scale(def)?;
     spinner.finish_and_clear();
+    lap("eigensolver", &mut timings);
     let normaliser = statistics(sequences, &kinds, options.deviation_floor, options.clip)?;
     let weights = Arc::new(RecurrentWeights::materialise(&def));
     let n = def.neurons as usize;
@@ -808,6 +817,7 @@ pub fn fit(
         })
         .collect();
     bar.finish_and_clear();
+    lap("reservoir", &mut timings);
 
     let layout = Layout { inputs: m, neurons: n, direct: options.direct_inputs };
     let after_washout: Vec<[f32; OUTPUTS]> =
@@ -817,6 +827,7 @@ pub fn fit(
     let bar = progress.bar(train_rows as u64, &format!("{kind}: accumulating MᵀM ({} features)", layout.width()));
     let (a, b, rows) = accumulate(&driven, layout, options, &bar);
     bar.finish_and_clear();
+    lap("accumulation", &mut timings);
 
     let bar = progress.bar(options.ridges.len() as u64, &format!("{kind}: ridge candidates"));
     let solved: Vec<Result<(RidgeCandidate, DynReadout), ToolError>> = options
@@ -845,6 +856,7 @@ pub fn fit(
     let candidates: Vec<RidgeCandidate> = solved.iter().map(|(c, _)| *c).collect();
     let (chosen, readout) =
         solved.into_iter().nth(best).ok_or_else(|| ToolError::Solve("no ridge candidate".into()))?;
+    lap("solves", &mut timings);
     let nrmse_train = forced_nrmse(&driven, &readout, layout, options.washout, true, sd);
 
     let all: Vec<usize> = (0..m).collect();
@@ -865,6 +877,7 @@ pub fn fit(
         nrmse_validation: chosen.nrmse_validation,
         nrmse_free_run: chosen.nrmse_free_run,
         baselines,
+        timings,
     };
     let mut text = String::new();
     for part in [options_text.trim(), &describe_reservoir(&def, rho), &options.describe()] {
