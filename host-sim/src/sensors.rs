@@ -198,15 +198,19 @@ impl CameraRenderer {
             }
             let (sa, sb) = (a.y / a.x, b.y / b.x);
             let e = b - a;
+            let num = a.cross(e);
             for c in self.columns_between(sa.min(sb), sa.max(sb)) {
-                let ray = Vec2::new(1.0, self.slopes[c]);
-                let denom = ray.cross(e);
-                if denom == 0.0 {
-                    continue;
-                }
-                let f = a.cross(e) / denom;
-                if f > 0.0 && f < self.depth[c] {
-                    self.depth[c] = f;
+                // Depth along column c's ray (1, slope): f = num / denom, compared before dividing.
+                let denom = e.y - self.slopes[c] * e.x;
+                let nearer = if denom > 0.0 {
+                    num > 0.0 && num < self.depth[c] * denom
+                } else if denom < 0.0 {
+                    num < 0.0 && num > self.depth[c] * denom
+                } else {
+                    false
+                };
+                if nearer {
+                    self.depth[c] = num / denom;
                     self.colour[c] = s.colour;
                 }
             }

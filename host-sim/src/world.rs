@@ -109,6 +109,17 @@ pub(crate) struct SolidSegment {
     pub colour: Colour,
     /// Seen only from its outer side (a box edge, counter-clockwise: outside is on the right).
     pub one_sided: bool,
+    /// Midpoint and half-length: a bounding circle for culling rays by range.
+    pub mid: Vec2,
+    pub half_length: f64,
+}
+
+impl SolidSegment {
+    fn new(segment: Segment, owner: Solid, colour: Colour, one_sided: bool) -> Self {
+        let mid = (segment.a + segment.b) * 0.5;
+        let half_length = (segment.b - segment.a).length() * 0.5;
+        Self { segment, owner, colour, one_sided, mid, half_length }
+    }
 }
 
 /// A circle of the cache with its owner and colour.
@@ -192,12 +203,7 @@ impl World {
         self.segments.clear();
         self.circles.clear();
         for (i, w) in self.walls.iter().enumerate() {
-            self.segments.push(SolidSegment {
-                segment: *w,
-                owner: Solid::Wall(i),
-                colour: shade(WALL_COLOUR, w),
-                one_sided: false,
-            });
+            self.segments.push(SolidSegment::new(*w, Solid::Wall(i), shade(WALL_COLOUR, w), false));
         }
         for (i, o) in self.objects.iter().enumerate().filter(|(_, o)| o.present) {
             match o.shape {
@@ -210,12 +216,12 @@ impl World {
                     let c = rectangle_corners(o.center, size, angle);
                     for k in 0..4 {
                         let segment = Segment { a: c[k], b: c[(k + 1) % 4] };
-                        self.segments.push(SolidSegment {
+                        self.segments.push(SolidSegment::new(
                             segment,
-                            owner: Solid::Object(i),
-                            colour: shade(o.colour(), &segment),
-                            one_sided: true,
-                        });
+                            Solid::Object(i),
+                            shade(o.colour(), &segment),
+                            true,
+                        ));
                     }
                 }
             }
@@ -227,6 +233,10 @@ impl World {
         let mut best = max_distance;
         let mut solid = None;
         for s in &self.segments {
+            let reach = best + s.half_length;
+            if (s.mid - origin).length_squared() > reach * reach {
+                continue; // wholly beyond the nearest hit so far
+            }
             if let Some(d) = s.segment.ray_hit(origin, dir) {
                 if d < best {
                     best = d;
