@@ -226,6 +226,12 @@ fn every_error_path_is_specific_and_non_zero() {
     // Unknown arena.
     let e = fails(&["record", "gs", "--arena", "atlantis", "--steps", "10", "-q"], p);
     assert!(e.contains("unknown arena \"atlantis\"") && e.contains("gs-train"), "{e}");
+    // An arena file works like a built-in name; a broken one is reported as such.
+    std::fs::write(f.file("room.toml"), modrc_sim::builtin::source("oa-train").unwrap()).unwrap();
+    ok(&["record", "oa", "--arena", "room.toml", "--steps", "50", "--out", "room.csv", "-q"], p);
+    std::fs::write(f.file("broken.toml"), "name = 3\n").unwrap();
+    let e = fails(&["record", "oa", "--arena", "broken.toml", "--steps", "50", "-q"], p);
+    assert!(e.contains("broken.toml"), "{e}");
     // Contradictory flags.
     let e =
         fails(&["train", "oa", "--data", "oa.csv", "--scheme", "uniform-q15", "--connection-fraction", "0.5", "-q"], p);
