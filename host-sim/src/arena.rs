@@ -213,6 +213,10 @@ pub struct Shuffle {
 }
 
 /// A validated arena: geometry, start pose and script.
+///
+/// Fields are public for inspection and for deriving variants (another start pose, a different
+/// catch distance); a modified arena is not validated again, so keep the start pose clear of
+/// solids — the simulator's no-penetration promise starts from a valid pose.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Arena {
     /// Name (as in the file).
