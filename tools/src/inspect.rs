@@ -25,9 +25,35 @@ pub fn describe(bytes: &[u8]) -> Result<String, BlobError> {
     let _ = writeln!(s, "input weights     0 w.p. {}, else ±{}", d.input_zero_probability, d.input_magnitude);
     let _ = writeln!(s, "bias              {} on a fraction {} of the neurons", d.bias_value, d.bias_fraction);
     let _ = writeln!(s, "leak rate         {}", d.leak_rate);
-    let _ = writeln!(s, "normalisation     z = clamp((raw − μ) / σ, −{0}, {0}); σ floored at train time", v.clip());
+    let floor: f32 = crate::dyn_esn::option_value(t.options, "deviation_floor")
+        .and_then(|f| f.trim_end_matches("*span").parse().ok())
+        .unwrap_or(0.05);
+    let _ = writeln!(
+        s,
+        "normalisation     z = clamp((raw − μ) / σ, −{0}, {0}); σ ≥ {floor} × span (255 distances, 1 camera)",
+        v.clip()
+    );
+    let kinds = crate::train::channel_kinds(v.kind());
+    let mut counts = [0usize; 3];
     for (c, (m, sd)) in v.mean().zip(v.deviation()).enumerate() {
-        let _ = writeln!(s, "  channel {c:2}      μ = {m:10.4}  σ = {sd:10.4}");
+        let (name, note) = match kinds.get(c) {
+            Some(kind @ crate::train::ChannelKind::Distance) | Some(kind @ crate::train::ChannelKind::Camera) => {
+                let slot = usize::from(*kind == crate::train::ChannelKind::Camera);
+                counts[slot] += 1;
+                let name = format!("{}{}", ["d", "c"][slot], counts[slot] - 1);
+                let floored = (sd - floor * kind.span()).abs() <= 1e-6 * kind.span();
+                (name, if floored { "  (floored: near-constant channel)" } else { "" })
+            }
+            Some(crate::train::ChannelKind::Unit) => {
+                counts[2] += 1;
+                (
+                    ["oaL", "oaR", "gsL", "gsR"].get(counts[2] - 1).unwrap_or(&"unit").to_string(),
+                    "  (speed / 300, identity)",
+                )
+            }
+            None => (format!("#{c}"), ""),
+        };
+        let _ = writeln!(s, "  {name:<5}           μ = {m:10.4}  σ = {sd:10.4}{note}");
     }
     let _ = writeln!(s, "training          {} samples after a washout of {}", t.samples, t.washout);
     let _ = writeln!(s, "ridge             {:e} (chosen by free-run NRMSE on held-out data)", t.ridge);
