@@ -61,6 +61,8 @@ pub struct BraitenbergParams {
     /// The remembered turn direction is forgotten once the front is clear and the forward speed
     /// is back above this.
     pub release_speed: f32,
+    /// A side push (turn) stronger than this against the remembered direction replaces it.
+    pub turn_override: f32,
     /// Each wheel is limited to ±`max_speed` (≤ [`MAX_WHEEL_SPEED`] is sensible).
     pub max_speed: f32,
 }
@@ -79,6 +81,7 @@ impl BraitenbergParams {
         escape_band: 60.0,
         turn_escape: 150.0,
         release_speed: 150.0,
+        turn_override: 100.0,
         max_speed: MAX_WHEEL_SPEED,
     };
 }
@@ -156,7 +159,7 @@ impl BraitenbergAvoidance {
         // Something ahead, or nearly stopped: commit to one turn direction — chosen when this
         // began, the way the sides push, else towards the freer side, else right — so balanced or
         // flickering pushes can neither cancel the turn nor make it dither.
-        let dir = *self.front_turn.get_or_insert_with(|| {
+        let mut dir = *self.front_turn.get_or_insert_with(|| {
             let (left, right) = (p[FRONT_LEFT] + p[LEFT], p[FRONT_RIGHT] + p[RIGHT]);
             if side_turn > 0.0 || (side_turn == 0.0 && right > left) {
                 Turn::Left
@@ -164,6 +167,11 @@ impl BraitenbergAvoidance {
                 Turn::Right
             }
         });
+        // A strong side push against the remembered direction wins (never turn into a near side).
+        if side_turn * dir.sign() < -q.turn_override {
+            dir = if side_turn > 0.0 { Turn::Left } else { Turn::Right };
+            self.front_turn = Some(dir);
+        }
         let escape = if nearly_stopped { q.turn_escape * (1.0 - forward.abs() / q.escape_band) } else { 0.0 };
         let turn = side_turn.abs().max(q.turn_front * p[FRONT] + escape) * dir.sign();
         WheelSpeeds::new(forward - turn, forward + turn).limited(q.max_speed)

@@ -17,7 +17,9 @@ const PAPER_STEPS: usize = 4000;
 fn oa_teacher_never_collides_in_any_builtin_arena() {
     for name in builtin::names() {
         let arena = builtin::arena(name).unwrap();
-        for seed in [1, 2, 3] {
+        // Only the OA training room depends on the seed (its cube's random moves): try many there.
+        let seeds = if arena.shuffles.is_empty() { 1..2 } else { 0..20 };
+        for seed in seeds {
             let trace = Simulation::new(&arena, seed).run(&mut BraitenbergAvoidance::default(), PAPER_STEPS).unwrap();
             let collisions: Vec<_> = trace.collisions().collect();
             assert!(collisions.is_empty(), "{name} seed {seed}: {collisions:?}");
