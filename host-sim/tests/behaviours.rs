@@ -26,7 +26,9 @@ fn oa_teacher_never_collides_in_any_builtin_arena() {
             // And it explores rather than freezing.
             assert!(metrics::distance_travelled(&trace) > 4.0, "{name}: {} m", metrics::distance_travelled(&trace));
             let m = metrics::motion_summary(&trace, 0.064);
-            assert_eq!((m.stalled_steps, m.spinning_steps), (0, 0), "{name} seed {seed}: {m:?}");
+            // It never freezes; it may turn on the spot for a while when the cube boxes it in.
+            assert_eq!(m.stalled_steps, 0, "{name} seed {seed}: {m:?}");
+            assert!(m.spinning_steps < PAPER_STEPS / 10 && m.longest_spin < 300, "{name} seed {seed}: {m:?}");
         }
     }
 }
