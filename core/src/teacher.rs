@@ -1,7 +1,7 @@
 //! §IV teacher controllers: Braitenberg obstacle avoidance and red-target goal seeking.
 //!
-//! The teachers generate the demonstrations the networks imitate, so both are deliberately simple,
-//! piecewise-linear functions of one sense each, with one bit of memory:
+//! The teachers generate the demonstrations the networks imitate, so both are deliberately simple
+//! functions of one sense each, with one bit of memory:
 //!
 //! * [`BraitenbergAvoidance`] (OA) reads only the 8 long-range distance values (0..255). It cruises
 //!   forward, turns away from obstacles ahead-left/ahead-right and **backs away** (negative wheel
@@ -9,7 +9,9 @@
 //!   direction it turns while something is in front or while it is nearly stopped, chosen when that
 //!   begins, so it neither dithers in front of a wall nor freezes where the pushes balance. A
 //!   symmetric obstacle straight ahead makes it reverse almost straight back (only the small
-//!   `turn_front` term turns it) — which is what lets the vector method's two commands cancel.
+//!   `turn_front` term turns it), and a narrow pocket — both front diagonals close — brakes hard
+//!   (`brake_squeeze`) while a corridor with one close side does not. That is what lets the vector
+//!   method's two commands cancel in front of a target among obstacles (Fig. 10b).
 //! * [`RedSeeker`] (GS) reads only the 8 camera blocks. It rotates in place while no block is red
 //!   (towards the side where red was last seen), drives towards red keeping the red blocks centred,
 //!   and stops once at least [`RedSeekerParams::stop_blocks`] blocks are red — the target then
