@@ -23,6 +23,13 @@ where
         write(&mut out).map_err(|e| ToolError::io(path, e))?;
         out.flush().map_err(|e| ToolError::io(path, e))?;
     }
+    // Temporary files are created private (0600); the result gets ordinary permissions.
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        let mode = std::fs::metadata(path).map(|m| m.permissions().mode() & 0o777).unwrap_or(0o644);
+        tmp.as_file().set_permissions(std::fs::Permissions::from_mode(mode)).map_err(|e| ToolError::io(path, e))?;
+    }
     tmp.as_file().sync_all().map_err(|e| ToolError::io(path, e))?;
     tmp.persist(path).map_err(|e| ToolError::io(path, e.error))?;
     Ok(())
@@ -56,5 +63,10 @@ mod tests {
         assert!(failed.is_err());
         assert_eq!(std::fs::read(&path).unwrap(), b"second");
         assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1, "no temporary file left behind");
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            assert_eq!(std::fs::metadata(&path).unwrap().permissions().mode() & 0o777, 0o644);
+        }
     }
 }
