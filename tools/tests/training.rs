@@ -162,10 +162,10 @@ fn scm_with_module_speeds_is_not_degenerate() {
 }
 
 /// Held-out bounds on the simulator's own demonstrations at 100 neurons and 4000 samples. The OA
-/// teacher remembers an escape turn the inputs do not show, so OA is the harder module; a constant
-/// predictor scores 1 and the linear fit on the distances alone ≈ 0.75.
+/// teacher remembers an escape turn the inputs do not show, so OA is the harder module: its
+/// teacher-forced NRMSE must stay below the bound, and its free-run NRMSE (errors compound through
+/// `y_prev`) must beat the linear fit on the distances alone, which has no feedback to go wrong.
 const SIM_OA_VALIDATION: f64 = 0.6;
-const SIM_OA_FREE_RUN: f64 = 0.85;
 const SIM_GS_BOUND: f64 = 0.05;
 
 #[test]
@@ -180,8 +180,8 @@ fn modules_learn_the_simulator_teachers() {
         "sim OA: train {:.4} val {:.4} free {:.4}, inputs alone {:.4}",
         r.nrmse_train, r.nrmse_validation, r.nrmse_free_run, r.baselines[0].nrmse_validation
     );
-    assert!(r.nrmse_validation < SIM_OA_VALIDATION && r.nrmse_free_run < SIM_OA_FREE_RUN, "{r:?}");
-    assert!(r.nrmse_validation < r.baselines[0].nrmse_validation, "the reservoir beats the inputs alone");
+    assert!(r.nrmse_validation < SIM_OA_VALIDATION, "{r:?}");
+    assert!(r.nrmse_free_run < r.baselines[0].nrmse_validation, "free run beats the inputs alone: {r:?}");
     let gs = modrc_tools::record::record(ModuleKind::GoalSeeking, "gs-train", 4000, 2, &p).unwrap();
     assert!(gs.samples.iter().any(|s| s.event.contains("catch")), "the GS teacher catches targets");
     let t = train_module(ModuleKind::GoalSeeking, &gs, &small(100, Scheme::NormalF32), &TrainOptions::default(), &p)
