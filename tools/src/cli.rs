@@ -43,6 +43,10 @@ pub enum Command {
     Export(ExportArgs),
     /// Show what a weight blob holds, after validating it.
     Inspect(InspectArgs),
+    /// Drive the robot in closed loop with a teacher, a learned module, the hierarchy or the vector method.
+    Run(crate::experiments::commands::RunArgs),
+    /// Reproduce the paper end to end: datasets, training, Fig. 5, 8-10, Table I, report and plots.
+    Reproduce(crate::experiments::commands::ReproduceArgs),
 }
 
 /// A teacher behaviour of §IV.
@@ -316,6 +320,8 @@ pub fn run(cli: &Cli) -> Result<(), ToolError> {
             progress.note(&format!("wrote {}", out.display()));
             Ok(())
         }
+        Command::Run(args) => crate::experiments::commands::run_command(args, &progress),
+        Command::Reproduce(args) => crate::experiments::commands::reproduce_command(args, &progress),
         Command::Inspect(args) => {
             let bytes = read_bytes(&args.blob)?;
             let text = crate::inspect::describe(&bytes)

@@ -1,0 +1,189 @@
+//! The `modrc run` and `modrc reproduce` subcommands: their arguments and what they do.
+
+use std::path::PathBuf;
+
+use clap::{Args, ValueEnum};
+use modrc_core::ModuleKind;
+
+use super::closed_loop::{teacher_gs, teacher_oa, vector_teachers, Perturbation, Stop};
+use super::evaluate::run_seeded;
+use super::figures::{arena_scene, behaviour_trajectories, collision_points, fig9_series, trajectory};
+use super::metrics::{trace_csv, RunMetrics};
+use super::pipeline::{hierarchy_agent, module_agent, vector_modules_agent};
+use super::reproduce::{reproduce, ReproduceOptions};
+use crate::cli::load_blob;
+use crate::error::ToolError;
+use crate::plot::Shade;
+use crate::progress::Progress;
+
+/// Which controller drives the robot in `modrc run`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ControllerChoice {
+    /// The OA teacher (Braitenberg).
+    TeacherOa,
+    /// The GS teacher (red seeker).
+    TeacherGs,
+    /// One learned module (`--blob`).
+    Module,
+    /// The learned hierarchy (`--oa-blob`, `--gs-blob`, `--scm-blob`).
+    Hierarchy,
+    /// The vector method over the teachers.
+    VectorTeachers,
+    /// The vector method over the learned modules (`--oa-blob`, `--gs-blob`).
+    VectorModules,
+}
+
+/// `modrc run`.
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// Built-in arena name or TOML arena file.
+    #[arg(long, default_value = "oa-test")]
+    pub arena: String,
+    /// The controller.
+    #[arg(long, value_enum, default_value_t = ControllerChoice::TeacherOa)]
+    pub controller: ControllerChoice,
+    /// A learned OA or GS module (with `--controller module`).
+    #[arg(long)]
+    pub blob: Option<PathBuf>,
+    /// Learned OA module (hierarchy, vector-modules).
+    #[arg(long)]
+    pub oa_blob: Option<PathBuf>,
+    /// Learned GS module (hierarchy, vector-modules).
+    #[arg(long)]
+    pub gs_blob: Option<PathBuf>,
+    /// Learned S&CM (hierarchy).
+    #[arg(long)]
+    pub scm_blob: Option<PathBuf>,
+    /// Control steps (64 ms each).
+    #[arg(long, default_value_t = 4000)]
+    pub steps: usize,
+    /// Stop after this many catches.
+    #[arg(long)]
+    pub stop_after_catches: Option<u64>,
+    /// Seed of the run (simulator; with --perturb also the start pose and sensor noise).
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Vary the start pose (±5 cm, ±0.25 rad) and add sensor noise (σ = 2) by seed, as Table I.
+    #[arg(long)]
+    pub perturb: bool,
+    /// Output directory for metrics.json (and trace.csv, plot.png/svg on request).
+    #[arg(long, short)]
+    pub out: Option<PathBuf>,
+    /// Also write the trace as CSV.
+    #[arg(long)]
+    pub trace: bool,
+    /// Also write a plot of the trajectory.
+    #[arg(long)]
+    pub plot: bool,
+}
+
+/// `modrc reproduce`.
+#[derive(Debug, Args)]
+pub struct ReproduceArgs {
+    /// Small reservoirs and short runs (well under a minute).
+    #[arg(long)]
+    pub quick: bool,
+    /// Output directory.
+    #[arg(long, short, default_value = "reproduce-out")]
+    pub out: PathBuf,
+    /// Seeds per repeated experiment (at least 20).
+    #[arg(long, default_value_t = 20)]
+    pub seeds: usize,
+    /// Seed of the demonstrations and reservoirs.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+}
+
+fn need(path: &Option<PathBuf>, flag: &str, controller: &str) -> Result<PathBuf, ToolError> {
+    path.clone().ok_or_else(|| ToolError::Options(format!("--controller {controller} needs {flag}")))
+}
+
+/// Runs `modrc run`.
+pub fn run_command(args: &RunArgs, progress: &Progress) -> Result<(), ToolError> {
+    let arena = crate::record::resolve_arena(&args.arena)?;
+    let agent = match args.controller {
+        ControllerChoice::TeacherOa => teacher_oa(),
+        ControllerChoice::TeacherGs => teacher_gs(),
+        ControllerChoice::VectorTeachers => vector_teachers(),
+        ControllerChoice::Module => {
+            let esn = load_blob(&need(&args.blob, "--blob", "module")?, None)?;
+            if esn.kind() == ModuleKind::SwitchCombination {
+                return Err(ToolError::Options(
+                    "--controller module takes an OA or GS blob; use --controller hierarchy for an S&CM".into(),
+                ));
+            }
+            module_agent(&esn)?
+        }
+        ControllerChoice::Hierarchy => {
+            let oa = load_blob(&need(&args.oa_blob, "--oa-blob", "hierarchy")?, Some(ModuleKind::ObstacleAvoidance))?;
+            let gs = load_blob(&need(&args.gs_blob, "--gs-blob", "hierarchy")?, Some(ModuleKind::GoalSeeking))?;
+            let scm =
+                load_blob(&need(&args.scm_blob, "--scm-blob", "hierarchy")?, Some(ModuleKind::SwitchCombination))?;
+            hierarchy_agent(&oa, &gs, &scm, args.seed)?
+        }
+        ControllerChoice::VectorModules => {
+            let oa =
+                load_blob(&need(&args.oa_blob, "--oa-blob", "vector-modules")?, Some(ModuleKind::ObstacleAvoidance))?;
+            let gs = load_blob(&need(&args.gs_blob, "--gs-blob", "vector-modules")?, Some(ModuleKind::GoalSeeking))?;
+            vector_modules_agent(&oa, &gs)?
+        }
+    };
+    if args.steps == 0 {
+        return Err(ToolError::Options("--steps must be at least 1".into()));
+    }
+    if (args.trace || args.plot) && args.out.is_none() {
+        return Err(ToolError::Options("--trace and --plot need --out DIR".into()));
+    }
+    let perturbation = if args.perturb { super::reproduce::PERTURBATION } else { Perturbation::NONE };
+    let stop = Stop { max_steps: args.steps, after_catches: args.stop_after_catches };
+    let episode = run_seeded(&arena, &agent, args.seed, &perturbation, stop)?;
+    let metrics = RunMetrics::of(&episode, agent.name());
+    if !progress.is_quiet() {
+        println!("{}", metrics.describe());
+    }
+    if let Some(out) = &args.out {
+        std::fs::create_dir_all(out).map_err(|e| ToolError::io(out, e))?;
+        let path = out.join("metrics.json");
+        crate::report::write_json(&path, &metrics).map_err(|e| ToolError::io(&path, e))?;
+        if args.trace {
+            let path = out.join("trace.csv");
+            crate::atomic::write_bytes(&path, trace_csv(&episode).as_bytes())?;
+        }
+        if args.plot {
+            let mut scene = arena_scene(&arena, &format!("{} in {} (seed {})", agent.name(), arena.name, args.seed));
+            if episode.probes.is_empty() {
+                scene.trajectories.push(trajectory(&episode, Shade::Black, agent.name()));
+            } else {
+                scene.trajectories = behaviour_trajectories(&episode);
+                let ts = fig9_series(&episode, "S&CM states and coordinates");
+                crate::plot::write_time_series(&ts, &out.join("states"))
+                    .map_err(|e| ToolError::Simulation(e.to_string()))?;
+            }
+            scene.crosses = collision_points(&episode);
+            crate::plot::write_scene(&scene, &out.join("plot")).map_err(|e| ToolError::Simulation(e.to_string()))?;
+        }
+        progress.note(&format!("wrote {}", out.display()));
+    }
+    Ok(())
+}
+
+/// Runs `modrc reproduce`.
+pub fn reproduce_command(args: &ReproduceArgs, progress: &Progress) -> Result<(), ToolError> {
+    if args.seeds < 20 {
+        return Err(ToolError::Options(format!("--seeds {} is below the minimum of 20", args.seeds)));
+    }
+    let options = ReproduceOptions { quick: args.quick, out: args.out.clone(), seeds: args.seeds, seed: args.seed };
+    let results = reproduce(&options, progress)?;
+    if !progress.is_quiet() {
+        let t = &results.table1;
+        println!(
+            "Table I (RC / vector): scenario 1 {} / {}, scenario 2 {} / {}",
+            t.rc_s1.success.display(),
+            t.vector_s1.success.display(),
+            t.rc_s2.success.display(),
+            t.vector_s2.success.display()
+        );
+        println!("wrote {} ({:.0} s)", args.out.join("report.md").display(), results.wall_clock_s);
+    }
+    Ok(())
+}

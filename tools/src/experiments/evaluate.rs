@@ -1,0 +1,97 @@
+//! Repeated closed-loop runs of one agent in one arena over seeds, in parallel, summarised.
+//!
+//! Seed `s` perturbs the start pose and the sensor noise ([`Perturbation`]) and seeds the
+//! simulator; the agent is cloned and reset for every run, so runs are independent and the
+//! summary is a pure function of (agent, arena, seeds).
+
+use modrc_sim::{Arena, SimConfig};
+use serde::Serialize;
+
+use super::closed_loop::{perturbed_start, run_episode, Agent, Episode, Perturbation, Stop};
+use super::metrics::RunMetrics;
+use super::parallel::map_ordered;
+use super::stats::{SuccessRate, Summary};
+use crate::error::ToolError;
+use crate::progress::Progress;
+
+/// Runs `agent` once with `seed`'s perturbation.
+pub fn run_seeded(
+    arena: &Arena,
+    agent: &Agent,
+    seed: u64,
+    perturbation: &Perturbation,
+    stop: Stop,
+) -> Result<Episode, ToolError> {
+    let arena = perturbed_start(arena, seed, perturbation);
+    let mut config = SimConfig::default();
+    config.sensors.noise_std = perturbation.sensor_noise;
+    let mut agent = agent.clone();
+    run_episode(&arena, config, seed, &mut agent, stop).map_err(|e| ToolError::Simulation(e.to_string()))
+}
+
+/// Runs `agent` for every seed in `seeds` on both cores; metrics in seed order.
+pub fn sweep(
+    arena: &Arena,
+    agent: &Agent,
+    seeds: &[u64],
+    perturbation: &Perturbation,
+    stop: Stop,
+    progress: &Progress,
+    label: &str,
+) -> Result<Vec<RunMetrics>, ToolError> {
+    let name = agent.name();
+    sweep_map(arena, agent, seeds, perturbation, stop, progress, label, |e| RunMetrics::of(e, name))
+}
+
+/// Runs `agent` for every seed and maps each episode with `measure`, on both cores, in seed order.
+#[allow(clippy::too_many_arguments)]
+pub fn sweep_map<T, F>(
+    arena: &Arena,
+    agent: &Agent,
+    seeds: &[u64],
+    perturbation: &Perturbation,
+    stop: Stop,
+    progress: &Progress,
+    label: &str,
+    measure: F,
+) -> Result<Vec<T>, ToolError>
+where
+    T: Send,
+    F: Fn(&Episode) -> T + Sync + Send,
+{
+    let bar = progress.bar(seeds.len() as u64, label);
+    map_ordered(seeds, &bar, |&seed| run_seeded(arena, agent, seed, perturbation, stop).map(|e| measure(&e)))
+        .into_iter()
+        .collect()
+}
+
+/// Time and distance to the first catch over seeds (Table I), with the success rate.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ReachSummary {
+    /// Runs that caught the target within the step limit.
+    pub success: SuccessRate,
+    /// Time to the target over successful runs, seconds.
+    pub time_s: Summary,
+    /// Distance to the target over successful runs, metres.
+    pub distance_m: Summary,
+    /// Collisions over all runs.
+    pub collisions: Summary,
+    /// Runs with a stall.
+    pub stalled_runs: usize,
+    /// Step limit of a run, seconds.
+    pub limit_s: f64,
+}
+
+impl ReachSummary {
+    /// Summarises runs that stop at the first catch.
+    pub fn of(runs: &[RunMetrics], limit_s: f64) -> Self {
+        Self {
+            success: SuccessRate::of(runs.iter().map(|r| r.catches > 0)),
+            time_s: Summary::of(runs.iter().filter_map(|r| r.time_to_first_catch_s)),
+            distance_m: Summary::of(runs.iter().filter_map(|r| r.distance_to_first_catch_m)),
+            collisions: Summary::of(runs.iter().map(|r| r.collisions as f64)),
+            stalled_runs: runs.iter().filter(|r| r.stalled).count(),
+            limit_s,
+        }
+    }
+}

@@ -1,0 +1,307 @@
+//! From nothing to trained modules: record both demonstrations, train OA and GS, then train the
+//! S&CM with one [`ScmVariant`] (the paper's Fig. 7 protocol or a variant of it). Calls the
+//! library behind `modrc record` and `modrc train`, never the binary.
+
+use modrc_core::ModuleKind;
+use serde::Serialize;
+
+use crate::dataset::Dataset;
+use crate::dyn_esn::{DynEsn, DynHierarchy, DynModuleController};
+use crate::error::ToolError;
+use crate::progress::Progress;
+use modrc_core::controller::CAMERA_BLOCKS;
+use modrc_core::hierarchy::SCM_INPUTS;
+
+use crate::scm::{build_fig7, train_scm, Fill, FirstLayer, ScmOptions, SpeedSource, DEGENERATE_NRMSE, SPEED_INPUTS};
+use crate::train::{fit, train_module, ReservoirOverrides, Scheme, Sequence, TrainOptions, TrainReport};
+
+use super::closed_loop::Agent;
+
+/// Reservoir sizes and demonstration lengths.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Sizes {
+    /// OA neurons (paper: 300).
+    pub oa_neurons: u32,
+    /// GS neurons (paper: 800).
+    pub gs_neurons: u32,
+    /// S&CM neurons (paper: 1200).
+    pub scm_neurons: u32,
+    /// OA demonstration, control steps.
+    pub oa_rows: usize,
+    /// GS demonstration, control steps.
+    pub gs_rows: usize,
+}
+
+impl Sizes {
+    /// The paper's reservoirs (§IV–V) on 20 000-step demonstrations (≈ 21 min each).
+    pub const PAPER: Self =
+        Self { oa_neurons: 300, gs_neurons: 800, scm_neurons: 1200, oa_rows: 20_000, gs_rows: 20_000 };
+    /// Small reservoirs and short demonstrations for `--quick` and the tests.
+    pub const QUICK: Self = Self { oa_neurons: 100, gs_neurons: 80, scm_neurons: 150, oa_rows: 20_000, gs_rows: 8_000 };
+}
+
+/// Both demonstrations.
+#[derive(Clone, Debug)]
+pub struct Demonstrations {
+    /// OA teacher in `oa-train`.
+    pub oa: Dataset,
+    /// GS teacher in `gs-train`.
+    pub gs: Dataset,
+}
+
+/// Records both teachers in their training arenas (§IV, Fig. 4).
+pub fn record_demonstrations(sizes: &Sizes, seed: u64, progress: &Progress) -> Result<Demonstrations, ToolError> {
+    let oa = crate::record::record(ModuleKind::ObstacleAvoidance, "oa-train", sizes.oa_rows, seed, progress)?;
+    let gs = crate::record::record(ModuleKind::GoalSeeking, "gs-train", sizes.gs_rows, seed, progress)?;
+    Ok(Demonstrations { oa, gs })
+}
+
+/// A trained module with its training figures.
+#[derive(Clone, Debug)]
+pub struct TrainedModule {
+    /// The module.
+    pub esn: DynEsn,
+    /// Its training report.
+    pub report: TrainReport,
+}
+
+/// Trains the OA and GS modules (§IV) at `sizes` with the weight `scheme`.
+pub fn train_first_layer(
+    demos: &Demonstrations,
+    sizes: &Sizes,
+    scheme: Scheme,
+    seed: u64,
+    progress: &Progress,
+) -> Result<(TrainedModule, TrainedModule), ToolError> {
+    let options = TrainOptions { noise_seed: seed, ..TrainOptions::default() };
+    let over = |n| ReservoirOverrides { neurons: Some(n), scheme, seed, ..ReservoirOverrides::default() };
+    let oa = train_module(ModuleKind::ObstacleAvoidance, &demos.oa, &over(sizes.oa_neurons), &options, progress)?;
+    let gs = train_module(ModuleKind::GoalSeeking, &demos.gs, &over(sizes.gs_neurons), &options, progress)?;
+    Ok((TrainedModule { esn: oa.esn, report: oa.report }, TrainedModule { esn: gs.esn, report: gs.report }))
+}
+
+/// One way to train the S&CM: every choice Fig. 7 leaves open, plus size and data length.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ScmVariant {
+    /// Short name for tables.
+    pub name: String,
+    /// Constant for the absent module's speed inputs (paper: 1).
+    pub fill: f32,
+    /// Speed inputs from the teachers (paper) or from the trained modules.
+    pub speeds_from_modules: bool,
+    /// Noise on the teacher-forced `y_prev`, normalised unit.
+    pub feedback_noise: f32,
+    /// Noise on the normalised inputs, z units.
+    pub input_noise: f32,
+    /// Whether the readout sees the 20 inputs directly.
+    pub direct_inputs: bool,
+    /// S&CM neurons.
+    pub neurons: u32,
+    /// Fraction of each demonstration used (dataset length).
+    pub data_fraction: f64,
+    /// Recurrent weight scheme: `false` N(0,1) f32 (paper), `true` uniform Q15 (firmware).
+    pub q15: bool,
+    /// The red-gated construction (ours, not the paper's): the OA part's camera shows no red and
+    /// the GS part keeps only the rows where red is in view, so "no red" means "follow OA" and
+    /// the S&CM learns to switch instead of to combine.
+    pub red_gated: bool,
+}
+
+impl ScmVariant {
+    /// The paper's Fig. 7 protocol as written: fill 1, teachers' speeds, no noise, direct inputs.
+    pub fn paper(neurons: u32) -> Self {
+        Self {
+            name: "paper (fill 1, teacher speeds)".into(),
+            fill: 1.0,
+            speeds_from_modules: false,
+            feedback_noise: 0.0,
+            input_noise: 0.0,
+            direct_inputs: true,
+            neurons,
+            data_fraction: 1.0,
+            q15: false,
+            red_gated: false,
+        }
+    }
+
+    /// The `key=value` description of the options.
+    pub fn describe(&self) -> String {
+        format!(
+            "fill={} speed_source={} feedback_noise={} input_noise={} direct_inputs={} neurons={} data={:.2} scheme={} construction={}",
+            self.fill,
+            if self.speeds_from_modules { "modules" } else { "teachers" },
+            self.feedback_noise,
+            self.input_noise,
+            self.direct_inputs,
+            self.neurons,
+            self.data_fraction,
+            if self.q15 { "uniform-q15" } else { "normal-f32" },
+            if self.red_gated { "red-gated" } else { "fig7" }
+        )
+    }
+}
+
+/// A trained S&CM with what its training said.
+#[derive(Clone, Debug)]
+pub struct TrainedScm {
+    /// The module.
+    pub esn: DynEsn,
+    /// Its training report.
+    pub report: TrainReport,
+    /// Validation NRMSE of a linear fit on the four speed inputs alone.
+    pub speed_inputs_nrmse: f64,
+    /// The degenerate-solution warning, if any.
+    pub degenerate: Option<String>,
+}
+
+fn head(data: &Dataset, fraction: f64) -> Dataset {
+    let n = ((data.len() as f64 * fraction).round() as usize).clamp(1, data.len().max(1));
+    Dataset { samples: data.samples[..n.min(data.len())].to_vec() }
+}
+
+/// Trains the S&CM on the Fig. 7 construction with `variant`.
+pub fn train_scm_variant(
+    demos: &Demonstrations,
+    oa: &DynEsn,
+    gs: &DynEsn,
+    variant: &ScmVariant,
+    seed: u64,
+    progress: &Progress,
+) -> Result<TrainedScm, ToolError> {
+    let (oa_data, gs_data) = if variant.data_fraction < 1.0 {
+        (head(&demos.oa, variant.data_fraction), head(&demos.gs, variant.data_fraction))
+    } else {
+        (demos.oa.clone(), demos.gs.clone())
+    };
+    let scheme = if variant.q15 { Scheme::UniformQ15 } else { Scheme::NormalF32 };
+    let over = ReservoirOverrides { neurons: Some(variant.neurons), scheme, seed, ..ReservoirOverrides::default() };
+    let options = TrainOptions {
+        direct_inputs: variant.direct_inputs,
+        feedback_noise: variant.feedback_noise,
+        input_noise: variant.input_noise,
+        noise_seed: seed,
+        ..TrainOptions::default()
+    };
+    let scm = ScmOptions {
+        fill: Fill::Constant(variant.fill),
+        speed_source: if variant.speeds_from_modules { SpeedSource::Modules } else { SpeedSource::Teachers },
+    };
+    let layer = variant.speeds_from_modules.then_some(FirstLayer { oa, gs });
+    if variant.red_gated {
+        return train_red_gated(&oa_data, &gs_data, &over, &options, &scm, layer, progress);
+    }
+    let t = train_scm(&oa_data, &gs_data, &over, &options, &scm, layer, progress)?;
+    Ok(TrainedScm {
+        esn: t.trained.esn,
+        report: t.trained.report,
+        speed_inputs_nrmse: t.speed_inputs_nrmse,
+        degenerate: t.degenerate,
+    })
+}
+
+/// Three S&CM neurons to plot (Fig. 9a: "3 randomly chosen states"), chosen from `seed`.
+pub fn probe_neurons(neurons: usize, seed: u64) -> Vec<usize> {
+    let mut chosen = Vec::new();
+    let mut state = seed ^ 0x0050_524F_4245;
+    while chosen.len() < 3.min(neurons) {
+        state = modrc_core::rng::mix64(state.wrapping_add(1));
+        let i = (state % neurons as u64) as usize;
+        if !chosen.contains(&i) {
+            chosen.push(i);
+        }
+    }
+    chosen
+}
+
+/// The learned hierarchy as an agent, recording three S&CM states.
+pub fn hierarchy_agent(oa: &DynEsn, gs: &DynEsn, scm: &DynEsn, seed: u64) -> Result<Agent, ToolError> {
+    let probe = probe_neurons(scm.reservoir().state().len(), seed);
+    let net = DynHierarchy::new(oa.clone(), gs.clone(), scm.clone())?;
+    Ok(Agent::Hierarchy { net: Box::new(net), probe })
+}
+
+/// A learned OA or GS module alone as an agent.
+pub fn module_agent(esn: &DynEsn) -> Result<Agent, ToolError> {
+    Ok(Agent::Module(Box::new(DynModuleController::new(esn.clone())?)))
+}
+
+/// The vector method over the two learned modules.
+pub fn vector_modules_agent(oa: &DynEsn, gs: &DynEsn) -> Result<Agent, ToolError> {
+    Ok(Agent::VectorModules(Box::new(modrc_core::vector_method::VectorMethod::new(
+        DynModuleController::new(oa.clone())?,
+        DynModuleController::new(gs.clone())?,
+    ))))
+}
+
+/// The red-gated construction: Fig. 7's two parts, then the OA part's camera blanked (no red) and
+/// the GS part reduced to the rows with red in view (kept in order as one sequence).
+fn red_gated_sequences(
+    oa: &Dataset,
+    gs: &Dataset,
+    scm: &ScmOptions,
+    layer: Option<FirstLayer<'_>>,
+) -> Result<[Sequence; 2], ToolError> {
+    let [mut oa_part, gs_part] = build_fig7(oa, gs, scm, layer)?;
+    // With the modules as speed sources, the OA part's GS inputs are what the GS module says when
+    // it sees no red (its search turn), exactly what it feeds the S&CM in closed loop.
+    let mut gs_module = layer.map(|l| l.gs.clone());
+    if let Some(m) = gs_module.as_mut() {
+        m.reset();
+    }
+    for row in oa_part.inputs.chunks_mut(SCM_INPUTS) {
+        row[..CAMERA_BLOCKS].fill(0.0);
+        if let Some(m) = gs_module.as_mut() {
+            let y = m.step(&[0.0; CAMERA_BLOCKS]).map_err(|e| ToolError::Options(format!("GS module: {e}")))?;
+            row[SPEED_INPUTS + 2] = y[0];
+            row[SPEED_INPUTS + 3] = y[1];
+        }
+    }
+    let mut gated = Sequence::default();
+    for (row, target) in gs_part.inputs.chunks(SCM_INPUTS).zip(&gs_part.targets) {
+        if row[..CAMERA_BLOCKS].iter().any(|&c| c > 0.5) {
+            gated.inputs.extend_from_slice(row);
+            gated.targets.push(*target);
+        }
+    }
+    if gated.is_empty() {
+        return Err(ToolError::DatasetContent {
+            what: "gs".into(),
+            message: "the red-gated construction needs rows with red in view; this demonstration has none".into(),
+        });
+    }
+    Ok([oa_part, gated])
+}
+
+fn train_red_gated(
+    oa: &Dataset,
+    gs: &Dataset,
+    over: &ReservoirOverrides,
+    options: &TrainOptions,
+    scm: &ScmOptions,
+    layer: Option<FirstLayer<'_>>,
+    progress: &Progress,
+) -> Result<TrainedScm, ToolError> {
+    let def = over.definition(ModuleKind::SwitchCombination)?;
+    let sequences = red_gated_sequences(oa, gs, scm, layer)?;
+    let text = format!(
+        "module=scm fill={} speed_source={} construction=red-gated oa_rows={} gs_rows_with_red={}",
+        scm.fill,
+        scm.speed_source.name(),
+        sequences[0].len(),
+        sequences[1].len()
+    );
+    let speed_channels: Vec<usize> = (SPEED_INPUTS..SCM_INPUTS).collect();
+    let trained = fit(
+        ModuleKind::SwitchCombination,
+        &def,
+        &sequences,
+        options,
+        &text,
+        &[("speed_inputs", speed_channels)],
+        progress,
+    )?;
+    let speed_inputs_nrmse = trained.report.baselines.get(1).map_or(f64::NAN, |b| b.nrmse_validation);
+    let degenerate = (speed_inputs_nrmse < DEGENERATE_NRMSE)
+        .then(|| format!("the speed inputs alone fit the targets (validation NRMSE {speed_inputs_nrmse:.4})"));
+    Ok(TrainedScm { esn: trained.esn, report: trained.report, speed_inputs_nrmse, degenerate })
+}

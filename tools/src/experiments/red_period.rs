@@ -1,0 +1,95 @@
+//! Fig. 8/9's experiment measured: the hierarchy before, during and after the red period.
+//!
+//! The `hierarchy` arena puts the red object in at `appear_step`, moves it on each catch and
+//! removes it at `disappear_step`. A working hierarchy keeps moving before the red period (no
+//! stall, not spinning in place), drives to the object during it (catches, GS-like output), and
+//! returns to moving about after it. [`PhaseMetrics`] says how much of that happened.
+
+use modrc_sim::metrics::{classify, Motion, MOTION_WINDOW_S};
+use modrc_sim::Arena;
+use serde::Serialize;
+
+use super::closed_loop::{Behaviour, Episode};
+
+/// One phase of the run (before / during / after the red period).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct Phase {
+    /// Steps in the phase.
+    pub steps: usize,
+    /// Distance travelled, metres.
+    pub distance_m: f64,
+    /// Steps whose 10 s window is a stall.
+    pub stalled_steps: usize,
+    /// Steps whose 10 s window is a spin.
+    pub spinning_steps: usize,
+    /// Fraction of steps where the S&CM followed GS (NaN without probes).
+    pub gs_fraction: f64,
+}
+
+/// The red-period experiment of one run.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PhaseMetrics {
+    /// Before the object appears.
+    pub before: Phase,
+    /// While it is in the arena.
+    pub during: Phase,
+    /// After it is removed.
+    pub after: Phase,
+    /// Catches during the red period.
+    pub catches: usize,
+    /// Steps from the object's appearance to the first catch.
+    pub steps_to_first_catch: Option<u64>,
+    /// Collisions in the whole run.
+    pub collisions: usize,
+}
+
+/// The red period `[appear, disappear)` of the arena's first target, steps.
+pub fn red_period(arena: &Arena) -> Option<(u64, u64)> {
+    let r = arena.routes.first()?;
+    Some((r.appear_step, r.disappear_step.unwrap_or(u64::MAX)))
+}
+
+impl PhaseMetrics {
+    /// Measures an episode in an arena whose first target has a red period.
+    pub fn of(episode: &Episode, period: (u64, u64)) -> Self {
+        let trace = &episode.trace;
+        let window = (MOTION_WINDOW_S / episode.control_step_s).ceil() as usize;
+        let motion = classify(trace, window);
+        let poses: Vec<_> = trace.poses().collect();
+        let phase_of = |range: std::ops::Range<usize>| {
+            let range = range.start.min(trace.steps.len())..range.end.min(trace.steps.len());
+            let steps = range.len();
+            let distance_m = range.clone().map(|k| (poses[k + 1].position - poses[k].position).length()).sum();
+            let stalled_steps = range.clone().filter(|&k| motion[k] == Some(Motion::Stalled)).count();
+            let spinning_steps = range.clone().filter(|&k| motion[k] == Some(Motion::Spinning)).count();
+            let gs = range
+                .clone()
+                .filter(|&k| episode.probes.get(k).is_some_and(|p| p.behaviour == Behaviour::GoalSeeking))
+                .count();
+            let gs_fraction = if episode.probes.is_empty() || steps == 0 { f64::NAN } else { gs as f64 / steps as f64 };
+            Phase { steps, distance_m, stalled_steps, spinning_steps, gs_fraction }
+        };
+        let (a, d) = (period.0 as usize, period.1.min(usize::MAX as u64) as usize);
+        let caught: Vec<u64> = modrc_sim::metrics::catches(trace).iter().map(|c| c.step).collect();
+        let in_period: Vec<u64> = caught.iter().copied().filter(|&s| s >= period.0 && s < period.1).collect();
+        Self {
+            before: phase_of(0..a),
+            during: phase_of(a..d),
+            after: phase_of(d..trace.steps.len()),
+            catches: in_period.len(),
+            steps_to_first_catch: in_period.first().map(|s| s + 1 - period.0),
+            collisions: modrc_sim::metrics::collision_count(trace),
+        }
+    }
+
+    /// Moving before and after the red period: no stall, at most a quarter of the time spinning,
+    /// and at least 2 cm/s on average.
+    pub fn keeps_moving(&self) -> bool {
+        [self.before, self.after].iter().all(|p| {
+            p.steps == 0
+                || (p.stalled_steps == 0
+                    && p.spinning_steps * 4 <= p.steps
+                    && p.distance_m >= 0.02 * p.steps as f64 * 0.064 * 0.5)
+        })
+    }
+}

@@ -1,0 +1,330 @@
+//! `report.md` of a reproduction: every result beside the paper's own figure or number, and a
+//! plain statement wherever ours differs.
+
+use std::path::Path;
+
+use super::evaluate::ReachSummary;
+use super::red_period::PhaseMetrics;
+use super::reproduce::{paper, time_pm, Results};
+use crate::report::{minutes_seconds, Markdown};
+
+fn reach_cells(r: &ReachSummary) -> Vec<String> {
+    vec![time_pm(&r.time_s), r.distance_m.display(2), r.success.display(), r.stalled_runs.to_string()]
+}
+
+fn phase_line(name: &str, p: &PhaseMetrics) -> String {
+    format!(
+        "{name}: {} catches in the red period (first after {}), {} collisions; before the red period {:.2} m travelled, \
+         {} stalled / {} spinning steps, GS-like {:.0}%; during it GS-like {:.0}%; after it {:.2} m, {} stalled / {} spinning steps.",
+        p.catches,
+        p.steps_to_first_catch.map_or("—".into(), |s| format!("{s} steps")),
+        p.collisions,
+        p.before.distance_m,
+        p.before.stalled_steps,
+        p.before.spinning_steps,
+        100.0 * p.before.gs_fraction,
+        100.0 * p.during.gs_fraction,
+        p.after.distance_m,
+        p.after.stalled_steps,
+        p.after.spinning_steps
+    )
+}
+
+fn image(md: &mut Markdown, r: &Results, stem: &str, alt: &str) {
+    let png = format!("{stem}.png");
+    if r.plots.iter().any(|p| p == &png) {
+        md.image(alt, &png);
+    }
+}
+
+/// Writes the report of `r` to `path` atomically.
+pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
+    let mut md = Markdown::new();
+    let size = if r.quick { "quick size (small reservoirs, short demonstrations)" } else { "the paper's sizes" };
+    md.heading(1, "modrc reproduce — Modular RC networks for imitation learning of multiple robot behaviours");
+    md.paragraph(&format!(
+        "Reproduced at {size} in {:.0} s of wall-clock time. Repeated experiments use {} seeds; seed `s` moves the \
+         start by up to ±{:.0} cm in x and y and ±{:.2} rad in heading, adds Gaussian noise σ = {} to the distance \
+         values (0..255) and seeds the simulator. Time and distance are measured to the first catch (the robot centre \
+         within the arena's catch distance of the red object). Stall: a 10 s window with < 1 cm of travel and \
+         < 0.1 rad of turning; spin: < 1 cm of travel but more turning (the simulator's definitions).",
+        r.wall_clock_s,
+        r.seeds,
+        100.0 * r.perturbation.position_m,
+        r.perturbation.heading_rad,
+        r.perturbation.sensor_noise
+    ));
+    if r.quick {
+        md.paragraph(
+            "**Quick mode**: the numbers below come from small networks and are a smoke test of the pipeline, \
+             not the paper-size result; run `modrc reproduce` without `--quick` for that.",
+        );
+    }
+
+    md.heading(2, "Training");
+    let rows: Vec<Vec<String>> = r
+        .training
+        .iter()
+        .map(|t| {
+            vec![
+                t.module.clone(),
+                t.neurons.to_string(),
+                format!("{:.4}", t.nrmse_train),
+                format!("{:.4}", t.nrmse_validation),
+                format!("{:.4}", t.nrmse_free_run),
+                format!("{:.1e}", t.ridge),
+                t.speed_inputs_nrmse.map_or("".into(), |v| format!("{v:.4}")),
+                t.degenerate.map_or("".into(), |d| if d { "yes".into() } else { "no".into() }),
+            ]
+        })
+        .collect();
+    md.table(
+        &["module", "neurons", "NRMSE train", "validation", "free-run", "ridge", "speed inputs alone", "degenerate"],
+        &rows,
+    );
+    md.paragraph(
+        "\"Speed inputs alone\" is the validation NRMSE of a linear fit of the S&CM's target on its four speed \
+         inputs only; near zero means the readout can copy its inputs (the degenerate `y ≈ y_OA + y_GS − fill`), \
+         so a low S&CM NRMSE says nothing about closed-loop behaviour.",
+    );
+
+    md.heading(2, "Fig. 5a — learned OA in an unseen room (paper: same behaviour as the teacher, from any start)");
+    let rows: Vec<Vec<String>> = r
+        .fig5a
+        .iter()
+        .enumerate()
+        .map(|(i, m)| {
+            vec![
+                (i + 1).to_string(),
+                m.steps.to_string(),
+                m.collisions.to_string(),
+                format!("{:.2}", m.distance_m),
+                m.stalled_steps.to_string(),
+                m.spinning_steps.to_string(),
+            ]
+        })
+        .collect();
+    md.table(&["start", "steps", "collisions", "distance (m)", "stalled steps", "spinning steps"], &rows);
+    let total: usize = r.fig5a.iter().map(|m| m.collisions).sum();
+    md.paragraph(&if total == 0 {
+        "As in the paper: 4000 samples in a room never seen in training without a collision, from every start.".into()
+    } else {
+        format!("**Differs from the paper**: {total} collisions in total over the starts.")
+    });
+    image(&mut md, r, "fig5a_oa", "Fig. 5a");
+
+    md.heading(2, "Fig. 5b — learned GS, target at 1 → 2 → 3 → 4 (paper: consistent goal seeking over 4000 samples)");
+    md.paragraph(&format!(
+        "{} catches in {} steps (steps between catches: {:?}); {} collisions, {:.2} m travelled. {}",
+        r.fig5b.catches,
+        r.fig5b.steps,
+        r.fig5b.steps_between_catches,
+        r.fig5b.collisions,
+        r.fig5b.distance_m,
+        if r.fig5b.catches >= 4 {
+            "As in the paper: all four successive targets are reached."
+        } else {
+            "**Differs from the paper**: fewer than the four successive targets were reached."
+        }
+    ));
+    image(&mut md, r, "fig5b_gs", "Fig. 5b");
+
+    md.heading(2, "The paper's Fig. 7 protocol, as written");
+    md.paragraph(&format!(
+        "Fill value 1 for the absent module's speed inputs, the teachers' speeds as the present module's speed \
+         inputs, teacher forcing, no noise. {}",
+        phase_line("Red-period arena, seed 0", &r.paper_protocol)
+    ));
+    let t = &r.table1;
+    md.paragraph(&format!(
+        "Over {} seeds it reaches the target in scenario 1 in {} of the runs and in scenario 2 in {} (Table I below).",
+        r.seeds,
+        t.paper_protocol_s1.success.display(),
+        t.paper_protocol_s2.success.display()
+    ));
+    image(&mut md, r, "fig8_paper_protocol", "Fig. 8 with the paper's protocol");
+
+    md.heading(2, "Ablation of the S&CM's training choices");
+    md.paragraph(&format!(
+        "Each variant is trained on the same demonstrations and first layer (S&CM at {} neurons unless named), then \
+         run for {} seeds in the red-period arena ({} steps) and in scenarios 1 and 2 (until the first catch, at most \
+         {}). Collisions and stalls are counted over all three. The score adds the success fractions (caught in \
+         the red period, reached in scenario 1, reached in scenario 2, kept moving outside the red period) and \
+         subtracts half the mean collisions per run and the fraction of runs with a stall, with the mean time to \
+         the target as a small tie-breaker.",
+        r.scale.ablation_neurons,
+        r.seeds,
+        r.scale.red_period_steps,
+        minutes_seconds(r.scale.ablation_limit_steps as f64 * 0.064)
+    ));
+    let rows: Vec<Vec<String>> = r
+        .ablation
+        .iter()
+        .map(|a| {
+            vec![
+                a.variant.name.clone(),
+                a.training.nrmse_free_run.to_string().chars().take(6).collect(),
+                if a.training.degenerate == Some(true) { "yes".into() } else { "no".into() },
+                a.catches.display(1),
+                a.caught.display(),
+                a.steps_to_first_catch.display(0),
+                a.keeps_moving.display(),
+                a.spinning_steps.display(0),
+                a.collisions.display(2),
+                a.stalled_runs.to_string(),
+                a.scenario1.success.display(),
+                time_pm(&a.scenario1.time_s),
+                a.scenario2.success.display(),
+                time_pm(&a.scenario2.time_s),
+                format!("{:.2}", a.score),
+            ]
+        })
+        .collect();
+    md.table(
+        &[
+            "variant",
+            "free-run NRMSE",
+            "degenerate",
+            "catches (red period)",
+            "runs with a catch",
+            "steps to 1st catch",
+            "keeps moving",
+            "spinning steps",
+            "collisions/run",
+            "stalled runs",
+            "scenario 1 reached",
+            "s1 time",
+            "scenario 2 reached",
+            "s2 time",
+            "score",
+        ],
+        &rows,
+    );
+    let best = r.ablation.iter().max_by(|a, b| a.score.partial_cmp(&b.score).unwrap_or(std::cmp::Ordering::Equal));
+    if let Some(b) = best {
+        md.paragraph(&format!(
+            "**Default hierarchy**: `{}` ({}), the highest score; retrained with {} S&CM neurons for the results \
+             below. It caught a target in the red period in {} of the runs, reached the target in scenario 1 in {} \
+             and in scenario 2 in {}, and kept moving outside the red period in {}.",
+            b.variant.name,
+            r.default_variant.describe(),
+            r.default_variant.neurons,
+            b.caught.display(),
+            b.scenario1.success.display(),
+            b.scenario2.success.display(),
+            b.keeps_moving.display()
+        ));
+    }
+
+    md.heading(2, "Fig. 8 / Fig. 9 — the default hierarchy with a red period");
+    md.paragraph(&format!(
+        "Paper: without red the robot combines OA with GS's turning (a wall follower near a border); when the red \
+         object appears (after 1164 samples) it drives to it, finds it again after each move, and returns to the \
+         previous behaviour when the object is removed (716 samples later). Ours: {}",
+        phase_line("seed 0", &r.fig8)
+    ));
+    let n = r.red_period_over_seeds.len();
+    let caught = r.red_period_over_seeds.iter().filter(|p| p.catches > 0).count();
+    let moving = r.red_period_over_seeds.iter().filter(|p| p.keeps_moving()).count();
+    let collisions: usize = r.red_period_over_seeds.iter().map(|p| p.collisions).sum();
+    md.paragraph(&format!(
+        "Over {n} seeds: a catch in the red period in {caught}/{n} runs, kept moving before and after it in \
+         {moving}/{n}, {collisions} collisions in total."
+    ));
+    image(&mut md, r, "fig8_hierarchy", "Fig. 8");
+    image(&mut md, r, "fig9_states", "Fig. 9");
+
+    md.heading(2, "Table I — time and distance to the target");
+    md.paragraph(&format!(
+        "Mean ± sd over the successful runs of {} seeds (the paper: 5 runs, means only); runs stop at the first \
+         catch or after {}.",
+        r.seeds,
+        minutes_seconds(r.scale.reach_limit_steps as f64 * 0.064)
+    ));
+    let paper_cells =
+        |p: (f64, f64)| vec![minutes_seconds(p.0), format!("{:.2}", p.1), "5/5 (paper)".into(), "".into()];
+    let mut rows = Vec::new();
+    for (name, ours, p) in [
+        ("RC method (default hierarchy), scenario 1", &t.rc_s1, Some(paper::RC_S1)),
+        ("RC method (default hierarchy), scenario 2", &t.rc_s2, Some(paper::RC_S2)),
+        ("vector method (teachers), scenario 1", &t.vector_s1, Some(paper::VECTOR_S1)),
+        ("vector method (teachers), scenario 2", &t.vector_s2, Some(paper::VECTOR_S2)),
+        ("vector method (learned modules), scenario 1", &t.vector_modules_s1, None),
+        ("vector method (learned modules), scenario 2", &t.vector_modules_s2, None),
+        ("RC, paper's Fig. 7 protocol, scenario 1", &t.paper_protocol_s1, None),
+        ("RC, paper's Fig. 7 protocol, scenario 2", &t.paper_protocol_s2, None),
+    ] {
+        let mut row = vec![name.to_string()];
+        row.extend(reach_cells(ours));
+        row.extend(p.map_or_else(|| vec![String::new(); 2], |p| paper_cells(p)[..2].to_vec()));
+        rows.push(row);
+    }
+    md.table(
+        &[
+            "method, scenario",
+            "time (ours)",
+            "distance m (ours)",
+            "reached",
+            "stalled runs",
+            "time (paper)",
+            "distance m (paper)",
+        ],
+        &rows,
+    );
+    let mut notes = Vec::new();
+    let rc_ok = t.rc_s1.success.fraction() >= 0.95 && t.rc_s2.success.fraction() >= 0.95;
+    notes.push(if rc_ok {
+        "As in the paper, the RC method reaches the target in both scenarios (≥ 95% of the seeds).".to_string()
+    } else {
+        format!(
+            "**Differs from the paper**: the RC method reaches the target in {} (scenario 1) and {} (scenario 2) of the seeds.",
+            t.rc_s1.success.display(),
+            t.rc_s2.success.display()
+        )
+    });
+    let v1_faster = t.vector_s1.time_s.mean < t.rc_s1.time_s.mean;
+    notes.push(if v1_faster {
+        "As in the paper, the vector method is faster in scenario 1 (nothing between robot and target).".into()
+    } else {
+        "**Differs from the paper**: the vector method is not faster than the RC method in scenario 1.".into()
+    });
+    let v2_worse = t.vector_s2.success.fraction() < t.rc_s2.success.fraction()
+        || t.vector_s2.time_s.mean > 1.5 * t.rc_s2.time_s.mean;
+    notes.push(if v2_worse {
+        format!(
+            "As in the paper, the vector method does much worse in scenario 2 (obstacle A hides the target): reached in {}.",
+            t.vector_s2.success.display()
+        )
+    } else {
+        "**Differs from the paper**: the vector method is not much slower than the RC method in scenario 2.".into()
+    });
+    md.bullets(&notes);
+    image(&mut md, r, "fig10a_scenario1", "Fig. 10a scenario 1");
+    image(&mut md, r, "fig10a_scenario2", "Fig. 10a scenario 2");
+
+    md.heading(2, "Fig. 10b — the risky configuration");
+    let rc_stalls = r.risky.rc.iter().filter(|m| m.stalled).count();
+    let v_stalls = r.risky.vector.iter().filter(|m| m.stalled).count();
+    let rc_catch = r.risky.rc.iter().filter(|m| m.catches > 0).count();
+    let v_catch = r.risky.vector.iter().filter(|m| m.catches > 0).count();
+    let rc_coll: usize = r.risky.rc.iter().map(|m| m.collisions).sum();
+    md.paragraph(&format!(
+        "Paper: the vector method's two commands cancel and the robot stops; the hierarchy avoids the obstacles. \
+         Ours over {} seeds ({} steps each): the vector method stalled in {v_stalls} runs and caught the target in \
+         {v_catch}; the default hierarchy stalled in {rc_stalls} runs, caught the target in {rc_catch}, with \
+         {rc_coll} collisions in total. {}",
+        r.risky.rc.len(),
+        r.scale.risky_steps,
+        if v_stalls > 0 && rc_stalls == 0 {
+            "As in the paper."
+        } else {
+            "**Differs from the paper** (see the counts)."
+        }
+    ));
+    image(&mut md, r, "fig10b_risky", "Fig. 10b");
+
+    md.heading(2, "Files");
+    md.bullets(&["`results.json` — every number above, machine-readable".to_string()]);
+    md.bullets(&r.plots.iter().map(|p| format!("`{p}`")).collect::<Vec<_>>());
+    md.write(path)
+}

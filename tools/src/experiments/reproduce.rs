@@ -1,0 +1,656 @@
+//! `modrc reproduce`: the paper end to end from nothing, on built-in defaults.
+//!
+//! 1. record both demonstrations (§IV, Fig. 4) and train OA and GS at the paper's sizes;
+//! 2. Fig. 5a: the OA network for 4000 steps in the unseen `oa-test` room from several starts;
+//!    Fig. 5b: the GS network in `gs-test`, the target shown at 1 → 2 → 3 → 4;
+//! 3. the S&CM trained by the paper's Fig. 7 protocol as written, run in the red-period arena;
+//! 4. an ablation over the choices Fig. 7 leaves open, ≥ 20 seeds per variant; the best variant
+//!    becomes the default hierarchy (retrained at the paper's size);
+//! 5. Fig. 8/9 with the default hierarchy; Table I (scenario 1 and 2, RC vs vector method, ≥ 20
+//!    seeds); Fig. 10a/b plots; the risky configuration over seeds;
+//! 6. `report.md`, `results.json`, PNG + SVG plots, all written atomically into `--out`.
+//!
+//! `--quick` runs the same with small reservoirs, short demonstrations and the ablation at quick
+//! size. Independent runs use both cores (rayon).
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use modrc_sim::builtin;
+use serde::Serialize;
+
+use super::closed_loop::{vector_teachers, Agent, Perturbation, Stop};
+use super::evaluate::{run_seeded, sweep, sweep_map, ReachSummary};
+use super::figures::{arena_scene, behaviour_trajectories, collision_points, fig9_series, trajectory};
+use super::metrics::RunMetrics;
+use super::pipeline::{
+    hierarchy_agent, module_agent, record_demonstrations, train_first_layer, train_scm_variant, vector_modules_agent,
+    ScmVariant, Sizes, TrainedScm,
+};
+use super::red_period::{red_period, PhaseMetrics};
+use super::stats::{SuccessRate, Summary};
+use crate::error::ToolError;
+use crate::plot::{write_scene, write_time_series, Shade};
+use crate::progress::Progress;
+use crate::report::{minutes_seconds, write_json};
+use crate::train::{Scheme, TrainReport};
+
+/// What `reproduce` is asked to do.
+#[derive(Clone, Debug)]
+pub struct ReproduceOptions {
+    /// Small reservoirs and short runs.
+    pub quick: bool,
+    /// Output directory (created if missing).
+    pub out: PathBuf,
+    /// Seeds per repeated experiment (Table I, ablation, risky); at least 20.
+    pub seeds: usize,
+    /// Seed of the demonstrations and the reservoirs.
+    pub seed: u64,
+}
+
+/// The paper's own numbers the report compares with.
+pub mod paper {
+    /// Table I, RC method, scenario 1: 4 min 11 s, 7.28 m.
+    pub const RC_S1: (f64, f64) = (251.0, 7.28);
+    /// Table I, RC method, scenario 2: 4 min 47 s, 7.82 m.
+    pub const RC_S2: (f64, f64) = (287.0, 7.82);
+    /// Table I, vector method, scenario 1: 2 min 3 s, 3.18 m.
+    pub const VECTOR_S1: (f64, f64) = (123.0, 3.18);
+    /// Table I, vector method, scenario 2: 9 min 38 s, 11.04 m.
+    pub const VECTOR_S2: (f64, f64) = (578.0, 11.04);
+}
+
+/// The scale of one reproduction.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct Scale {
+    /// Module sizes and demonstration lengths of the main results.
+    pub sizes: Sizes,
+    /// S&CM neurons of the ablation.
+    pub ablation_neurons: u32,
+    /// Step limit of a Table I run.
+    pub reach_limit_steps: usize,
+    /// Step limit of an ablation run in scenario 1 or 2.
+    pub ablation_limit_steps: usize,
+    /// Steps of the red-period runs.
+    pub red_period_steps: usize,
+    /// Steps of Fig. 5 runs.
+    pub fig5_steps: usize,
+    /// Steps of a risky-configuration run.
+    pub risky_steps: usize,
+}
+
+impl Scale {
+    fn new(quick: bool) -> Self {
+        if quick {
+            Self {
+                sizes: Sizes::QUICK,
+                ablation_neurons: Sizes::QUICK.scm_neurons,
+                reach_limit_steps: 5000,
+                ablation_limit_steps: 4000,
+                red_period_steps: 2600,
+                fig5_steps: 4000,
+                risky_steps: 2500,
+            }
+        } else {
+            Self {
+                sizes: Sizes::PAPER,
+                ablation_neurons: 300,
+                reach_limit_steps: 10_000,
+                ablation_limit_steps: 4000,
+                red_period_steps: 2600,
+                fig5_steps: 4000,
+                risky_steps: 3000,
+            }
+        }
+    }
+}
+
+/// Training figures of one module.
+#[derive(Clone, Debug, Serialize)]
+pub struct TrainingSummary {
+    /// Module name.
+    pub module: String,
+    /// Neurons.
+    pub neurons: usize,
+    /// Teacher-forced NRMSE on the training rows.
+    pub nrmse_train: f64,
+    /// Teacher-forced NRMSE on held-out rows.
+    pub nrmse_validation: f64,
+    /// Free-run NRMSE on held-out rows.
+    pub nrmse_free_run: f64,
+    /// Chosen ridge (per sample).
+    pub ridge: f64,
+    /// For the S&CM: validation NRMSE of a linear fit on the speed inputs alone.
+    pub speed_inputs_nrmse: Option<f64>,
+    /// For the S&CM: whether the fit is degenerate (copies its inputs).
+    pub degenerate: Option<bool>,
+}
+
+impl TrainingSummary {
+    fn of(module: &str, neurons: usize, r: &TrainReport) -> Self {
+        Self {
+            module: module.into(),
+            neurons,
+            nrmse_train: r.nrmse_train,
+            nrmse_validation: r.nrmse_validation,
+            nrmse_free_run: r.nrmse_free_run,
+            ridge: r.ridge,
+            speed_inputs_nrmse: None,
+            degenerate: None,
+        }
+    }
+
+    fn of_scm(t: &TrainedScm, neurons: usize) -> Self {
+        Self {
+            speed_inputs_nrmse: Some(t.speed_inputs_nrmse),
+            degenerate: Some(t.degenerate.is_some()),
+            ..Self::of("scm", neurons, &t.report)
+        }
+    }
+}
+
+/// One ablation variant's closed-loop results.
+#[derive(Clone, Debug, Serialize)]
+pub struct AblationRow {
+    /// The variant.
+    pub variant: ScmVariant,
+    /// Its training figures.
+    pub training: TrainingSummary,
+    /// Red-period arena: catches per run.
+    pub catches: Summary,
+    /// Red-period arena: runs with at least one catch.
+    pub caught: SuccessRate,
+    /// Red-period arena: steps from the object's appearance to the first catch.
+    pub steps_to_first_catch: Summary,
+    /// Collisions per run over all its runs (red period, scenario 1, 2).
+    pub collisions: Summary,
+    /// Runs with a stall over all its runs.
+    pub stalled_runs: usize,
+    /// Red-period arena: spinning steps per run.
+    pub spinning_steps: Summary,
+    /// Red-period arena: runs that keep moving before and after the red period.
+    pub keeps_moving: SuccessRate,
+    /// Red-period arena: fraction of GS-like steps during / outside the red period.
+    pub gs_fraction_during: Summary,
+    /// Fraction of GS-like steps before the red period.
+    pub gs_fraction_before: Summary,
+    /// Scenario 1 reach.
+    pub scenario1: ReachSummary,
+    /// Scenario 2 reach.
+    pub scenario2: ReachSummary,
+    /// Score used to pick the default (higher is better).
+    pub score: f64,
+}
+
+/// Everything `results.json` holds.
+#[derive(Clone, Debug, Serialize)]
+pub struct Results {
+    /// Quick or paper size.
+    pub quick: bool,
+    /// Seeds per repeated experiment.
+    pub seeds: usize,
+    /// The scale used.
+    pub scale: Scale,
+    /// How runs vary with the seed.
+    pub perturbation: PerturbationJson,
+    /// Training figures: OA, GS, the paper's S&CM, the default S&CM.
+    pub training: Vec<TrainingSummary>,
+    /// Fig. 5a: the OA network in the unseen room, one run per start pose.
+    pub fig5a: Vec<RunMetrics>,
+    /// Fig. 5b: the GS network in the test room.
+    pub fig5b: RunMetrics,
+    /// The paper's Fig. 7 protocol in the red-period arena (seed 0).
+    pub paper_protocol: PhaseMetrics,
+    /// The ablation, one row per variant.
+    pub ablation: Vec<AblationRow>,
+    /// Name of the default variant (the ablation's best).
+    pub default_variant: ScmVariant,
+    /// Fig. 8/9: the default hierarchy in the red-period arena (seed 0).
+    pub fig8: PhaseMetrics,
+    /// The default hierarchy in the red-period arena over seeds.
+    pub red_period_over_seeds: Vec<PhaseMetrics>,
+    /// Table I.
+    pub table1: Table1,
+    /// Fig. 10b over seeds.
+    pub risky: Risky,
+    /// Every plot written (relative to the output directory).
+    pub plots: Vec<String>,
+    /// Wall-clock seconds of the whole reproduction.
+    pub wall_clock_s: f64,
+}
+
+/// [`Perturbation`] as JSON.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct PerturbationJson {
+    /// Start position offset bound, metres.
+    pub position_m: f64,
+    /// Start heading offset bound, radians.
+    pub heading_rad: f64,
+    /// Distance sensor noise σ, 0..255 units.
+    pub sensor_noise: f64,
+}
+
+/// Table I over seeds.
+#[derive(Clone, Debug, Serialize)]
+pub struct Table1 {
+    /// RC (default hierarchy), scenario 1.
+    pub rc_s1: ReachSummary,
+    /// RC, scenario 2.
+    pub rc_s2: ReachSummary,
+    /// Vector method over the teachers, scenario 1.
+    pub vector_s1: ReachSummary,
+    /// Vector method over the teachers, scenario 2.
+    pub vector_s2: ReachSummary,
+    /// Vector method over the learned modules, scenario 1.
+    pub vector_modules_s1: ReachSummary,
+    /// Vector method over the learned modules, scenario 2.
+    pub vector_modules_s2: ReachSummary,
+    /// The paper's hierarchy protocol, scenario 1.
+    pub paper_protocol_s1: ReachSummary,
+    /// The paper's hierarchy protocol, scenario 2.
+    pub paper_protocol_s2: ReachSummary,
+}
+
+/// Fig. 10b over seeds.
+#[derive(Clone, Debug, Serialize)]
+pub struct Risky {
+    /// Default hierarchy.
+    pub rc: Vec<RunMetrics>,
+    /// Vector method over the teachers.
+    pub vector: Vec<RunMetrics>,
+}
+
+/// Whether the long ablation list was asked for (`MODRC_FULL_ABLATION=1`); it takes about an
+/// hour at the paper's sizes, so by default both modes run the short list.
+pub fn full_ablation_requested() -> bool {
+    std::env::var("MODRC_FULL_ABLATION").is_ok_and(|v| v == "1")
+}
+
+/// The ablation's variants around the paper's protocol: a short list by default, the long one
+/// (fill, speed source, noises, direct inputs, size, data length, weight scheme) on request.
+pub fn ablation_variants(neurons: u32, full: bool) -> Vec<ScmVariant> {
+    let paper = ScmVariant::paper(neurons);
+    let v = |name: &str, f: &dyn Fn(&mut ScmVariant)| {
+        let mut x = ScmVariant { name: name.into(), ..paper.clone() };
+        f(&mut x);
+        x
+    };
+    let best_guess = |x: &mut ScmVariant| {
+        x.fill = 0.0;
+        x.speeds_from_modules = true;
+        x.feedback_noise = 0.1;
+        x.red_gated = true;
+    };
+    if !full {
+        return vec![
+            paper.clone(),
+            v("fill 0, module speeds, y_prev noise 0.1 (Fig. 7)", &|x| {
+                best_guess(x);
+                x.red_gated = false;
+            }),
+            v("red-gated, fill 0, module speeds, y_prev noise 0.1", &best_guess),
+            v("red-gated, fill 1, teacher speeds", &|x| x.red_gated = true),
+        ];
+    }
+    vec![
+        paper.clone(),
+        v("fill 0", &|x| x.fill = 0.0),
+        v("fill 0, y_prev noise 0.1", &|x| {
+            x.fill = 0.0;
+            x.feedback_noise = 0.1;
+        }),
+        v("fill 1, module speeds", &|x| x.speeds_from_modules = true),
+        v("fill 0, module speeds", &|x| {
+            x.fill = 0.0;
+            x.speeds_from_modules = true;
+        }),
+        v("fill 0, module speeds, y_prev noise 0.1", &|x| {
+            best_guess(x);
+            x.red_gated = false;
+        }),
+        v("red-gated, fill 1, teacher speeds", &|x| x.red_gated = true),
+        v("red-gated, fill 0, teacher speeds", &|x| {
+            x.red_gated = true;
+            x.fill = 0.0;
+        }),
+        v("red-gated, fill 0, module speeds, y_prev noise 0.1", &best_guess),
+        v("red-gated best + input noise 0.3", &|x| {
+            best_guess(x);
+            x.input_noise = 0.3;
+        }),
+        v("red-gated best, no direct inputs", &|x| {
+            best_guess(x);
+            x.direct_inputs = false;
+        }),
+        v("red-gated best, half the data", &|x| {
+            best_guess(x);
+            x.data_fraction = 0.5;
+        }),
+        v(&format!("red-gated best, {} neurons", (neurons / 2).max(20)), &|x| {
+            best_guess(x);
+            x.neurons = (neurons / 2).max(20);
+        }),
+        v("red-gated best, uniform Q15 weights", &|x| {
+            best_guess(x);
+            x.q15 = true;
+        }),
+    ]
+}
+
+fn seeds(count: usize) -> Vec<u64> {
+    (0..count as u64).collect()
+}
+
+/// The perturbation of repeated runs: ±5 cm, ±0.25 rad, σ = 2 on the distance values.
+pub const PERTURBATION: Perturbation = Perturbation { position_m: 0.05, heading_rad: 0.25, sensor_noise: 2.0 };
+
+struct Ctx<'a> {
+    out: &'a Path,
+    plots: Vec<String>,
+}
+
+impl Ctx<'_> {
+    fn scene(&mut self, scene: &crate::plot::Scene, name: &str) -> Result<(), ToolError> {
+        let [png, svg] = write_scene(scene, &self.out.join(name)).map_err(|e| ToolError::Simulation(e.to_string()))?;
+        self.push(&png);
+        self.push(&svg);
+        Ok(())
+    }
+
+    fn series(&mut self, ts: &crate::plot::TimeSeries, name: &str) -> Result<(), ToolError> {
+        let [png, svg] =
+            write_time_series(ts, &self.out.join(name)).map_err(|e| ToolError::Simulation(e.to_string()))?;
+        self.push(&png);
+        self.push(&svg);
+        Ok(())
+    }
+
+    fn push(&mut self, p: &Path) {
+        let rel = p.strip_prefix(self.out).unwrap_or(p);
+        self.plots.push(rel.to_string_lossy().into_owned());
+    }
+}
+
+fn arena(name: &str) -> Result<modrc_sim::Arena, ToolError> {
+    builtin::arena(name).map_err(|e| ToolError::Simulation(e.to_string()))
+}
+
+fn finite_or(v: f64, fallback: f64) -> f64 {
+    if v.is_finite() {
+        v
+    } else {
+        fallback
+    }
+}
+
+fn score(row: &AblationRow) -> f64 {
+    let runs = (row.caught.trials + row.scenario1.success.trials + row.scenario2.success.trials).max(1) as f64;
+    let collision_rate = row.collisions.mean.max(0.0);
+    row.caught.fraction() + row.scenario1.success.fraction() + row.scenario2.success.fraction() + row.keeps_moving.fraction()
+        - 0.5 * collision_rate
+        - row.stalled_runs as f64 / runs
+        // Faster is better, a small tie-breaker (at most 0.1).
+        - 0.1 * ((finite_or(row.scenario1.time_s.mean, 1000.0) + finite_or(row.scenario2.time_s.mean, 1000.0)) / 2000.0)
+            .clamp(0.0, 1.0)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn evaluate_variant(
+    variant: &ScmVariant,
+    scm: &TrainedScm,
+    oa: &crate::dyn_esn::DynEsn,
+    gs: &crate::dyn_esn::DynEsn,
+    scale: &Scale,
+    seed_list: &[u64],
+    progress: &Progress,
+) -> Result<AblationRow, ToolError> {
+    let agent = hierarchy_agent(oa, gs, &scm.esn, 0)?;
+    let red = arena("hierarchy")?;
+    let period = red_period(&red).unwrap_or((0, u64::MAX));
+    let phases = sweep_map(
+        &red,
+        &agent,
+        seed_list,
+        &PERTURBATION,
+        Stop::steps(scale.red_period_steps),
+        progress,
+        &format!("ablation {}: red period", variant.name),
+        |e| (PhaseMetrics::of(e, period), RunMetrics::of(e, "hierarchy")),
+    )?;
+    let reach = |name: &str| -> Result<(Vec<RunMetrics>, ReachSummary), ToolError> {
+        let stop = Stop { max_steps: scale.ablation_limit_steps, after_catches: Some(1) };
+        let runs = sweep(
+            &arena(name)?,
+            &agent,
+            seed_list,
+            &PERTURBATION,
+            stop,
+            progress,
+            &format!("ablation {}: {name}", variant.name),
+        )?;
+        let s = ReachSummary::of(&runs, scale.ablation_limit_steps as f64 * 0.064);
+        Ok((runs, s))
+    };
+    let (s1_runs, s1) = reach("scenario1")?;
+    let (s2_runs, s2) = reach("scenario2")?;
+    let all: Vec<&RunMetrics> = phases.iter().map(|(_, r)| r).chain(&s1_runs).chain(&s2_runs).collect();
+    let mut row = AblationRow {
+        variant: variant.clone(),
+        training: TrainingSummary::of_scm(scm, variant.neurons as usize),
+        catches: Summary::of(phases.iter().map(|(p, _)| p.catches as f64)),
+        caught: SuccessRate::of(phases.iter().map(|(p, _)| p.catches > 0)),
+        steps_to_first_catch: Summary::of(phases.iter().filter_map(|(p, _)| p.steps_to_first_catch.map(|s| s as f64))),
+        collisions: Summary::of(all.iter().map(|r| r.collisions as f64)),
+        stalled_runs: all.iter().filter(|r| r.stalled).count(),
+        spinning_steps: Summary::of(phases.iter().map(|(_, r)| r.spinning_steps as f64)),
+        keeps_moving: SuccessRate::of(phases.iter().map(|(p, _)| p.keeps_moving())),
+        gs_fraction_during: Summary::of(phases.iter().map(|(p, _)| p.during.gs_fraction)),
+        gs_fraction_before: Summary::of(phases.iter().map(|(p, _)| p.before.gs_fraction)),
+        scenario1: s1,
+        scenario2: s2,
+        score: 0.0,
+    };
+    row.score = score(&row);
+    Ok(row)
+}
+
+/// Runs the whole reproduction and writes its outputs; returns the results.
+pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Results, ToolError> {
+    let started = Instant::now();
+    let scale = Scale::new(options.quick);
+    let sizes = scale.sizes;
+    let seed_list = seeds(options.seeds.max(20));
+    std::fs::create_dir_all(&options.out).map_err(|e| ToolError::io(&options.out, e))?;
+    let mut ctx = Ctx { out: &options.out, plots: Vec::new() };
+    let note = |s: &str| progress.note(s);
+
+    // 1. Demonstrations and the first layer.
+    note(&format!("recording demonstrations ({} + {} steps)", sizes.oa_rows, sizes.gs_rows));
+    let demos = record_demonstrations(&sizes, options.seed, progress)?;
+    note(&format!("training OA ({}) and GS ({})", sizes.oa_neurons, sizes.gs_neurons));
+    let (oa, gs) = train_first_layer(&demos, &sizes, Scheme::NormalF32, options.seed, progress)?;
+    let mut training = vec![
+        TrainingSummary::of("oa", sizes.oa_neurons as usize, &oa.report),
+        TrainingSummary::of("gs", sizes.gs_neurons as usize, &gs.report),
+    ];
+
+    // 2. Fig. 5.
+    note("Fig. 5a/5b");
+    let oa_test = arena("oa-test")?;
+    let oa_agent = module_agent(&oa.esn)?;
+    let starts = Perturbation { position_m: 0.45, heading_rad: std::f64::consts::PI, sensor_noise: 0.0 };
+    let start_seeds: Vec<u64> = (0..4).collect();
+    let fig5a_runs: Vec<_> = start_seeds
+        .iter()
+        .map(|&s| {
+            let p = if s == 0 { Perturbation::NONE } else { starts };
+            run_seeded(&oa_test, &oa_agent, s, &p, Stop::steps(scale.fig5_steps))
+        })
+        .collect::<Result<_, _>>()?;
+    let fig5a: Vec<RunMetrics> = fig5a_runs.iter().map(|e| RunMetrics::of(e, "learned OA")).collect();
+    let mut scene = arena_scene(&oa_test, "Fig. 5a: learned OA network, unseen room, 4000 steps from 4 starts");
+    let shades = [Shade::Black, Shade::Gray, Shade::Blue, Shade::Green];
+    for (i, e) in fig5a_runs.iter().enumerate() {
+        scene.trajectories.push(trajectory(e, shades[i % 4], &format!("start {}", i + 1)));
+        scene.crosses.extend(collision_points(e));
+    }
+    ctx.scene(&scene, "fig5a_oa")?;
+
+    let gs_test = arena("gs-test")?;
+    let fig5b_run =
+        run_seeded(&gs_test, &module_agent(&gs.esn)?, 0, &Perturbation::NONE, Stop::steps(scale.fig5_steps))?;
+    let fig5b = RunMetrics::of(&fig5b_run, "learned GS");
+    let mut scene = arena_scene(&gs_test, "Fig. 5b: learned GS network, target at 1 → 2 → 3 → 4");
+    scene.trajectories.push(trajectory(&fig5b_run, Shade::Black, "learned GS"));
+    ctx.scene(&scene, "fig5b_gs")?;
+
+    // 3. The paper's protocol.
+    let red = arena("hierarchy")?;
+    let period = red_period(&red).unwrap_or((0, u64::MAX));
+    note(&format!("S&CM by the paper's Fig. 7 protocol ({} neurons)", sizes.scm_neurons));
+    let paper_variant = ScmVariant::paper(sizes.scm_neurons);
+    let paper_scm = train_scm_variant(&demos, &oa.esn, &gs.esn, &paper_variant, options.seed, progress)?;
+    training.push(TrainingSummary {
+        module: "scm (paper protocol)".into(),
+        ..TrainingSummary::of_scm(&paper_scm, sizes.scm_neurons as usize)
+    });
+    let paper_agent = hierarchy_agent(&oa.esn, &gs.esn, &paper_scm.esn, options.seed)?;
+    let paper_run = run_seeded(&red, &paper_agent, 0, &Perturbation::NONE, Stop::steps(scale.red_period_steps))?;
+    let paper_protocol = PhaseMetrics::of(&paper_run, period);
+    let mut scene = arena_scene(&red, "Fig. 8, paper's Fig. 7 protocol (fill 1, teacher speeds)");
+    scene.trajectories = behaviour_trajectories(&paper_run);
+    ctx.scene(&scene, "fig8_paper_protocol")?;
+
+    // 4. Ablation.
+    let variants = ablation_variants(scale.ablation_neurons, full_ablation_requested());
+    let mut ablation = Vec::new();
+    for v in &variants {
+        note(&format!("ablation: {} ({})", v.name, v.describe()));
+        let scm = train_scm_variant(&demos, &oa.esn, &gs.esn, v, options.seed, &Progress::hidden())?;
+        ablation.push(evaluate_variant(v, &scm, &oa.esn, &gs.esn, &scale, &seed_list, progress)?);
+    }
+    let best = ablation
+        .iter()
+        .max_by(|a, b| a.score.partial_cmp(&b.score).unwrap_or(std::cmp::Ordering::Equal))
+        .map(|r| r.variant.clone())
+        .unwrap_or_else(|| paper_variant.clone());
+    let default_variant = ScmVariant {
+        neurons: if best.neurons == scale.ablation_neurons { sizes.scm_neurons } else { best.neurons },
+        ..best
+    };
+    note(&format!("default hierarchy: {} at {} neurons", default_variant.name, default_variant.neurons));
+    let default_scm = train_scm_variant(&demos, &oa.esn, &gs.esn, &default_variant, options.seed, progress)?;
+    training.push(TrainingSummary {
+        module: "scm (default)".into(),
+        ..TrainingSummary::of_scm(&default_scm, default_variant.neurons as usize)
+    });
+    let rc = hierarchy_agent(&oa.esn, &gs.esn, &default_scm.esn, options.seed)?;
+
+    // 5. Fig. 8/9.
+    note("Fig. 8/9");
+    let fig8_run = run_seeded(&red, &rc, 0, &Perturbation::NONE, Stop::steps(scale.red_period_steps))?;
+    let fig8 = PhaseMetrics::of(&fig8_run, period);
+    let mut scene = arena_scene(&red, "Fig. 8: default hierarchy with a red period (black OA, gray GS)");
+    scene.trajectories = behaviour_trajectories(&fig8_run);
+    scene.crosses = collision_points(&fig8_run);
+    ctx.scene(&scene, "fig8_hierarchy")?;
+    ctx.series(
+        &fig9_series(&fig8_run, "Fig. 9: S&CM states (a) and coordinates (b); lines: red appears, caught, removed"),
+        "fig9_states",
+    )?;
+    let red_period_over_seeds = sweep_map(
+        &red,
+        &rc,
+        &seed_list,
+        &PERTURBATION,
+        Stop::steps(scale.red_period_steps),
+        progress,
+        "red period over seeds",
+        |e| PhaseMetrics::of(e, period),
+    )?;
+
+    // 6. Table I.
+    note("Table I");
+    let stop = Stop { max_steps: scale.reach_limit_steps, after_catches: Some(1) };
+    let limit_s = scale.reach_limit_steps as f64 * 0.064;
+    let vector = vector_teachers();
+    let vector_mod = vector_modules_agent(&oa.esn, &gs.esn)?;
+    let s1 = arena("scenario1")?;
+    let s2 = arena("scenario2")?;
+    let reach = |a: &modrc_sim::Arena, agent: &Agent, label: &str| -> Result<ReachSummary, ToolError> {
+        Ok(ReachSummary::of(&sweep(a, agent, &seed_list, &PERTURBATION, stop, progress, label)?, limit_s))
+    };
+    let table1 = Table1 {
+        rc_s1: reach(&s1, &rc, "Table I: RC, scenario 1")?,
+        rc_s2: reach(&s2, &rc, "Table I: RC, scenario 2")?,
+        vector_s1: reach(&s1, &vector, "Table I: vector, scenario 1")?,
+        vector_s2: reach(&s2, &vector, "Table I: vector, scenario 2")?,
+        vector_modules_s1: reach(&s1, &vector_mod, "Table I: vector (modules), s1")?,
+        vector_modules_s2: reach(&s2, &vector_mod, "Table I: vector (modules), s2")?,
+        paper_protocol_s1: reach(&s1, &paper_agent, "Table I: paper protocol, s1")?,
+        paper_protocol_s2: reach(&s2, &paper_agent, "Table I: paper protocol, s2")?,
+    };
+    for (a, name, title) in [
+        (&s1, "fig10a_scenario1", "Fig. 10a, scenario 1: RC (gray) vs vector method (black)"),
+        (&s2, "fig10a_scenario2", "Fig. 10a, scenario 2 (obstacle A): RC (gray) vs vector method (black)"),
+    ] {
+        let mut scene = arena_scene(a, title);
+        let e_rc = run_seeded(a, &rc, 0, &Perturbation::NONE, stop)?;
+        let e_v = run_seeded(a, &vector, 0, &Perturbation::NONE, stop)?;
+        scene.trajectories.push(trajectory(&e_v, Shade::Black, "vector method"));
+        scene.trajectories.push(trajectory(&e_rc, Shade::Gray, "RC hierarchy"));
+        ctx.scene(&scene, name)?;
+    }
+
+    // 7. Fig. 10b.
+    note("Fig. 10b");
+    let risky_arena = arena("risky")?;
+    let risky_stop = Stop::steps(scale.risky_steps);
+    let risky = Risky {
+        rc: sweep(&risky_arena, &rc, &seed_list, &PERTURBATION, risky_stop, progress, "risky: RC")?,
+        vector: sweep(&risky_arena, &vector, &seed_list, &PERTURBATION, risky_stop, progress, "risky: vector")?,
+    };
+    let mut scene = arena_scene(&risky_arena, "Fig. 10b: risky configuration, RC (gray) vs vector method (black)");
+    let e_rc = run_seeded(&risky_arena, &rc, 0, &Perturbation::NONE, risky_stop)?;
+    let e_v = run_seeded(&risky_arena, &vector, 0, &Perturbation::NONE, risky_stop)?;
+    scene.trajectories.push(trajectory(&e_v, Shade::Black, "vector method"));
+    scene.trajectories.push(trajectory(&e_rc, Shade::Gray, "RC hierarchy"));
+    ctx.scene(&scene, "fig10b_risky")?;
+
+    let results = Results {
+        quick: options.quick,
+        seeds: seed_list.len(),
+        scale,
+        perturbation: PerturbationJson {
+            position_m: PERTURBATION.position_m,
+            heading_rad: PERTURBATION.heading_rad,
+            sensor_noise: PERTURBATION.sensor_noise,
+        },
+        training,
+        fig5a,
+        fig5b,
+        paper_protocol,
+        ablation,
+        default_variant,
+        fig8,
+        red_period_over_seeds,
+        table1,
+        risky,
+        plots: ctx.plots.clone(),
+        wall_clock_s: started.elapsed().as_secs_f64(),
+    };
+    write_json(&options.out.join("results.json"), &results)
+        .map_err(|e| ToolError::io(options.out.join("results.json"), e))?;
+    super::report_md::write_report(&results, &options.out.join("report.md"))
+        .map_err(|e| ToolError::io(options.out.join("report.md"), e))?;
+    Ok(results)
+}
+
+/// `mean ± sd` of a time summary in the paper's `4m 11s` style.
+pub fn time_pm(s: &Summary) -> String {
+    if s.count == 0 {
+        "—".into()
+    } else {
+        format!("{} ± {}", minutes_seconds(s.mean), minutes_seconds(s.sd))
+    }
+}

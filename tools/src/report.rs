@@ -1,0 +1,136 @@
+//! The reproduction's written outputs: `report.md` (Markdown, each result beside the paper's) and
+//! `results.json` (machine-readable), both written atomically.
+//!
+//! [`Markdown`] is a small builder for headings, paragraphs, tables and images; [`write_atomic`]
+//! and [`write_json`] write a file through a temporary file in the same directory and a rename,
+//! so a reader never sees a half-written file.
+
+use std::fmt::Write as _;
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+
+/// Writes `bytes` to `path` atomically: a temporary file in the same directory, synced, renamed.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let mut tmp = tempfile::Builder::new().prefix(".modrc-").tempfile_in(dir)?;
+    tmp.write_all(bytes)?;
+    tmp.as_file().sync_all()?;
+    tmp.persist(path).map(|_| ()).map_err(|e| e.error)
+}
+
+/// Serialises `value` as pretty JSON and writes it atomically.
+pub fn write_json<T: serde::Serialize>(path: &Path, value: &T) -> std::io::Result<()> {
+    let mut text = serde_json::to_string_pretty(value).map_err(std::io::Error::other)?;
+    text.push('\n');
+    write_atomic(path, text.as_bytes())
+}
+
+/// A Markdown document built piece by piece.
+#[derive(Clone, Debug, Default)]
+pub struct Markdown {
+    text: String,
+}
+
+impl Markdown {
+    /// An empty document.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// A heading of `level` (1 = `#`).
+    pub fn heading(&mut self, level: usize, title: &str) -> &mut Self {
+        let _ = writeln!(self.text, "{} {}\n", "#".repeat(level.clamp(1, 6)), title);
+        self
+    }
+
+    /// A paragraph (a blank line after it).
+    pub fn paragraph(&mut self, text: &str) -> &mut Self {
+        let _ = writeln!(self.text, "{}\n", text.trim_end());
+        self
+    }
+
+    /// A bulleted list.
+    pub fn bullets<S: AsRef<str>>(&mut self, items: &[S]) -> &mut Self {
+        for item in items {
+            let _ = writeln!(self.text, "- {}", item.as_ref());
+        }
+        self.text.push('\n');
+        self
+    }
+
+    /// A table; `|` in cells is escaped.
+    pub fn table<S: AsRef<str>>(&mut self, header: &[&str], rows: &[Vec<S>]) -> &mut Self {
+        let esc = |s: &str| s.replace('|', "\\|");
+        let _ = writeln!(self.text, "| {} |", header.iter().map(|h| esc(h)).collect::<Vec<_>>().join(" | "));
+        let _ = writeln!(self.text, "|{}", "---|".repeat(header.len()));
+        for row in rows {
+            let _ = writeln!(self.text, "| {} |", row.iter().map(|c| esc(c.as_ref())).collect::<Vec<_>>().join(" | "));
+        }
+        self.text.push('\n');
+        self
+    }
+
+    /// An image link to a file relative to the report.
+    pub fn image(&mut self, alt: &str, relative_path: &str) -> &mut Self {
+        let _ = writeln!(self.text, "![{alt}]({relative_path})\n");
+        self
+    }
+
+    /// A verbatim block (e.g. a command line).
+    pub fn code(&mut self, text: &str) -> &mut Self {
+        let _ = writeln!(self.text, "```\n{}\n```\n", text.trim_end());
+        self
+    }
+
+    /// The document so far.
+    pub fn as_str(&self) -> &str {
+        &self.text
+    }
+
+    /// Writes the document atomically.
+    pub fn write(&self, path: &Path) -> std::io::Result<()> {
+        write_atomic(path, self.text.as_bytes())
+    }
+}
+
+/// Seconds as the paper writes them: `4m 11s`.
+pub fn minutes_seconds(seconds: f64) -> String {
+    if !seconds.is_finite() {
+        return "—".into();
+    }
+    let total = seconds.round().max(0.0) as u64;
+    format!("{}m {:02}s", total / 60, total % 60)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn markdown_table_escapes_pipes() {
+        let mut md = Markdown::new();
+        md.heading(2, "T").table(&["a", "b"], &[vec!["1|2".to_string(), "3".to_string()]]);
+        assert_eq!(md.as_str(), "## T\n\n| a | b |\n|---|---|\n| 1\\|2 | 3 |\n\n");
+    }
+
+    #[test]
+    fn minutes_seconds_matches_the_paper_style() {
+        assert_eq!(minutes_seconds(251.0), "4m 11s");
+        assert_eq!(minutes_seconds(578.4), "9m 38s");
+        assert_eq!(minutes_seconds(f64::NAN), "—");
+    }
+
+    #[test]
+    fn atomic_write_replaces_and_leaves_no_temporaries() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("r.json");
+        write_json(&p, &vec![1, 2]).unwrap();
+        write_json(&p, &vec![3]).unwrap();
+        let v: Vec<i32> = serde_json::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap();
+        assert_eq!(v, vec![3]);
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+    }
+}

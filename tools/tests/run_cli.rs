@@ -1,0 +1,91 @@
+//! `modrc run` through the binary: metrics, trace and plot files, and its error paths.
+
+use std::process::Command;
+
+fn modrc(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_modrc")).args(args).output().expect("modrc runs")
+}
+
+#[test]
+fn run_writes_metrics_trace_and_plot() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().to_str().unwrap();
+    let o = modrc(&[
+        "run",
+        "--arena",
+        "gs-test",
+        "--controller",
+        "teacher-gs",
+        "--steps",
+        "1500",
+        "--out",
+        out,
+        "--trace",
+        "--plot",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(stdout.contains("catches"), "{stdout}");
+    let m: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("metrics.json")).unwrap()).unwrap();
+    assert!(m["catches"].as_u64().unwrap() >= 1, "{m}");
+    assert_eq!(m["steps"].as_u64(), Some(1500));
+    let trace = std::fs::read_to_string(dir.path().join("trace.csv")).unwrap();
+    assert_eq!(trace.lines().count(), 1501);
+    assert_eq!(&std::fs::read(dir.path().join("plot.png")).unwrap()[..8], b"\x89PNG\r\n\x1a\n");
+    assert!(std::fs::read_to_string(dir.path().join("plot.svg")).unwrap().trim_end().ends_with("</svg>"));
+}
+
+#[test]
+fn vector_method_stalls_in_the_risky_configuration() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = modrc(&[
+        "-q",
+        "run",
+        "--arena",
+        "risky",
+        "--controller",
+        "vector-teachers",
+        "--steps",
+        "1500",
+        "--out",
+        dir.path().to_str().unwrap(),
+    ]);
+    assert!(o.status.success());
+    let m: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("metrics.json")).unwrap()).unwrap();
+    assert_eq!(m["stalled"].as_bool(), Some(true), "{m}");
+    assert_eq!(m["catches"].as_u64(), Some(0));
+}
+
+#[test]
+fn run_rejects_bad_input_with_specific_errors() {
+    let cases: [(&[&str], &str); 4] = [
+        (&["run", "--arena", "nowhere"], "nowhere"),
+        (&["run", "--controller", "module"], "--blob"),
+        (
+            &[
+                "run",
+                "--controller",
+                "hierarchy",
+                "--oa-blob",
+                "/nonexistent/oa.blob",
+                "--gs-blob",
+                "x",
+                "--scm-blob",
+                "y",
+            ],
+            "oa.blob",
+        ),
+        (&["run", "--trace"], "--out"),
+    ];
+    for (args, needle) in cases {
+        let o = modrc(args);
+        assert!(!o.status.success(), "{args:?} should fail");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+    let o = modrc(&["reproduce", "--seeds", "5"]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("20"));
+}
