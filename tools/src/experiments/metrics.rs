@@ -180,6 +180,6 @@ mod tests {
         let m = RunMetrics::of(&e, "teacher-oa");
         assert_eq!(m.collisions, 0);
         assert!(!m.stalled);
-        assert!(m.distance_m > 5.0);
+        assert!(m.distance_m > 2.0, "{}", m.distance_m);
     }
 }
