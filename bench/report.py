@@ -246,7 +246,7 @@ def build(args):
     # Lockstep.
     lines += ["### Lockstep groups — R robots sharing one network, one pass over the weights per step", ""]
     lines += [
-        "| network | form | R | time per group step | per robot-step | robot-steps/s | vs R = 1 | best ReservoirPy per step ÷ modrc per robot-step |",
+        "| network | form | R | time per group step | per robot-step | robot-steps/s | vs one robot's own step | best ReservoirPy per step ÷ modrc per robot-step |",
         "|---|---|---|---|---|---|---|---|",
     ]
     py_scm = [f for f in (rpy("reservoirpy/dense/f64/1200x20"), rpy("reservoirpy/dense/f32/1200x20"),
@@ -256,7 +256,9 @@ def build(args):
     for net, ref in (("scm", best_py_scm), ("hierarchy", best2)):
         for form, src in (("f32", crit), ("q15", crit), ("f32, native", native), ("q15, native", native)):
             key_form = form.split(",")[0]
-            one_fig = src.get(f"lockstep-{net}-{key_form}/1")
+            # The one-robot figure: the plain single-robot step (case 1 at 1200 / case 2).
+            one_key = f"case1/modrc-dense-{key_form}/1200" if net == "scm" else f"case2/modrc-dense-{key_form}"
+            one_fig = src.get(one_key)
             for r in (1, 2, 4, 8, 16):
                 fig = src.get(f"lockstep-{net}-{key_form}/{r}")
                 if not fig:
@@ -270,7 +272,13 @@ def build(args):
                     f"| {label} | {form} | {r} | {fig.us()} | {per * 1e6:,.1f} µs | {1 / per:,.0f} | "
                     f"{fmt_ratio(speed)} | {fmt_ratio(vs_py)} |"
                 )
-    lines.append("")
+    lines += [
+        "",
+        "\"vs one robot's own step\" is the plain single-robot step of the same form and build (case 1 at "
+        "1200/20, or case 2; no native case 2 was run) divided by the lockstep time per robot-step. "
+        "R = 1 runs the lockstep kernel itself, which re-reads each 32-row panel from L2 four times.",
+        "",
+    ]
 
     # Profile.
     prof = [

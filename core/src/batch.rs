@@ -2,15 +2,17 @@
 //!
 //! Evaluating one trained network many times — Table I's five runs per scenario, parameter sweeps,
 //! many seeds of noise — steps `R` independent robots that share every weight. Stepping them one
-//! after the other streams the recurrent matrix once per robot; at the paper's sizes that stream is
-//! the whole cost (the 1200-neuron S&CM matrix is 5.76 MB in f32, beyond a core's L2 cache). The
-//! lockstep types here read each weight once per step and apply it to all `R` states.
+//! after the other streams the recurrent matrix once per robot (the 1200-neuron S&CM matrix is
+//! 5.76 MB in f32, beyond a core's L2 cache). The lockstep types here read each weight once per
+//! step and apply it to all `R` states. That pays where a step is bound by reading the weights;
+//! where the arithmetic is the bound (the default x86-64 target, see `BENCHMARKS.md`) it does not.
 //!
 //! ## Promises
 //! * **Bit-identical per robot**: robot `r` of a lockstep type produces exactly the bits the
-//!   single-robot type ([`Reservoir`](crate::reservoir::Reservoir), [`Esn`], [`Hierarchy`](crate::Hierarchy)) produces
-//!   on the same inputs. Every element is computed with the summation order of [`crate::kernel`];
-//!   only the order in which *different* elements are computed changes. Tests compare bits.
+//!   single-robot type ([`Reservoir`](crate::reservoir::Reservoir), [`Esn`],
+//!   [`Hierarchy`](crate::Hierarchy)) produces on the same inputs. Every element is computed with
+//!   the summation order of [`crate::kernel`]; only the order in which *different* elements are
+//!   computed changes. Tests compare bits.
 //! * `no_std`, no allocation, no `unsafe`; after construction a step cannot panic. A non-finite
 //!   input of any robot is rejected ([`LockstepError`] names the robot) before any state changes.
 //! * `R` is a const generic: states live in `[[f32; N]; R]`, so memory is `2·R·N·4` bytes per
@@ -48,9 +50,10 @@
 //! single-robot step does. Robot `r` then matches its own single-robot run bit for bit.
 //!
 //! ## What it buys
-//! One pass over the weights serves `R` robots, so once a step is bound by reading the weights
-//! (the 1200-neuron f32 matrix lives beyond L2) the cost per robot-step falls until the arithmetic
-//! becomes the bound; `BENCHMARKS.md` reports robot-steps per second for `R` = 1…16.
+//! One pass over the weights serves `R` robots, so where a step is bound by reading the weights
+//! the cost per robot-step falls until the arithmetic becomes the bound; `BENCHMARKS.md` reports
+//! robot-steps per second for `R` = 1…16 (on the benchmark machine the f32 kernel of this module
+//! did not beat the single-robot kernel per robot-step: both are bound by arithmetic there).
 
 use core::fmt;
 
