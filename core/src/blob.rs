@@ -527,11 +527,10 @@ impl<const I: usize, const N: usize, const O: usize, W: FromDefinition<N>> Esn<I
 
 #[cfg(test)]
 mod tests {
-    extern crate std;
     use super::*;
     use crate::recurrent::SeededF32;
-    use std::vec;
-    use std::vec::Vec;
+    use std::vec; // test-only: the crate root links std under cfg(test)
+    use std::vec::Vec; // test-only
 
     pub(crate) fn sample_blob() -> Vec<u8> {
         let def = ReservoirDef { neurons: 6, inputs: 3, scale: 0.7, ..ReservoirDef::paper_oa(11) };

@@ -427,9 +427,9 @@ pub fn readout(
 
 #[cfg(test)]
 mod tests {
-    extern crate std;
     use super::*;
-    use std::vec::Vec;
+    use std::vec; // test-only: the crate root links std under cfg(test)
+    use std::vec::Vec; // test-only
 
     #[test]
     fn dense_product_by_hand() {
@@ -497,7 +497,7 @@ mod tests {
             let worst: Vec<i16> = (0..n).map(|k| if k % 3 == 0 { 32767 } else { -32768 }).collect();
             assert_eq!(dot_q15_lanes(&worst, &b), dot_q15(&worst, &b));
             // Every product +2³⁰: the largest sums, and the most f32 rounding.
-            let min = std::vec![i16::MIN; n];
+            let min = vec![i16::MIN; n]; // test-only
             assert_eq!(dot_q15_lanes(&min, &min), dot_q15(&min, &min));
             assert_eq!(dot_q15_lanes(&min, &min), n as i64 * (1 << 30));
         }

@@ -54,6 +54,9 @@
 #![cfg_attr(not(test), deny(clippy::unwrap_used, clippy::expect_used, clippy::panic))]
 #![warn(missing_docs)]
 
+#[cfg(test)]
+extern crate std; // cfg(test) only: unit tests may use Vec and vec!; the library never does
+
 pub mod activation;
 pub mod batch;
 pub mod blob;
