@@ -4,9 +4,25 @@
 //! and `W_in`, `b` generated once from the definition (`W_in` entries are `c·v`, `c ∈ {−1,0,1}`).
 //! After construction, [`Reservoir::update`] never panics; states stay in `[−1, 1]`.
 
-use crate::definition::ReservoirDef;
+use crate::definition::{ReservoirDef, WeightScheme};
 use crate::kernel;
 use crate::recurrent::{FormError, FromDefinition, Recurrent};
+
+/// Checks `def` for a reservoir of `I` inputs and `N` neurons whose weights implement `scheme`,
+/// and generates its input codes `c_ij` and bias weights `b_i` (shared by every reservoir type).
+pub(crate) fn input_terms<const I: usize, const N: usize>(
+    def: &ReservoirDef,
+    scheme: WeightScheme,
+) -> Result<([[i8; I]; N], [f32; N]), FormError> {
+    def.validate()?;
+    def.check_sizes(N, I)?;
+    if def.scheme != scheme {
+        return Err(FormError::WrongScheme { expected: scheme, found: def.scheme });
+    }
+    let input_codes = core::array::from_fn(|i| core::array::from_fn(|j| def.input_code(i as u32, j as u32)));
+    let bias = core::array::from_fn(|i| def.bias_weight(i as u32));
+    Ok((input_codes, bias))
+}
 
 /// An `N`-neuron reservoir driven by `I` inputs, its recurrent weights in form `W`.
 #[derive(Clone)]
@@ -23,13 +39,7 @@ impl<const I: usize, const N: usize, W: Recurrent<N>> Reservoir<I, N, W> {
     /// A reservoir at rest (`x = 0`) with the given recurrent weights, which must have been built
     /// from `def` (checked: scheme and sizes).
     pub fn with_weights(def: &ReservoirDef, weights: W) -> Result<Self, FormError> {
-        def.validate()?;
-        def.check_sizes(N, I)?;
-        if def.scheme != W::SCHEME {
-            return Err(FormError::WrongScheme { expected: W::SCHEME, found: def.scheme });
-        }
-        let input_codes = core::array::from_fn(|i| core::array::from_fn(|j| def.input_code(i as u32, j as u32)));
-        let bias = core::array::from_fn(|i| def.bias_weight(i as u32));
+        let (input_codes, bias) = input_terms(def, W::SCHEME)?;
         Ok(Self { def: *def, weights, input_codes, bias, state: [0.0; N], pre: [0.0; N] })
     }
 
