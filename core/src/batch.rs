@@ -302,7 +302,9 @@ impl<const R: usize, const I: usize, const N: usize, W: LockstepRecurrent<N>> Lo
     /// `R` reservoirs at rest sharing `weights`, which must have been built from `def` (checked
     /// as in [`Reservoir::with_weights`](crate::reservoir::Reservoir::with_weights)).
     pub fn with_weights(def: &ReservoirDef, weights: W) -> Result<Self, FormError> {
-        let (input_codes, bias) = crate::reservoir::input_terms(def, W::SCHEME)?;
+        crate::reservoir::check_definition::<I, N>(def, W::SCHEME)?;
+        let input_codes = core::array::from_fn(|i| core::array::from_fn(|j| def.input_code(i as u32, j as u32)));
+        let bias = core::array::from_fn(|i| def.bias_weight(i as u32));
         Ok(Self { def: *def, weights, input_codes, bias, states: [[0.0; N]; R], pre: [[0.0; N]; R] })
     }
 

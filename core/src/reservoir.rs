@@ -8,20 +8,20 @@ use crate::definition::{ReservoirDef, WeightScheme};
 use crate::kernel;
 use crate::recurrent::{FormError, FromDefinition, Recurrent};
 
-/// Checks `def` for a reservoir of `I` inputs and `N` neurons whose weights implement `scheme`,
-/// and generates its input codes `c_ij` and bias weights `b_i` (shared by every reservoir type).
-pub(crate) fn input_terms<const I: usize, const N: usize>(
+/// Checks `def` for a reservoir of `I` inputs and `N` neurons whose weights implement `scheme`
+/// (shared by every reservoir type). The weight arrays themselves are generated in place by the
+/// constructors: returning them from a helper would put another copy on the stack, which the
+/// firmware's boot budget cannot afford.
+pub(crate) fn check_definition<const I: usize, const N: usize>(
     def: &ReservoirDef,
     scheme: WeightScheme,
-) -> Result<([[i8; I]; N], [f32; N]), FormError> {
+) -> Result<(), FormError> {
     def.validate()?;
     def.check_sizes(N, I)?;
     if def.scheme != scheme {
         return Err(FormError::WrongScheme { expected: scheme, found: def.scheme });
     }
-    let input_codes = core::array::from_fn(|i| core::array::from_fn(|j| def.input_code(i as u32, j as u32)));
-    let bias = core::array::from_fn(|i| def.bias_weight(i as u32));
-    Ok((input_codes, bias))
+    Ok(())
 }
 
 /// An `N`-neuron reservoir driven by `I` inputs, its recurrent weights in form `W`.
@@ -39,7 +39,9 @@ impl<const I: usize, const N: usize, W: Recurrent<N>> Reservoir<I, N, W> {
     /// A reservoir at rest (`x = 0`) with the given recurrent weights, which must have been built
     /// from `def` (checked: scheme and sizes).
     pub fn with_weights(def: &ReservoirDef, weights: W) -> Result<Self, FormError> {
-        let (input_codes, bias) = input_terms(def, W::SCHEME)?;
+        check_definition::<I, N>(def, W::SCHEME)?;
+        let input_codes = core::array::from_fn(|i| core::array::from_fn(|j| def.input_code(i as u32, j as u32)));
+        let bias = core::array::from_fn(|i| def.bias_weight(i as u32));
         Ok(Self { def: *def, weights, input_codes, bias, state: [0.0; N], pre: [0.0; N] })
     }
 
