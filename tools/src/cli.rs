@@ -113,6 +113,13 @@ pub struct ReservoirArgs {
     /// Fraction of recurrent connections (paper: OA 0.9, GS and S&CM 0.8).
     #[arg(long)]
     pub connection_fraction: Option<f32>,
+    /// Bias weight W_b^r (paper: S&CM 0.05, OA and GS none). Without a bias a reservoir started
+    /// at rest is an odd function of its inputs; e.g. `--bias 1 --bias-fraction 0.5` for OA
+    #[arg(long)]
+    pub bias: Option<f32>,
+    /// Fraction of neurons with the bias weight (paper: S&CM 1, OA and GS 0)
+    #[arg(long)]
+    pub bias_fraction: Option<f32>,
     /// Weight scheme.
     #[arg(long, value_enum, default_value_t = Scheme::NormalF32)]
     pub scheme: Scheme,
@@ -128,6 +135,8 @@ impl ReservoirArgs {
             leak_rate: self.leak,
             spectral_radius: self.spectral_radius,
             connection_fraction: self.connection_fraction,
+            bias: self.bias,
+            bias_fraction: self.bias_fraction,
             scheme: self.scheme,
             seed: self.seed,
         }

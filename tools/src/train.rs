@@ -111,6 +111,10 @@ pub struct ReservoirOverrides {
     pub spectral_radius: Option<f32>,
     /// Connection fraction of `W_r^r`.
     pub connection_fraction: Option<f32>,
+    /// Bias weight `W_b^r` (paper: 0.05 for the S&CM, none for OA and GS).
+    pub bias: Option<f32>,
+    /// Fraction of neurons with the bias weight.
+    pub bias_fraction: Option<f32>,
     /// Weight scheme.
     pub scheme: Scheme,
     /// Seed of the reservoir's weights.
@@ -140,6 +144,12 @@ impl ReservoirOverrides {
         }
         if let Some(v) = self.connection_fraction {
             def.connection_fraction = v;
+        }
+        if let Some(v) = self.bias {
+            def.bias_value = v;
+        }
+        if let Some(v) = self.bias_fraction {
+            def.bias_fraction = v;
         }
         def.validate().map_err(|e| ToolError::Options(e.to_string()))?;
         Ok(def)

@@ -245,6 +245,12 @@ fn every_error_path_is_specific_and_non_zero() {
     assert!(e.contains("only used with --speed-source modules"), "{e}");
     let e = fails(&["train", "oa", "--data", "oa.csv", "--validation", "1.5", "-q"], p);
     assert!(e.contains("--validation 1.5"), "{e}");
+    let e = fails(&["train", "oa", "--data", "oa.csv", "--bias", "1", "--bias-fraction", "1.5", "-q"], p);
+    assert!(e.contains("bias_fraction"), "{e}");
+    // The bias override reaches the blob's definition.
+    let args = ["train", "oa", "--data", "oa.csv", "--neurons", "20", "--washout", "20", "--out", "biased.blob"];
+    ok(&[&args[..], &["--bias", "1", "--bias-fraction", "0.5", "-q"]].concat(), p);
+    assert!(ok(&["inspect", "biased.blob"], p).contains("bias              1 on a fraction 0.5 of the neurons"));
     // A blob for the wrong module.
     ok(&["train", "oa", "--data", "oa.csv", "--neurons", "20", "--washout", "20", "--out", "oa.blob", "-q"], p);
     let args = ["train", "scm", "--oa-data", "oa.csv", "--gs-data", "oa.csv", "--speed-source", "modules"];
