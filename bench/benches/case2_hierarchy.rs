@@ -1,7 +1,8 @@
 //! Case 2: one step of the whole hierarchy of Fig. 6 (OA 300/8 + GS 800/8 → S&CM 1200/20) on
 //! seeded observations, one core, dense weights; in f32 and in the UniformQ15 scheme.
 //!
-//! Ids: `case2/modrc-dense-f32`, `case2/modrc-dense-q15`.
+//! Ids: `case2/modrc-dense-f32`, `case2/modrc-dense-q15` (thread CPU time), and
+//! `case2/modrc-2core-q15` (the S&CM product split over two cores, [`TwoCoreHierarchy`]; wall clock).
 #![allow(missing_docs)] // criterion_group! generates undocumented items
 
 use std::hint::black_box;
@@ -10,6 +11,7 @@ use std::time::Duration;
 use criterion::{criterion_group, criterion_main, Criterion};
 use modrc_bench::cputime::ThreadCpuTime;
 use modrc_bench::fixtures::{self, paper_def, paper_def_q15};
+use modrc_bench::two_core::TwoCoreHierarchy;
 use modrc_core::{Hierarchy, ModuleKind};
 
 const STEPS: usize = 4096;
@@ -73,5 +75,53 @@ fn benches(c: &mut Criterion<ThreadCpuTime>) {
     g.finish();
 }
 
+/// First S&CM row of the second core: it multiplies rows `split..1200` while the first core steps
+/// OA and GS and multiplies rows `..split`. OA and GS cost about what 200 rows of the S&CM cost
+/// (on the benchmark machine), so 200 balances the cores; `MODRC_BENCH_SPLIT` overrides it.
+fn split() -> usize {
+    std::env::var("MODRC_BENCH_SPLIT").ok().and_then(|s| s.parse().ok()).unwrap_or(200)
+}
+
+/// The two-core hierarchy (Q15), on the wall clock: thread CPU time would miss the second core.
+fn two_core(c: &mut Criterion) {
+    let obs = fixtures::observations(STEPS, 11);
+    let (oa, gs, scm) = (
+        paper_def_q15(ModuleKind::ObstacleAvoidance),
+        paper_def_q15(ModuleKind::GoalSeeking),
+        paper_def_q15(ModuleKind::SwitchCombination),
+    );
+    let (wo, wg, ws) = (
+        fixtures::dense_q15::<300>(&oa).expect("oa"),
+        fixtures::dense_q15::<800>(&gs).expect("gs"),
+        fixtures::dense_q15::<1200>(&scm).expect("scm"),
+    );
+    let scm_module = fixtures::module::<20, 1200, _>(ModuleKind::SwitchCombination, &scm, &*ws).expect("scm");
+    let mut h = TwoCoreHierarchy::new(
+        fixtures::module::<8, 300, _>(ModuleKind::ObstacleAvoidance, &oa, &*wo).expect("oa"),
+        fixtures::module::<8, 800, _>(ModuleKind::GoalSeeking, &gs, &*wg).expect("gs"),
+        &scm_module,
+        split(),
+    )
+    .expect("two-core hierarchy");
+    let mut g = c.benchmark_group("case2");
+    let mut k = 0;
+    g.bench_function("modrc-2core-q15", |b| {
+        b.iter(|| {
+            k = (k + 1) % STEPS;
+            black_box(h.step(&obs[k]))
+        })
+    });
+    g.finish();
+}
+
+fn wall_config() -> Criterion {
+    Criterion::default()
+        .sample_size(30)
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(4))
+        .configure_from_args()
+}
+
 criterion_group! { name = case2; config = config(); targets = benches }
-criterion_main!(case2);
+criterion_group! { name = case2_two_core; config = wall_config(); targets = two_core }
+criterion_main!(case2, case2_two_core);

@@ -2,7 +2,9 @@
 //! 1200), one 64 ms control step per iteration: observe, control, simulate.
 //!
 //! Ids: `case3/sim-only` (the simulator with fixed wheel speeds, for reference),
-//! `case3/sim+hierarchy-f32`, `case3/sim+hierarchy-q15` (one robot), and
+//! `case3/sim+hierarchy-f32`, `case3/sim+hierarchy-q15` (one robot, thread CPU time),
+//! `case3/sim+2core-hierarchy-q15` (one robot, the S&CM product split over two cores,
+//! [`TwoCoreHierarchy`]; wall clock), and
 //! `case3-lockstep-f32/<R>` (R robots, each in its own simulation of the same arena, sharing one
 //! hierarchy's weights through `modrc_core::batch`; time per group step). The readouts are seeded,
 //! not trained: the robot wanders, which costs the simulator the same as purposeful driving.
@@ -14,6 +16,7 @@ use std::time::Duration;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use modrc_bench::cputime::ThreadCpuTime;
 use modrc_bench::fixtures::{self, paper_def, paper_def_q15};
+use modrc_bench::two_core::TwoCoreHierarchy;
 use modrc_core::batch::{LockstepEsn, LockstepHierarchy};
 use modrc_core::{Controller, Hierarchy, ModuleKind, ReservoirDef, WheelSpeeds};
 use modrc_sim::{Arena, Simulation};
@@ -134,5 +137,50 @@ fn benches(c: &mut Criterion<ThreadCpuTime>) {
     lockstep::<8>(c, &arena);
 }
 
+/// One robot with the two-core hierarchy (Q15), on the wall clock; split row as in case 2.
+fn two_core(c: &mut Criterion) {
+    let arena = modrc_sim::builtin::arena(ARENA).expect("built-in arena");
+    let [oa, gs, scm] = defs(true);
+    let (wo, wg, ws) = (
+        fixtures::dense_q15::<300>(&oa).expect("oa"),
+        fixtures::dense_q15::<800>(&gs).expect("gs"),
+        fixtures::dense_q15::<1200>(&scm).expect("scm"),
+    );
+    let scm_module = fixtures::module::<20, 1200, _>(ModuleKind::SwitchCombination, &scm, &*ws).expect("scm");
+    let split = std::env::var("MODRC_BENCH_SPLIT").ok().and_then(|s| s.parse().ok()).unwrap_or(200);
+    let mut h = TwoCoreHierarchy::new(
+        fixtures::module::<8, 300, _>(ModuleKind::ObstacleAvoidance, &oa, &*wo).expect("oa"),
+        fixtures::module::<8, 800, _>(ModuleKind::GoalSeeking, &gs, &*wg).expect("gs"),
+        &scm_module,
+        split,
+    )
+    .expect("two-core hierarchy");
+    let mut sim = Simulation::new(&arena, 1);
+    let mut g = c.benchmark_group("case3");
+    g.bench_function("sim+2core-hierarchy-q15", |b| {
+        b.iter(|| {
+            let obs = sim.observe();
+            let out = h.step(&obs);
+            let speeds = out.map_or(WheelSpeeds::STOP, |o| {
+                WheelSpeeds::new(
+                    modrc_core::normalise::unit_to_speed(o.scm[0]),
+                    modrc_core::normalise::unit_to_speed(o.scm[1]),
+                )
+            });
+            black_box(sim.step(speeds))
+        })
+    });
+    g.finish();
+}
+
+fn wall_config() -> Criterion {
+    Criterion::default()
+        .sample_size(20)
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(3))
+        .configure_from_args()
+}
+
 criterion_group! { name = case3; config = config(); targets = benches }
-criterion_main!(case3);
+criterion_group! { name = case3_two_core; config = wall_config(); targets = two_core }
+criterion_main!(case3, case3_two_core);

@@ -9,6 +9,8 @@
 //! * [`fixtures`]: paper-size definitions, heap-allocated dense weight forms, modules and inputs;
 //! * [`split`]: one reservoir step spread over two cores (rows split in halves), bit-identical to
 //!   the one-core step;
+//! * [`two_core`]: the whole hierarchy step with the S&CM product split over two cores,
+//!   bit-identical to the one-core hierarchy;
 //! * [`train`]: harvesting S&CM states and the ridge fit (f64 `MᵀM`, Cholesky);
 //! * [`machine`]: streaming-read bandwidth and the mul-add rate of the compiled inner loop;
 //! * [`cputime`]: thread CPU time as a criterion measurement (the machine is shared).
@@ -20,3 +22,4 @@ pub mod fixtures;
 pub mod machine;
 pub mod split;
 pub mod train;
+pub mod two_core;

@@ -12,6 +12,22 @@ use modrc_core::kernel;
 use modrc_core::readout::Readout;
 use modrc_core::{ReservoirDef, WeightScheme};
 
+/// The `n × n` UniformQ15 weights of `def`, row-major: the row streams of `DenseQ15::fill`
+/// (one LCG step per two weights).
+pub fn q15_rows(def: &ReservoirDef, n: usize) -> Vec<i16> {
+    let mut rows = vec![0i16; n * n];
+    for (i, row) in rows.chunks_exact_mut(n).enumerate() {
+        let mut lcg = modrc_core::rng::RowLcg::for_row(def.seed, i as u32);
+        for pair in row.chunks_mut(2) {
+            let w = lcg.next_pair();
+            for (k, slot) in pair.iter_mut().enumerate() {
+                *slot = (w >> (16 * k)) as u16 as i16;
+            }
+        }
+    }
+    rows
+}
+
 /// A module (reservoir + readout, 2 outputs) whose recurrent product runs on two cores.
 pub struct SplitModule {
     def: ReservoirDef,
@@ -40,17 +56,7 @@ impl SplitModule {
         if def.scheme != WeightScheme::UniformQ15 {
             return None;
         }
-        // The row streams of `DenseQ15::fill`: one LCG step per two weights.
-        let mut rows = vec![0i16; n * n];
-        for (i, row) in rows.chunks_exact_mut(n).enumerate() {
-            let mut lcg = modrc_core::rng::RowLcg::for_row(def.seed, i as u32);
-            for pair in row.chunks_mut(2) {
-                let w = lcg.next_pair();
-                for (k, slot) in pair.iter_mut().enumerate() {
-                    *slot = (w >> (16 * k)) as u16 as i16;
-                }
-            }
-        }
+        let rows = q15_rows(def, n);
         let codes = (0..n).flat_map(|i| (0..m).map(move |j| (i, j))).map(|(i, j)| def.input_code(i as u32, j as u32));
         Some(Self {
             def: *def,

@@ -25,10 +25,19 @@ use crate::rng::RowLcg;
 /// `32768 · 32767`: the unit of a Q15 weight times a Q15 state.
 pub const Q15_PRODUCT_UNIT: f32 = 32_768.0 * 32_767.0;
 
-/// Quantises a state in `[−1, 1]` to Q15 (`round(32767·x)`, saturating; NaN maps to 0).
+/// Quantises a state in `[−1, 1]` to Q15 (`round(32767·x)`, halves away from zero, saturating;
+/// NaN maps to 0). States in `[−1, 1]` give `[−32767, 32767]`, never `i16::MIN`.
+///
+/// The same bits as `libm::roundf(x · 32767) as i16` for every `f32` (an exhaustive test checks all
+/// 2³² inputs), without the call: clamping to the `i16` range first makes the truncation `t` and
+/// the fraction `v − t` exact, and the fraction decides the rounding. It vectorises.
 #[inline]
 pub fn quantise_q15(x: f32) -> i16 {
-    libm::roundf(x * 32_767.0) as i16
+    // NaN passes `clamp` unchanged and converts to 0 (`as` saturates, NaN → 0).
+    let v = (x * 32_767.0).clamp(-32_768.0, 32_767.0);
+    let t = v as i32;
+    let fraction = v - t as f32;
+    (t + i32::from(fraction >= 0.5) - i32::from(fraction <= -0.5)) as i16
 }
 
 /// Rows per full panel of the dense f32 layout (a power of two).
@@ -150,58 +159,85 @@ fn q15_to_pre(acc: i64, scale: f32) -> f32 {
 }
 
 /// Dense Q15 product; `rows` is row-major (`rows[i·n + j] = W_ij`, `n = q.len()`).
+///
+/// Each row's exact sum is formed two products per 32-bit lane (the shape of x86's `pmaddwd`, see
+/// `dot_q15_pairs`) unless `q` holds an `i16::MIN`, which no quantised state in `[−1, 1]` does
+/// (see [`quantise_q15`]); then it falls back to [`dot_q15`]. Both are exact, so the bits agree.
 pub fn dense_q15_product(rows: &[i16], scale: f32, q: &[i16], out: &mut [f32]) {
     let n = q.len();
     if n == 0 {
         out.fill(0.0);
         return;
     }
+    let dot = if pairs_are_exact(q) { dot_q15_pairs } else { dot_q15 };
     for (acc, row) in out.iter_mut().zip(rows.chunks_exact(n)) {
-        *acc = q15_to_pre(dot_q15_lanes(row, q), scale);
+        *acc = q15_to_pre(dot(row, q), scale);
     }
 }
 
-/// Lanes of [`dot_q15_lanes`]: independent accumulators the compiler maps onto SIMD lanes.
-const Q15_LANES: usize = 16;
-
-/// Products per lane and block of [`dot_q15_lanes`]; bounds the `f32` error (see there).
-const Q15_LANE_BLOCK: usize = 512;
-
-/// The exact `Σ a_j·b_j` of [`dot_q15`], in 32-bit lanes only, so it vectorises on the host's
-/// baseline SIMD (64-bit lane multiplies, which an `i64` accumulation turns into, do not exist
-/// before AVX-512; LLVM then leaves the plain loop scalar).
+/// Whether [`dot_q15_pairs`] is exact against `q` whatever the other vector: `q` has no `i16::MIN`.
 ///
-/// Each lane keeps its partial sum twice: `wrapped`, the exact sum modulo 2³² (wrapping `i32`
-/// adds), and `approx`, the same sum in `f32`. Every product is an integer with `|p| ≤ 2³⁰`, so
-/// `approx` is integer-valued, and after `c` products it is within `c·2⁶ + c²·2⁵` of the true sum
-/// (one rounding of each product, one of each addition, `ulp/2 ≤ 2⁻²⁴·|s|`). Blocks of at most
-/// [`Q15_LANE_BLOCK`] products per lane keep that below `2²⁴`, far under `2³¹`, so the true sum is
-/// the unique value `≡ wrapped (mod 2³²)` within `2³¹` of `approx`:
-/// `wrapped + 2³²·⌊(approx − wrapped + 2³¹) / 2³²⌋`. The result is bit-identical to [`dot_q15`]
-/// (tests compare them on random and extreme rows).
+/// A pair sum `a·q + a'·q'` lies in `(−2³¹, 2³¹)` unless `q = q' = a = a' = −32768`.
 #[inline]
-fn dot_q15_lanes(a: &[i16], b: &[i16]) -> i64 {
-    let mut sum = 0i64;
-    for (block_a, block_b) in a.chunks(Q15_LANES * Q15_LANE_BLOCK).zip(b.chunks(Q15_LANES * Q15_LANE_BLOCK)) {
-        let mut wrapped = [0i32; Q15_LANES];
-        let mut approx = [0f32; Q15_LANES];
-        let (chunks_a, chunks_b) = (block_a.chunks_exact(Q15_LANES), block_b.chunks_exact(Q15_LANES));
-        let (rest_a, rest_b) = (chunks_a.remainder(), chunks_b.remainder());
-        for (ca, cb) in chunks_a.zip(chunks_b) {
-            for (((w, s), &x), &y) in wrapped.iter_mut().zip(approx.iter_mut()).zip(ca).zip(cb) {
-                let p = i32::from(x) * i32::from(y);
-                *w = w.wrapping_add(p);
-                *s += p as f32;
-            }
+pub(crate) fn pairs_are_exact(q: &[i16]) -> bool {
+    // An OR over every element (not `contains`): the scan vectorises without early exits.
+    !q.iter().fold(false, |found, &v| found | (v == i16::MIN))
+}
+
+/// Pair lanes of [`dot_q15_pairs`] (`2 · Q15_PAIR_LANES` products per iteration).
+const Q15_PAIR_LANES: usize = 16;
+
+/// Pairs per block of [`dot_q15_pairs`] (all lanes together); keeps both sums exact (see there).
+const Q15_PAIR_BLOCK: usize = 1 << 16;
+
+/// The exact `Σ a_j·b_j` of [`dot_q15`] in 32-bit lanes, two products per lane and step, provided
+/// no pair sum overflows `i32` — true whenever `a` or `b` has no `i16::MIN` ([`pairs_are_exact`]);
+/// otherwise the result may be wrong (never a panic), so callers check first.
+///
+/// Each step forms pair sums `p = a_2k·b_2k + a_2k+1·b_2k+1` (`|p| ≤ 2³¹ − 2¹⁶`; on x86 one
+/// `pmaddwd` per 8 products) and adds them to two `i32` sums: `wrapped`, the sum modulo 2³², and
+/// `high`, the sum of `p >> 16` (`|p >> 16| ≤ 2¹⁵ − 1`, so over a block of at most
+/// [`Q15_PAIR_BLOCK`] = 2¹⁶ pairs it stays below 2³¹: no overflow). With `E = 2¹⁶·high`, the
+/// block's true sum `T` satisfies `0 ≤ T − E = Σ (p mod 2¹⁶) ≤ 2¹⁶·(2¹⁶ − 1) < 2³²`, so
+/// `T = E + ((wrapped − E) mod 2³²)` exactly. Lanes are summed in `i32` before that step (both
+/// bounds hold for the whole block). Tests compare it with [`dot_q15`] on random and extreme rows.
+#[inline]
+pub(crate) fn dot_q15_pairs(a: &[i16], b: &[i16]) -> i64 {
+    if a.len().min(b.len()) <= 2 * Q15_PAIR_BLOCK {
+        return dot_q15_pair_block(a, b);
+    }
+    a.chunks(2 * Q15_PAIR_BLOCK).zip(b.chunks(2 * Q15_PAIR_BLOCK)).map(|(a, b)| dot_q15_pair_block(a, b)).sum()
+}
+
+/// One block of [`dot_q15_pairs`]: at most [`Q15_PAIR_BLOCK`] pairs (more would be wrong).
+#[inline(always)]
+fn dot_q15_pair_block(a: &[i16], b: &[i16]) -> i64 {
+    let mut wrapped = [0i32; Q15_PAIR_LANES];
+    let mut high = [0i32; Q15_PAIR_LANES];
+    let (chunks_a, chunks_b) = (a.chunks_exact(2 * Q15_PAIR_LANES), b.chunks_exact(2 * Q15_PAIR_LANES));
+    let (rest_a, rest_b) = (chunks_a.remainder(), chunks_b.remainder());
+    for (ca, cb) in chunks_a.zip(chunks_b) {
+        // Indexing (not `chunks_exact(2)`) is the shape LLVM turns into `pmaddwd`.
+        for k in 0..Q15_PAIR_LANES {
+            let p = (i32::from(ca[2 * k]) * i32::from(cb[2 * k]))
+                .wrapping_add(i32::from(ca[2 * k + 1]) * i32::from(cb[2 * k + 1]));
+            wrapped[k] = wrapped[k].wrapping_add(p);
+            high[k] = high[k].wrapping_add(p >> 16);
         }
-        for (&w, &s) in wrapped.iter().zip(&approx) {
-            let w = i64::from(w);
-            let wraps = (s as i64 - w + (1 << 31)) >> 32;
-            sum += w + (wraps << 32);
-        }
-        for (&x, &y) in rest_a.iter().zip(rest_b) {
-            sum += i64::from(i32::from(x) * i32::from(y));
-        }
+    }
+    let mut w = wrapped.iter().fold(0i32, |s, &v| s.wrapping_add(v));
+    let mut h = high.iter().fold(0i32, |s, &v| s.wrapping_add(v));
+    let (pairs_a, pairs_b) = (rest_a.chunks_exact(2), rest_b.chunks_exact(2));
+    let (last_a, last_b) = (pairs_a.remainder(), pairs_b.remainder());
+    for (pa, pb) in pairs_a.zip(pairs_b) {
+        let p = (i32::from(pa[0]) * i32::from(pb[0])).wrapping_add(i32::from(pa[1]) * i32::from(pb[1]));
+        w = w.wrapping_add(p);
+        h = h.wrapping_add(p >> 16);
+    }
+    let estimate = i64::from(h) << 16;
+    let mut sum = estimate + i64::from((w as u32).wrapping_sub(estimate as u32));
+    for (&x, &y) in last_a.iter().zip(last_b) {
+        sum += i64::from(i32::from(x) * i32::from(y));
     }
     sum
 }
@@ -360,8 +396,16 @@ pub fn seeded_q15_product(def: &ReservoirDef, q: &[i16], out: &mut [f32]) {
     }
 }
 
+/// Rows of one block of [`add_input_and_bias`]: independent sums interleaved to hide the latency
+/// of each row's chain of additions.
+const INPUT_BLOCK_ROWS: usize = 8;
+
 /// Adds the input and bias terms to the recurrent term in place: `pre_i = (rec_i + Σ_j c_ij·v·u_j) + b_i`.
 /// `codes` is row-major (`codes[i·m + j] = c_ij`, `m = u.len()`).
+///
+/// Rows are taken eight at a time and their sums advanced together, column by
+/// column; each row's sum still starts at `+0` and runs in `j` order, so the bits are those of one
+/// row at a time (which is what 32-bit ARM runs).
 pub fn add_input_and_bias(codes: &[i8], magnitude: f32, bias: &[f32], u: &[f32], pre: &mut [f32]) {
     let m = u.len();
     if m == 0 {
@@ -370,7 +414,40 @@ pub fn add_input_and_bias(codes: &[i8], magnitude: f32, bias: &[f32], u: &[f32],
         }
         return;
     }
-    for ((p, row), &b) in pre.iter_mut().zip(codes.chunks_exact(m)).zip(bias) {
+    if cfg!(target_arch = "arm") {
+        return input_and_bias_by_row(codes, magnitude, bias, u, pre);
+    }
+    let rows = (codes.len() / m).min(pre.len()).min(bias.len());
+    let full = rows - rows % INPUT_BLOCK_ROWS;
+    let (Some((codes_blocks, codes_rest)), Some((pre_blocks, pre_rest)), Some((bias_blocks, bias_rest))) =
+        (codes.split_at_checked(full * m), pre.split_at_mut_checked(full), bias.split_at_checked(full))
+    else {
+        return; // unreachable: `full` is within every length
+    };
+    let blocks = codes_blocks.chunks_exact(INPUT_BLOCK_ROWS * m);
+    for ((block, p), b) in
+        blocks.zip(pre_blocks.chunks_exact_mut(INPUT_BLOCK_ROWS)).zip(bias_blocks.chunks_exact(INPUT_BLOCK_ROWS))
+    {
+        let rows: [&[i8]; INPUT_BLOCK_ROWS] = core::array::from_fn(|r| block.get(r * m..(r + 1) * m).unwrap_or(&[]));
+        let mut sums = [0.0f32; INPUT_BLOCK_ROWS];
+        for (j, &uj) in u.iter().enumerate() {
+            for (sum, row) in sums.iter_mut().zip(&rows) {
+                *sum += (f32::from(row.get(j).copied().unwrap_or(0)) * magnitude) * uj;
+            }
+        }
+        for ((p, &b), sum) in p.iter_mut().zip(b).zip(sums) {
+            *p = (*p + sum) + b;
+        }
+    }
+    input_and_bias_by_row(codes_rest, magnitude, bias_rest, u, pre_rest);
+}
+
+/// [`add_input_and_bias`] one row at a time (`u` non-empty): the tail of the blocked version, and
+/// the whole of it on 32-bit ARM, where an in-order core gains nothing from interleaving and the
+/// blocks' extra bookkeeping costs the firmware instructions.
+#[inline]
+fn input_and_bias_by_row(codes: &[i8], magnitude: f32, bias: &[f32], u: &[f32], pre: &mut [f32]) {
+    for ((p, row), &b) in pre.iter_mut().zip(codes.chunks_exact(u.len())).zip(bias) {
         let mut sum = 0.0f32;
         for (&c, &uj) in row.iter().zip(u) {
             sum += (f32::from(c) * magnitude) * uj;
@@ -404,7 +481,26 @@ fn block_row(w: &[f32], len: usize, o: usize) -> &[f32] {
     w.get(o * len..(o + 1) * len).unwrap_or(&[])
 }
 
+/// `(Σ a_j·b_j from init_a, Σ c_j·b_j from init_c)`, each in order: two independent chains
+/// advanced together (the bits of two [`dot_f32`] calls, in about the time of one).
+#[inline]
+fn dot_f32_two(init: (f32, f32), a: &[f32], c: &[f32], b: &[f32]) -> (f32, f32) {
+    let (mut sa, mut sc) = init;
+    if a.len() == c.len() {
+        for ((&a, &c), &b) in a.iter().zip(c).zip(b) {
+            sa += a * b;
+            sc += c * b;
+        }
+        (sa, sc)
+    } else {
+        (dot_f32(sa, a, b), dot_f32(sc, c, b))
+    }
+}
+
 /// The readout of eq. (2) on `[u; x; y_prev; 1]`; each weight block is row-major per output.
+///
+/// Outputs are computed two at a time (their sums interleaved, each in the order above), except
+/// on 32-bit ARM (an in-order core: one at a time, fewer instructions).
 #[allow(clippy::too_many_arguments)]
 pub fn readout(
     w_u: &[f32],
@@ -416,8 +512,19 @@ pub fn readout(
     y_prev: &[f32],
     y: &mut [f32],
 ) {
-    for (o, out) in y.iter_mut().enumerate() {
-        let mut acc = w_b.get(o).copied().unwrap_or(0.0);
+    let bias = |o: usize| w_b.get(o).copied().unwrap_or(0.0);
+    let first_single = if cfg!(target_arch = "arm") { 0 } else { y.len() - y.len() % 2 };
+    for (k, out) in y[..first_single].chunks_exact_mut(2).enumerate() {
+        let (o, p) = (2 * k, 2 * k + 1);
+        let mut acc = (bias(o), bias(p));
+        acc = dot_f32_two(acc, block_row(w_u, u.len(), o), block_row(w_u, u.len(), p), u);
+        acc = dot_f32_two(acc, block_row(w_x, x.len(), o), block_row(w_x, x.len(), p), x);
+        acc = dot_f32_two(acc, block_row(w_y, y_prev.len(), o), block_row(w_y, y_prev.len(), p), y_prev);
+        out[0] = acc.0;
+        out[1] = acc.1;
+    }
+    for (o, out) in y.iter_mut().enumerate().skip(first_single) {
+        let mut acc = bias(o);
         acc = dot_f32(acc, block_row(w_u, u.len(), o), u);
         acc = dot_f32(acc, block_row(w_x, x.len(), o), x);
         acc = dot_f32(acc, block_row(w_y, y_prev.len(), o), y_prev);
@@ -487,19 +594,24 @@ mod tests {
     }
 
     #[test]
-    fn q15_lane_dot_equals_pair_dot() {
-        for n in [0usize, 1, 15, 16, 17, 45, 300, 1200, 8192, 8193, 20_000] {
+    fn q15_pair_dot_equals_plain_dot() {
+        for n in [0usize, 1, 31, 32, 33, 45, 300, 1200, 8192, 8193, 20_000] {
             let a: Vec<i16> = (0..n).map(|k| ((k * 7919 + 13) % 65536) as u16 as i16).collect();
             let mut b: Vec<i16> = (0..n).map(|k| (((k * 3119) % 65535) as i32 - 32767) as i16).collect();
-            assert_eq!(dot_q15_lanes(&a, &b), dot_q15(&a, &b), "n = {n}");
+            assert!(pairs_are_exact(&b));
+            assert_eq!(dot_q15_pairs(&a, &b), dot_q15(&a, &b), "n = {n}");
             // The extremes: every product −32768·32767 or 32767·32767.
             b.iter_mut().for_each(|v| *v = 32767);
             let worst: Vec<i16> = (0..n).map(|k| if k % 3 == 0 { 32767 } else { -32768 }).collect();
-            assert_eq!(dot_q15_lanes(&worst, &b), dot_q15(&worst, &b));
-            // Every product +2³⁰: the largest sums, and the most f32 rounding.
+            assert_eq!(dot_q15_pairs(&worst, &b), dot_q15(&worst, &b));
+            // The largest pair sums in magnitude: (−32768)·(∓32767) twice.
             let min = vec![i16::MIN; n]; // test-only
-            assert_eq!(dot_q15_lanes(&min, &min), dot_q15(&min, &min));
-            assert_eq!(dot_q15_lanes(&min, &min), n as i64 * (1 << 30));
+            for v in [-32767, 32767] {
+                let b = vec![v; n]; // test-only
+                assert_eq!(dot_q15_pairs(&min, &b), dot_q15(&min, &b));
+                assert_eq!(dot_q15_pairs(&b, &min), dot_q15(&min, &b));
+            }
+            assert_eq!(pairs_are_exact(&min), n == 0);
         }
         // Random rows, values drawn near the extremes half of the time.
         use rand_core::RngCore;
@@ -513,13 +625,84 @@ mod tests {
                 } else if v & 2 == 0 {
                     i16::MAX - (v >> 28) as i16
                 } else {
-                    i16::MIN + (v >> 28) as i16
+                    i16::MIN + 1 + (v >> 28) as i16
                 }
             };
             let a: Vec<i16> = (0..n).map(|_| draw()).collect();
             let b: Vec<i16> = (0..n).map(|_| draw()).collect();
-            assert_eq!(dot_q15_lanes(&a, &b), dot_q15(&a, &b), "n = {n}");
+            assert_eq!(dot_q15_pairs(&a, &b), dot_q15(&a, &b), "n = {n}");
         }
+    }
+
+    #[test]
+    fn q15_pair_dot_is_exact_across_blocks() {
+        // More than one block of 2¹⁶ pairs, every pair sum at its extreme.
+        let n = 2 * 2 * Q15_PAIR_BLOCK + 45;
+        let min = vec![i16::MIN; n]; // test-only
+        for v in [-32767i16, 32767] {
+            let b = vec![v; n]; // test-only
+            assert_eq!(dot_q15_pairs(&min, &b), -i64::from(v) * 32768 * n as i64);
+        }
+    }
+
+    #[test]
+    fn dense_q15_product_is_exact_when_states_hold_i16_min() {
+        // q = −32768 everywhere: every pair sum of a −32768 row is 2³¹, which wraps an i32; the
+        // product falls back to the per-product sum.
+        let n = 40;
+        let rows: Vec<i16> = (0..n * n).map(|k| if k < n { i16::MIN } else { (k as i16).wrapping_mul(977) }).collect();
+        for q in [vec![i16::MIN; n], (0..n).map(|k| if k % 2 == 0 { i16::MIN } else { 5 }).collect()] {
+            let mut out = vec![0.0f32; n]; // test-only
+            dense_q15_product(&rows, 0.5, &q, &mut out);
+            for (row, &o) in rows.chunks_exact(n).zip(&out) {
+                assert_eq!(o.to_bits(), q15_to_pre(dot_q15(row, &q), 0.5).to_bits());
+            }
+        }
+        // The pair sums alone would be wrong here: the fallback is needed.
+        let min = vec![i16::MIN; n]; // test-only
+        assert_eq!(dot_q15(&rows[..n], &min), n as i64 * (1 << 30));
+        assert_ne!(dot_q15_pairs(&rows[..n], &min), dot_q15(&rows[..n], &min));
+    }
+
+    /// The reference of [`quantise_q15`]: `libm::roundf`.
+    fn quantise_reference(x: f32) -> i16 {
+        libm::roundf(x * 32_767.0) as i16
+    }
+
+    #[test]
+    fn quantise_matches_roundf_on_states_and_edges() {
+        // Every f32 in [−1, 1] whose bits are a multiple of 61, plus the halves and the edges.
+        for bits in (0..=1.0f32.to_bits()).step_by(61) {
+            let x = f32::from_bits(bits);
+            assert_eq!(quantise_q15(x), quantise_reference(x), "{x}");
+            assert_eq!(quantise_q15(-x), quantise_reference(-x), "{}", -x);
+        }
+        for k in -70_000i32..=70_000 {
+            for v in [k as f32 + 0.5, k as f32 - 0.5, k as f32] {
+                for x in [
+                    v / 32_767.0,
+                    f32::from_bits((v / 32_767.0).to_bits() + 1),
+                    f32::from_bits((v / 32_767.0).to_bits().wrapping_sub(1)),
+                ] {
+                    assert_eq!(quantise_q15(x), quantise_reference(x), "{x}");
+                }
+            }
+        }
+        for x in [f32::NAN, -f32::NAN, f32::INFINITY, f32::NEG_INFINITY, f32::MAX, f32::MIN, 1.0e10, -1.0e10, 0.0, -0.0]
+        {
+            assert_eq!(quantise_q15(x), quantise_reference(x), "{x}");
+        }
+    }
+
+    /// All 2³² inputs (about a minute in release): `cargo test -p modrc-core --release -- --ignored`.
+    #[test]
+    #[ignore = "exhaustive over every f32; run on demand"]
+    fn quantise_matches_roundf_on_every_f32() {
+        let mismatches = (0..=u32::MAX).filter(|&bits| {
+            let x = f32::from_bits(bits);
+            quantise_q15(x) != quantise_reference(x)
+        });
+        assert_eq!(mismatches.count(), 0);
     }
 
     #[test]
@@ -558,6 +741,82 @@ mod tests {
         let mut x = [1.0f32];
         leaky_update(0.9, &[100.0], &mut x);
         assert!(x[0] <= 1.0);
+    }
+
+    /// The one-row-at-a-time reference of [`add_input_and_bias`].
+    fn input_and_bias_reference(codes: &[i8], magnitude: f32, bias: &[f32], u: &[f32], pre: &mut [f32]) {
+        let m = u.len();
+        for (i, (p, &b)) in pre.iter_mut().zip(bias).enumerate() {
+            let Some(row) = codes.get(i * m..(i + 1) * m) else { break };
+            let mut sum = 0.0f32;
+            for (&c, &uj) in row.iter().zip(u) {
+                sum += (f32::from(c) * magnitude) * uj;
+            }
+            *p = (*p + sum) + b;
+        }
+    }
+
+    #[test]
+    fn input_and_bias_blocks_match_one_row_at_a_time() {
+        use rand_core::RngCore;
+        let mut rng = crate::rng::SplitMix64::new(5);
+        let mut f = |scale: f32| (rng.next_u32() as f32 / u32::MAX as f32 - 0.5) * scale;
+        for (n, m, pre_len, bias_len) in [
+            (300, 8, 300, 300),
+            (1200, 20, 1200, 1200),
+            (45, 3, 45, 45),
+            (7, 1, 7, 7),
+            (45, 20, 40, 45),
+            (45, 20, 45, 33),
+            (9, 5, 12, 12),
+        ] {
+            let codes: Vec<i8> = (0..n * m).map(|_| (f(4.0) as i8).clamp(-1, 1)).collect();
+            let bias: Vec<f32> = (0..bias_len).map(|_| f(0.2)).collect();
+            let u: Vec<f32> = (0..m).map(|_| f(8.0)).collect();
+            let start: Vec<f32> = (0..pre_len).map(|_| f(3.0)).collect();
+            let (mut fast, mut slow) = (start.clone(), start.clone());
+            add_input_and_bias(&codes, 0.37, &bias, &u, &mut fast);
+            input_and_bias_reference(&codes, 0.37, &bias, &u, &mut slow);
+            assert_eq!(
+                fast.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+                slow.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+                "{n}x{m}"
+            );
+        }
+    }
+
+    #[test]
+    fn readout_pairs_match_one_output_at_a_time() {
+        let f = |k: usize| ((k as f32) * 0.618).sin();
+        for outputs in [1usize, 2, 3, 5] {
+            let (i, n, o) = (20, 1200, outputs);
+            let w_u: Vec<f32> = (0..o * i).map(f).collect();
+            let w_x: Vec<f32> = (0..o * n).map(|k| f(k + 7)).collect();
+            let w_y: Vec<f32> = (0..o * o).map(|k| f(k + 3)).collect();
+            let w_b: Vec<f32> = (0..o).map(|k| f(k + 11)).collect();
+            let (u, x, yp): (Vec<f32>, Vec<f32>, Vec<f32>) = (
+                (0..i).map(|k| f(k * 3)).collect(),
+                (0..n).map(|k| f(k * 5)).collect(),
+                (0..o).map(|k| f(k * 9)).collect(),
+            );
+            let mut y = vec![0.0f32; o]; // test-only
+            readout(&w_u, &w_x, &w_y, &w_b, &u, &x, &yp, &mut y);
+            for (k, &v) in y.iter().enumerate() {
+                let mut acc = w_b[k];
+                acc = dot_f32(acc, &w_u[k * i..(k + 1) * i], &u);
+                acc = dot_f32(acc, &w_x[k * n..(k + 1) * n], &x);
+                acc = dot_f32(acc, &w_y[k * o..(k + 1) * o], &yp);
+                assert_eq!(v.to_bits(), acc.to_bits(), "output {k} of {o}");
+            }
+            // A short w_x leaves the later outputs' x terms out, as the shortest-slice rule says.
+            if o > 1 {
+                let mut short = vec![0.0f32; o]; // test-only
+                readout(&w_u, &w_x[..n + 3], &w_y, &w_b, &u, &x, &yp, &mut short);
+                assert_eq!(short[0].to_bits(), y[0].to_bits());
+                let without_x = dot_f32(w_b[1], &w_u[i..2 * i], &u); // row 1 of w_x is out of range
+                assert_eq!(short[1].to_bits(), dot_f32(without_x, &w_y[o..2 * o], &yp).to_bits());
+            }
+        }
     }
 
     #[test]
