@@ -75,11 +75,12 @@ fn benches(c: &mut Criterion<ThreadCpuTime>) {
     g.finish();
 }
 
-/// First S&CM row of the second core: it multiplies rows `split..1200` while the first core steps
-/// OA and GS and multiplies rows `..split`. OA and GS cost about what 200 rows of the S&CM cost
-/// (on the benchmark machine), so 200 balances the cores; `MODRC_BENCH_SPLIT` overrides it.
+/// First S&CM row of the worker: it computes rows `split..1200` while the first core steps OA and
+/// GS and then computes rows `..split`. OA and GS cost about what 440 rows of the S&CM cost, so
+/// ≈ 220 balances the cores (250 measured best among 150–350 on the benchmark machine);
+/// `MODRC_BENCH_SPLIT` overrides it.
 fn split() -> usize {
-    std::env::var("MODRC_BENCH_SPLIT").ok().and_then(|s| s.parse().ok()).unwrap_or(200)
+    std::env::var("MODRC_BENCH_SPLIT").ok().and_then(|s| s.parse().ok()).unwrap_or(250)
 }
 
 /// The two-core hierarchy (Q15), on the wall clock: thread CPU time would miss the second core.

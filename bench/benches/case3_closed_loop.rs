@@ -147,7 +147,7 @@ fn two_core(c: &mut Criterion) {
         fixtures::dense_q15::<1200>(&scm).expect("scm"),
     );
     let scm_module = fixtures::module::<20, 1200, _>(ModuleKind::SwitchCombination, &scm, &*ws).expect("scm");
-    let split = std::env::var("MODRC_BENCH_SPLIT").ok().and_then(|s| s.parse().ok()).unwrap_or(200);
+    let split = std::env::var("MODRC_BENCH_SPLIT").ok().and_then(|s| s.parse().ok()).unwrap_or(250);
     let mut h = TwoCoreHierarchy::new(
         fixtures::module::<8, 300, _>(ModuleKind::ObstacleAvoidance, &oa, &*wo).expect("oa"),
         fixtures::module::<8, 800, _>(ModuleKind::GoalSeeking, &gs, &*wg).expect("gs"),

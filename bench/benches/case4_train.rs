@@ -1,5 +1,6 @@
 //! Case 4: training the S&CM readout (1200 neurons, 20 inputs, 2 outputs) on 20,000 samples end
-//! to end — reservoir states, then the ridge fit — for modrc and the `reservoir-train` peer.
+//! to end — reservoir states, then the ridge fit — for modrc (dense f32, and dense Q15 in the
+//! UniformQ15 scheme) and the `reservoir-train` peer.
 //!
 //! A single run takes seconds, so this is a plain timing harness (`harness = false`, no
 //! criterion), in thread CPU time (everything here runs on one thread; see
@@ -40,6 +41,26 @@ fn main() {
     let inputs: Vec<[f32; 20]> = (0..SAMPLES).map(|_| core::array::from_fn(|_| rng.next_normal())).collect();
     let targets: Vec<[f32; 2]> = (0..SAMPLES).map(|_| core::array::from_fn(|_| 0.3 * rng.next_normal())).collect();
     let weights = fixtures::dense_f32::<1200>(&def).expect("scm weights");
+
+    // The same S&CM in the UniformQ15 scheme (i16 weights: half the bytes per step).
+    let def_q = fixtures::paper_def_q15(ModuleKind::SwitchCombination);
+    let weights_q = fixtures::dense_q15::<1200>(&def_q).expect("scm weights");
+    let (mut harvest_q, mut fit_q, mut total_q) = (vec![], vec![], vec![]);
+    for rep in 0..repeats {
+        let mut reservoir = Reservoir::<20, 1200, _>::with_weights(&def_q, &*weights_q).expect("reservoir");
+        let t0 = ThreadTime::now();
+        let (w, timings) = train::train(&mut reservoir, &inputs, &targets, RIDGE).expect("fit");
+        let elapsed = t0.elapsed().as_secs_f64();
+        assert_eq!(w.shape(), (20 + 1200 + 2 + 1, 2));
+        harvest_q.push(timings.harvest.as_secs_f64());
+        fit_q.push(timings.fit.as_secs_f64());
+        total_q.push(elapsed);
+        eprintln!(
+            "case4 modrc-q15 #{rep}: harvest {:.3} s, fit {:.3} s",
+            timings.harvest.as_secs_f64(),
+            timings.fit.as_secs_f64()
+        );
+    }
 
     let (mut harvest, mut fit, mut total) = (vec![], vec![], vec![]);
     for rep in 0..repeats {
@@ -88,6 +109,9 @@ fn main() {
             entry("modrc/harvest/f32-states-f64-gram", &harvest),
             entry("modrc/fit/f64-cholesky", &fit),
             entry("modrc/end-to-end", &total),
+            entry("modrc-q15/harvest/q15-weights-f32-states-f64-gram", &harvest_q),
+            entry("modrc-q15/fit/f64-cholesky", &fit_q),
+            entry("modrc-q15/end-to-end", &total_q),
             entry("reservoir-train/end-to-end/f64", &peer_total),
         ],
     });

@@ -2,8 +2,8 @@
 //!
 //! Features per sample are eq. (4)'s `[u; x; y_prev; 1]` (teacher forcing: `y_prev` is the
 //! previous target). They are harvested in blocks of [`BLOCK`] rows as f64; each block adds its
-//! Gram matrix to `MᵀM` and `MᵀY` with a matrix product (nalgebra's `gemm`, a cache-blocked SIMD
-//! kernel). The fit solves `(MᵀM + λI) W = MᵀY` by Cholesky. This is the benchmark's own trainer;
+//! Gram matrix to `MᵀM` and `MᵀY` with matrix products (nalgebra's `gemm`, a cache-blocked SIMD
+//! kernel) — for `MᵀM` only the panel blocks on and above the diagonal, mirrored at the end. The fit solves `(MᵀM + λI) W = MᵀY` by Cholesky. This is the benchmark's own trainer;
 //! the CLI's trainer (`modrc-tools`) may differ in details, not in the work done.
 
 use std::time::Duration;
@@ -93,14 +93,41 @@ pub fn harvest<const I: usize, const N: usize, const O: usize, W: Recurrent<N>>(
     if filled > 0 {
         accumulate(&mut mtm, &mut mty, &bt, &yb, filled);
     }
+    mirror_upper(&mut mtm);
     Ok(Normal { mtm, mty, samples: inputs.len() })
+}
+
+/// Feature panels of the Gram update: only the blocks on and above the diagonal are computed
+/// (`MᵀM` is symmetric), 10 of 16 blocks, and the lower triangle is mirrored once at the end.
+const GRAM_PANELS: usize = 4;
+
+/// `(first, len)` of feature panel `p` of `features`.
+fn panel(features: usize, p: usize) -> (usize, usize) {
+    let (first, next) = (p * features / GRAM_PANELS, (p + 1) * features / GRAM_PANELS);
+    (first, next - first)
 }
 
 fn accumulate(mtm: &mut DMatrix<f64>, mty: &mut DMatrix<f64>, bt: &DMatrix<f64>, yb: &DMatrix<f64>, rows: usize) {
     let b = bt.columns(0, rows);
     let bt_t = b.transpose();
-    mtm.gemm(1.0, &b, &bt_t, 1.0);
+    let features = mtm.nrows();
+    for pi in 0..GRAM_PANELS {
+        let (r0, rn) = panel(features, pi);
+        for pj in pi..GRAM_PANELS {
+            let (c0, cn) = panel(features, pj);
+            mtm.view_mut((r0, c0), (rn, cn)).gemm(1.0, &b.rows(r0, rn), &bt_t.columns(c0, cn), 1.0);
+        }
+    }
     mty.gemm(1.0, &b, &yb.rows(0, rows), 1.0);
+}
+
+/// Copies the upper triangle of the panel-accumulated `MᵀM` onto the lower one.
+fn mirror_upper(mtm: &mut DMatrix<f64>) {
+    for c in 0..mtm.ncols() {
+        for r in c + 1..mtm.nrows() {
+            mtm[(r, c)] = mtm[(c, r)];
+        }
+    }
 }
 
 /// Solves the ridge problem; the readout as `features × outputs` (`[u; x; y_prev; 1]` order).
@@ -159,5 +186,34 @@ mod tests {
         assert!(max_err < 1e-2, "max weight error {max_err}");
         assert!((w[(33, 0)] - truth[32]).abs() < 1e-2);
         assert_eq!(harvest(&mut r, &inputs[..3], &targets[..2]).err(), Some(FitError::LengthMismatch));
+    }
+
+    #[test]
+    fn panel_gram_equals_the_full_gram_and_is_symmetric() {
+        let def = with_circular_scale(ReservoirDef { neurons: 37, inputs: 3, ..ReservoirDef::paper_scm(2) });
+        let r =
+            Reservoir::<3, 37, SeededF32<37>>::with_weights(&def, SeededF32::from_definition(&def).unwrap()).unwrap();
+        // 300 samples: a full block of 256 and a partial one.
+        let inputs: Vec<[f32; 3]> =
+            (0..300).map(|k| core::array::from_fn(|j| ((k * 3 + j) as f32 * 0.13).sin())).collect();
+        let targets: Vec<[f32; 2]> = (0..300).map(|k| [(k as f32 * 0.05).cos(), 0.1]).collect();
+        let normal = harvest(&mut r.clone(), &inputs, &targets).unwrap();
+        let mut replay = r;
+        let mut full = DMatrix::<f64>::zeros(43, 43);
+        let mut previous = [0.0f32; 2];
+        for (u, y) in inputs.iter().zip(&targets) {
+            replay.update(u);
+            let f: Vec<f64> =
+                u.iter().chain(replay.state()).chain(&previous).chain(&[1.0f32]).map(|&v| f64::from(v)).collect();
+            for (i, &a) in f.iter().enumerate() {
+                for (j, &b) in f.iter().enumerate() {
+                    full[(i, j)] += a * b;
+                }
+            }
+            previous = *y;
+        }
+        let worst = (&normal.mtm - &full).abs().max();
+        assert!(worst < 1e-9 * full.abs().max(), "worst difference {worst}");
+        assert_eq!(normal.mtm, normal.mtm.transpose());
     }
 }

@@ -3,19 +3,23 @@
 //!
 //! The S&CM's recurrent term `W·x(t−1)` does not depend on this step's OA and GS outputs, so a
 //! second core multiplies the lower rows of the S&CM matrix while the first core steps OA and GS
-//! (unchanged [`Esn`] modules) and then multiplies the upper rows; the first core then adds the
-//! S&CM's input term (which needs the OA/GS outputs), applies the leaky update and reads out.
-//! Each neuron's sum is formed by the same kernel in the same order whichever core computes it,
-//! so no bit changes (tested against the one-core hierarchy).
+//! (unchanged [`Esn`] modules). The first core then hands the S&CM input `u(t)` to the worker,
+//! which finishes its rows (input term, leaky update), while it multiplies and finishes the upper
+//! rows itself; it reads out once both halves are done. Each neuron's sum is formed by the same
+//! kernel in the same order whichever core computes it, so no bit changes (tested against the
+//! one-core hierarchy).
 //!
 //! The second core is a persistent worker thread that spins briefly on an atomic between steps
-//! (then parks), so a hand-off costs well under a microsecond when the core is free; on a machine
-//! whose cores are busy with other jobs each hand-off waits for the scheduler. Only the S&CM's
+//! (then parks), so a hand-off costs well under a microsecond when the core is free. If the worker
+//! has not claimed the job by the time the first core has finished its own rows (its core is busy
+//! with other work), the first core takes the job back and computes those rows itself, so a busy
+//! machine costs about a one-core step rather than a wait for the scheduler. Only the S&CM's
 //! UniformQ15 scheme is split (its row-major rows are what [`kernel::dense_q15_product`] takes for
-//! any range of rows). Built from safe Rust only: the worker owns its rows, and the state and the
-//! products travel through a mutex (2.4 KB + 4 KB copies per step).
+//! any range of rows). Built from safe Rust only: the worker owns its rows' weights, and the
+//! quantised state, its rows of the state and the input travel through a mutex (a few KB of
+//! copies per step).
 
-use std::sync::atomic::{AtomicU8, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU8, Ordering};
 use std::sync::{Arc, Mutex, PoisonError};
 use std::thread::JoinHandle;
 
@@ -28,98 +32,184 @@ use modrc_core::{kernel, Esn, ReservoirDef, WeightScheme};
 
 use crate::split::q15_rows;
 
-/// Worker phases.
-const IDLE: u8 = 0;
+/// States of the worker's job: none posted, posted, claimed by the worker, taken back by the
+/// first core (the worker had not started: its core is busy), or shutting down.
+const NO_JOB: u8 = 0;
 const POSTED: u8 = 1;
-const DONE: u8 = 2;
-const QUIT: u8 = 3;
+const CLAIMED: u8 = 2;
+const TAKEN_BACK: u8 = 3;
+const QUIT: u8 = 4;
 
-/// Spins (with `spin_loop` hints) before the waiting worker parks, ≈ 0.1 ms.
+/// Spins (with `spin_loop` hints) before a waiting worker parks (a few milliseconds).
 const SPINS_BEFORE_PARKING: u32 = 1 << 16;
 
 /// What the two threads exchange each step.
 struct Io {
     /// Quantised S&CM state `q(t−1)` (all rows).
     q: Vec<i16>,
-    /// The worker's rows of `W·q`, scaled (rows `split ..`).
-    out: Vec<f32>,
+    /// The worker's rows of the S&CM state: `x(t−1)` in, `x(t)` out.
+    state: Vec<f32>,
+    /// The normalised S&CM input `u(t)`, or `None` if the step was rejected.
+    u: Option<[f32; SCM_INPUTS]>,
 }
 
 struct Shared {
-    phase: AtomicU8,
+    job: AtomicU8,
+    input_ready: AtomicBool,
+    done: AtomicBool,
     io: Mutex<Io>,
 }
 
-/// The second core: multiplies rows `split .. n` of the S&CM matrix on request.
+/// The lower share of the S&CM: rows `split .. n` (the worker's, unless taken back).
+struct Rows {
+    def: ReservoirDef,
+    weights: Vec<i16>,
+    codes: Vec<i8>,
+    bias: Vec<f32>,
+}
+
+impl Rows {
+    /// The rows' product, then (if the step goes ahead) their input term and leaky update.
+    fn step(&self, q: &[i16], u: Option<&[f32; SCM_INPUTS]>, pre: &mut [f32], state: &mut [f32]) {
+        kernel::dense_q15_product(&self.weights, self.def.scale, q, pre);
+        if let Some(u) = u {
+            kernel::add_input_and_bias(&self.codes, self.def.input_magnitude, &self.bias, u, pre);
+            kernel::leaky_update(self.def.leak_rate, pre, state);
+        }
+    }
+}
+
+/// The second core: runs the lower rows of the S&CM step when it claims the posted job.
 struct Worker {
     shared: Arc<Shared>,
+    rows: Arc<Rows>,
+    /// Scratch for the lower rows' pre-activations when the first core takes the job back.
+    pre: Vec<f32>,
+    /// Steps whose lower rows the first core took back.
+    taken_back: u64,
     thread: Option<JoinHandle<()>>,
 }
 
+/// Spins, then parks, until `ready()`; false if the worker is shutting down first.
+fn wait_until(shared: &Shared, ready: impl Fn() -> bool) -> bool {
+    let mut spins = 0u32;
+    loop {
+        if shared.job.load(Ordering::Acquire) == QUIT {
+            return false;
+        }
+        if ready() {
+            return true;
+        }
+        if spins < SPINS_BEFORE_PARKING {
+            spins += 1;
+            std::hint::spin_loop();
+        } else {
+            std::thread::park();
+        }
+    }
+}
+
 impl Worker {
-    fn spawn(rows: Vec<i16>, n: usize, scale: f32) -> std::io::Result<Self> {
-        let lower = rows.len() / n.max(1);
+    fn spawn(rows: Rows, n: usize) -> std::io::Result<Self> {
+        let lower = rows.bias.len();
         let shared = Arc::new(Shared {
-            phase: AtomicU8::new(IDLE),
-            io: Mutex::new(Io { q: vec![0; n], out: vec![0.0; lower] }),
+            job: AtomicU8::new(NO_JOB),
+            input_ready: AtomicBool::new(false),
+            done: AtomicBool::new(false),
+            io: Mutex::new(Io { q: vec![0; n], state: vec![0.0; lower], u: None }),
         });
-        let theirs = Arc::clone(&shared);
-        let thread = std::thread::Builder::new().name("modrc-scm-rows".into()).spawn(move || loop {
-            let mut spins = 0u32;
-            let phase = loop {
-                match theirs.phase.load(Ordering::Acquire) {
-                    POSTED => break POSTED,
-                    QUIT => break QUIT,
-                    _ if spins < SPINS_BEFORE_PARKING => {
-                        spins += 1;
-                        std::hint::spin_loop();
-                    }
-                    _ => std::thread::park(),
+        let rows = Arc::new(rows);
+        let (theirs, their_rows) = (Arc::clone(&shared), Arc::clone(&rows));
+        let thread = std::thread::Builder::new().name("modrc-scm-rows".into()).spawn(move || {
+            let (mut q, mut state, mut pre) = (vec![0i16; n], vec![0.0f32; lower], vec![0.0f32; lower]);
+            let lock = || theirs.io.lock().unwrap_or_else(PoisonError::into_inner);
+            while wait_until(&theirs, || theirs.job.load(Ordering::Acquire) == POSTED) {
+                if theirs.job.compare_exchange(POSTED, CLAIMED, Ordering::AcqRel, Ordering::Acquire).is_err() {
+                    continue; // the first core took it back
                 }
-            };
-            if phase == QUIT {
-                return;
+                {
+                    let io = lock();
+                    q.copy_from_slice(&io.q);
+                    state.copy_from_slice(&io.state);
+                }
+                kernel::dense_q15_product(&their_rows.weights, their_rows.def.scale, &q, &mut pre);
+                if !wait_until(&theirs, || theirs.input_ready.load(Ordering::Acquire)) {
+                    return;
+                }
+                let u = lock().u;
+                if let Some(u) = &u {
+                    let r = &their_rows;
+                    kernel::add_input_and_bias(&r.codes, r.def.input_magnitude, &r.bias, u, &mut pre);
+                    kernel::leaky_update(r.def.leak_rate, &pre, &mut state);
+                    lock().state.copy_from_slice(&state);
+                }
+                theirs.done.store(true, Ordering::Release);
             }
-            {
-                let mut io = theirs.io.lock().unwrap_or_else(PoisonError::into_inner);
-                let Io { q, out } = &mut *io;
-                kernel::dense_q15_product(&rows, scale, q, out);
-            }
-            theirs.phase.store(DONE, Ordering::Release);
         })?;
-        Ok(Self { shared, thread: Some(thread) })
+        Ok(Self { shared, rows, pre: vec![0.0; lower], taken_back: 0, thread: Some(thread) })
     }
 
-    /// Hands `q` to the worker and starts it.
-    fn post(&self, q: &[i16]) {
-        self.shared.io.lock().unwrap_or_else(PoisonError::into_inner).q.copy_from_slice(q);
-        self.shared.phase.store(POSTED, Ordering::Release);
+    fn lock(&self) -> std::sync::MutexGuard<'_, Io> {
+        self.shared.io.lock().unwrap_or_else(PoisonError::into_inner)
+    }
+
+    fn unpark(&self) {
         if let Some(t) = &self.thread {
             t.thread().unpark();
         }
     }
 
-    /// Waits for the worker's rows and copies them into `out`.
-    fn collect(&self, out: &mut [f32]) {
-        let mut spins = 0u32;
-        while self.shared.phase.load(Ordering::Acquire) != DONE {
-            spins = spins.wrapping_add(1);
-            if spins % 1024 == 0 {
-                std::thread::yield_now();
-            } else {
-                std::hint::spin_loop();
+    /// Posts the lower rows' job: `q(t−1)` and their rows of `x(t−1)`.
+    fn post(&self, q: &[i16], state: &[f32]) {
+        {
+            let mut io = self.lock();
+            io.q.copy_from_slice(q);
+            io.state.copy_from_slice(state);
+        }
+        self.shared.input_ready.store(false, Ordering::Release);
+        self.shared.done.store(false, Ordering::Release);
+        self.shared.job.store(POSTED, Ordering::Release);
+        self.unpark();
+    }
+
+    /// Hands `u(t)` over (`None`: the step is rejected and the lower rows stay as they were).
+    fn post_input(&self, u: Option<[f32; SCM_INPUTS]>) {
+        self.lock().u = u;
+        self.shared.input_ready.store(true, Ordering::Release);
+        self.unpark();
+    }
+
+    /// The lower rows of `x(t)` into `state` (unless the step was rejected): the worker's, or, if it
+    /// has not claimed the job yet, computed here on the calling core.
+    fn finish(&mut self, q: &[i16], u: Option<&[f32; SCM_INPUTS]>, state: &mut [f32]) {
+        let taken = self.shared.job.compare_exchange(POSTED, TAKEN_BACK, Ordering::AcqRel, Ordering::Acquire);
+        if taken.is_ok() {
+            self.taken_back += 1;
+            self.rows.step(q, u, &mut self.pre, state);
+        } else {
+            let mut spins = 0u32;
+            while !self.shared.done.load(Ordering::Acquire) {
+                spins = spins.wrapping_add(1);
+                if spins % 256 == 0 {
+                    std::thread::yield_now();
+                } else {
+                    std::hint::spin_loop();
+                }
+            }
+            let io = self.lock();
+            if io.u.is_some() {
+                state.copy_from_slice(&io.state);
             }
         }
-        out.copy_from_slice(&self.shared.io.lock().unwrap_or_else(PoisonError::into_inner).out);
-        self.shared.phase.store(IDLE, Ordering::Release);
+        self.shared.job.store(NO_JOB, Ordering::Release);
     }
 }
 
 impl Drop for Worker {
     fn drop(&mut self) {
-        self.shared.phase.store(QUIT, Ordering::Release);
+        self.shared.job.store(QUIT, Ordering::Release);
+        self.unpark();
         if let Some(t) = self.thread.take() {
-            t.thread().unpark();
             let _ = t.join();
         }
     }
@@ -161,7 +251,6 @@ pub struct TwoCoreHierarchy<const NO: usize, const NG: usize, WO, WG> {
     pub gs: Esn<CAMERA_BLOCKS, NG, 2, WG>,
     def: ReservoirDef,
     normaliser: ZScore<SCM_INPUTS>,
-    n: usize,
     split: usize,
     upper_rows: Vec<i16>,
     codes: Vec<i8>,
@@ -175,11 +264,13 @@ pub struct TwoCoreHierarchy<const NO: usize, const NG: usize, WO, WG> {
     w_b: Vec<f32>,
     previous: [f32; 2],
     worker: Worker,
+    #[cfg(test)]
+    test_pause: std::time::Duration,
 }
 
 impl<const NO: usize, const NG: usize, WO: Recurrent<NO>, WG: Recurrent<NG>> TwoCoreHierarchy<NO, NG, WO, WG> {
     /// OA and GS as given; the S&CM rebuilt from `scm`'s definition (UniformQ15), normalisation and
-    /// readout, at rest. The worker thread multiplies rows `split ..`, the first core rows `.. split`
+    /// readout, at rest. The worker thread computes rows `split ..`, the first core rows `.. split`
     /// after stepping OA and GS (which also take time: a split below the middle balances the cores).
     pub fn new<const NS: usize, WS: Recurrent<NS>>(
         oa: Esn<DISTANCE_SENSORS, NO, 2, WO>,
@@ -195,23 +286,33 @@ impl<const NO: usize, const NG: usize, WO: Recurrent<NO>, WG: Recurrent<NG>> Two
         if split == 0 || split >= n {
             return Err(TwoCoreError::BadSplit { split, neurons: n });
         }
-        let mut rows = q15_rows(&def, n);
-        let lower_rows = rows.split_off(split * n);
-        let worker = Worker::spawn(lower_rows, n, def.scale).map_err(TwoCoreError::Spawn)?;
+        let mut weights = q15_rows(&def, n);
+        let lower_weights = weights.split_off(split * n);
+        let codes: Vec<i8> = (0..n)
+            .flat_map(|i| (0..SCM_INPUTS).map(move |j| (i, j)))
+            .map(|(i, j)| def.input_code(i as u32, j as u32))
+            .collect();
+        let mut bias: Vec<f32> = (0..n).map(|i| def.bias_weight(i as u32)).collect();
+        let mut codes_upper = codes;
+        let rows = Rows {
+            def,
+            weights: lower_weights,
+            codes: codes_upper.split_off(split * SCM_INPUTS),
+            bias: bias.split_off(split),
+        };
+        let worker = Worker::spawn(rows, n).map_err(TwoCoreError::Spawn)?;
         let readout: &Readout<SCM_INPUTS, NS, 2> = scm.readout();
-        let codes = (0..n).flat_map(|i| (0..SCM_INPUTS).map(move |j| (i, j)));
         Ok(Self {
             oa,
             gs,
             def,
             normaliser: *scm.normaliser(),
-            n,
             split,
-            upper_rows: rows,
-            codes: codes.map(|(i, j)| def.input_code(i as u32, j as u32)).collect(),
-            bias: (0..n).map(|i| def.bias_weight(i as u32)).collect(),
+            upper_rows: weights,
+            codes: codes_upper,
+            bias,
             state: vec![0.0; n],
-            pre: vec![0.0; n],
+            pre: vec![0.0; split],
             q: vec![0; n],
             w_u: readout.w_u.as_flattened().to_vec(),
             w_x: readout.w_x.as_flattened().to_vec(),
@@ -219,12 +320,20 @@ impl<const NO: usize, const NG: usize, WO: Recurrent<NO>, WG: Recurrent<NG>> Two
             w_b: readout.w_b.to_vec(),
             previous: [0.0; 2],
             worker,
+            #[cfg(test)]
+            test_pause: std::time::Duration::ZERO,
         })
     }
 
     /// The S&CM state `x[k]`.
     pub fn scm_state(&self) -> &[f32] {
         &self.state
+    }
+
+    /// How many steps so far ran the lower rows on the first core because the worker had not
+    /// claimed them in time (its core busy); the others ran them on the worker.
+    pub fn steps_taken_back(&self) -> u64 {
+        self.worker.taken_back
     }
 
     /// One step of all three modules, as [`Hierarchy::step`](modrc_core::Hierarchy::step) (same
@@ -236,24 +345,28 @@ impl<const NO: usize, const NG: usize, WO: Recurrent<NO>, WG: Recurrent<NG>> Two
             other => other,
         })?;
         kernel::quantise_states(&self.state, &mut self.q);
-        self.worker.post(&self.q);
-        // First core: OA, GS and the upper rows of the S&CM product, while the worker does the rest.
+        let (upper, lower) = self.state.split_at_mut(self.split);
+        self.worker.post(&self.q, lower);
+        #[cfg(test)]
+        std::thread::sleep(self.test_pause); // lets the worker claim the job (both paths are tested)
+                                             // First core: OA and GS, then the S&CM's upper rows, while the worker does the lower ones.
         let first = (|| {
             let oa = self.oa.step(&observation.distances)?;
             let gs = self.gs.step(&observation.camera)?;
             let u = self.normaliser.apply(&scm_input(observation, &oa, &gs))?;
             Ok::<_, InputError>((oa, gs, u))
         })();
-        let (upper, lower) = self.pre.split_at_mut(self.split);
-        kernel::dense_q15_product(&self.upper_rows, self.def.scale, &self.q, upper);
-        self.worker.collect(lower);
+        self.worker.post_input(first.as_ref().ok().map(|&(_, _, u)| u));
+        kernel::dense_q15_product(&self.upper_rows, self.def.scale, &self.q, &mut self.pre);
+        if let Ok((_, _, u)) = &first {
+            kernel::add_input_and_bias(&self.codes, self.def.input_magnitude, &self.bias, u, &mut self.pre);
+            kernel::leaky_update(self.def.leak_rate, &self.pre, upper);
+        }
+        self.worker.finish(&self.q, first.as_ref().ok().map(|(_, _, u)| u), lower);
         let (oa, gs, u) = first?;
-        kernel::add_input_and_bias(&self.codes, self.def.input_magnitude, &self.bias, &u, &mut self.pre);
-        kernel::leaky_update(self.def.leak_rate, &self.pre, &mut self.state);
         let mut scm = [0.0f32; 2];
         kernel::readout(&self.w_u, &self.w_x, &self.w_y, &self.w_b, &u, &self.state, &self.previous, &mut scm);
         self.previous = scm;
-        debug_assert_eq!(self.state.len(), self.n);
         Ok(HierarchyOutputs { oa, gs, scm })
     }
 }
@@ -292,9 +405,10 @@ mod tests {
         let oa = module::<8, 30, _>(ModuleKind::ObstacleAvoidance, &oa_def, &wo).unwrap();
         let gs = module::<8, 44, _>(ModuleKind::GoalSeeking, &gs_def, &wg).unwrap();
         let scm = module::<20, 70, _>(ModuleKind::SwitchCombination, &scm_def, &ws).unwrap();
-        for split in [1, 13, 35, 69] {
+        for (split, pause_ms) in [(1, 0), (13, 5), (35, 0), (35, 5), (69, 5)] {
             let mut one = Hierarchy::new(oa.clone(), gs.clone(), scm.clone());
             let mut two = TwoCoreHierarchy::new(oa.clone(), gs.clone(), &scm, split).unwrap();
+            two.test_pause = std::time::Duration::from_millis(pause_ms);
             for k in 0..40 {
                 let obs = Observation {
                     distances: core::array::from_fn(|i| ((k * 8 + i) as f32 * 0.71).sin().abs() * 255.0),
@@ -314,6 +428,10 @@ mod tests {
             two.reset();
             assert!(two.scm_state().iter().all(|&x| x == 0.0));
             assert_eq!(one.step(&obs).unwrap(), two.step(&obs).unwrap());
+            if pause_ms > 0 {
+                // The worker had milliseconds to claim each job: it ran some (on an idle machine, all).
+                assert!(two.steps_taken_back() < 42, "the worker never ran");
+            }
             let mut bad = Observation { distances: [0.0; 8], camera: [0.0; 8] };
             bad.camera[3] = f32::NAN;
             assert_eq!(two.step(&bad).unwrap_err(), one.step(&bad).unwrap_err());
