@@ -137,6 +137,10 @@ fn hierarchy_does_not_stall_in_the_risky_configuration_where_the_vector_method_d
     let stalled = |k: &str| risky[k].as_array().unwrap().iter().filter(|m| m["stalled"].as_bool().unwrap()).count();
     let n = risky["rc"].as_array().unwrap().len();
     assert!(stalled("vector") * 10 >= n * 9, "vector method stalls: {}/{n}", stalled("vector"));
+    let short = |k: &str| {
+        risky[k].as_array().unwrap().iter().filter(|m| m["stalled_before_first_catch"].as_bool().unwrap()).count()
+    };
+    assert!(short("vector") * 10 >= n * 9, "the vector method stalls short of the target: {}/{n}", short("vector"));
     assert!(stalled("rc") * 10 <= n, "hierarchy stalls in {}/{n}", stalled("rc"));
 }
 

@@ -45,6 +45,11 @@ pub struct RunMetrics {
     pub longest_spin_s: f64,
     /// Whether any window was a stall.
     pub stalled: bool,
+    /// First step whose 10 s window is a stall.
+    pub first_stall_step: Option<u64>,
+    /// Whether a stall began before the first catch (or at all, without a catch): stopping short
+    /// of the target, as opposed to stopping after it.
+    pub stalled_before_first_catch: bool,
 }
 
 impl RunMetrics {
@@ -86,6 +91,8 @@ impl RunMetrics {
             longest_stall_s: motion.longest_stall as f64 * dt,
             longest_spin_s: motion.longest_spin as f64 * dt,
             stalled: motion.stalled_steps > 0,
+            first_stall_step: motion.first_stall,
+            stalled_before_first_catch: stalled_short(motion.first_stall, caught.first().map(|c| c.step)),
         }
     }
 
@@ -113,6 +120,15 @@ impl RunMetrics {
             self.spinning_steps,
             self.longest_spin_s
         )
+    }
+}
+
+/// Whether the first stall (a window start, step) came before the first catch (step), or at all
+/// in a run without one.
+fn stalled_short(first_stall: Option<u64>, first_catch: Option<u64>) -> bool {
+    match (first_stall, first_catch) {
+        (Some(stall), Some(catch)) => stall < catch,
+        (stall, _) => stall.is_some(),
     }
 }
 
@@ -158,6 +174,21 @@ pub fn trace_csv(episode: &Episode) -> String {
 mod tests {
     use super::super::closed_loop::{run_episode, teacher_gs, teacher_oa, Stop};
     use super::*;
+
+    #[test]
+    fn a_stall_counts_as_short_of_the_target_only_before_the_first_catch() {
+        assert!(stalled_short(Some(10), Some(11)));
+        assert!(!stalled_short(Some(11), Some(11)) && !stalled_short(Some(500), Some(11)));
+        assert!(stalled_short(Some(3), None));
+        assert!(!stalled_short(None, None) && !stalled_short(None, Some(4)));
+        // The GS teacher stops in front of a target it can never catch: stalled short of it.
+        let mut arena = modrc_sim::builtin::arena("gs-train").unwrap();
+        arena.catch_distance = 1e-6;
+        let e = run_episode(&arena, Default::default(), 1, &mut teacher_gs(), Stop::steps(1500)).unwrap();
+        let m = RunMetrics::of(&e, "teacher-gs");
+        assert_eq!(m.catches, 0);
+        assert!(m.stalled && m.stalled_before_first_catch && m.first_stall_step.is_some(), "{m:?}");
+    }
 
     #[test]
     fn teacher_metrics_in_the_gs_test_room() {

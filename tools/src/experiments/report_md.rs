@@ -4,6 +4,7 @@
 use std::path::Path;
 
 use super::evaluate::ReachSummary;
+use super::metrics::RunMetrics;
 use super::red_period::PhaseMetrics;
 use super::reproduce::{paper, time_pm, Results};
 use crate::report::{minutes_seconds, Markdown};
@@ -308,13 +309,17 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
     let rc_catch = r.risky.rc.iter().filter(|m| m.catches > 0).count();
     let v_catch = r.risky.vector.iter().filter(|m| m.catches > 0).count();
     let rc_coll: usize = r.risky.rc.iter().map(|m| m.collisions).sum();
+    let short = |runs: &[RunMetrics]| runs.iter().filter(|m| m.stalled_before_first_catch).count();
+    let (rc_short, v_short) = (short(&r.risky.rc), short(&r.risky.vector));
     md.paragraph(&format!(
         "Paper: the vector method's two commands cancel and the robot stops; the hierarchy avoids the obstacles. \
-         Ours over {} seeds ({} steps each): the vector method stalled in {v_stalls} runs and caught the target in \
-         {v_catch}; the default hierarchy stalled in {rc_stalls} runs, caught the target in {rc_catch}, with \
-         {rc_coll} collisions in total. {}",
+         Ours over {} seeds ({} steps each): the vector method stalled in {v_stalls} runs ({v_short} short of the \
+         target) and caught the target in {v_catch}; the default hierarchy stalled in {rc_stalls} runs \
+         ({rc_short} short of the target, {} only after the catch, when the object is gone and OA alone must \
+         leave the pocket), caught the target in {rc_catch}, with {rc_coll} collisions in total. {}",
         r.risky.rc.len(),
         r.scale.risky_steps,
+        rc_stalls - rc_short,
         if v_stalls > 0 && rc_stalls == 0 {
             "As in the paper."
         } else {
