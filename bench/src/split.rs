@@ -1,16 +1,21 @@
-//! One module step on two cores: the neurons split into two row halves, each core multiplying
-//! its half of the recurrent matrix by the whole state (rayon `join`), bit-identical to the
-//! one-core [`Esn::step_normalised`](modrc_core::Esn::step_normalised).
+//! One module step on two cores: the neurons split into two row halves, the second core (a
+//! persistent worker thread, [`crate::two_core`]'s) computing the lower half — its rows of the
+//! recurrent product, input term and leaky update — while the calling core computes the upper
+//! half; bit-identical to the one-core [`Esn::step_normalised`](modrc_core::Esn::step_normalised).
 //!
 //! Each neuron's sum runs in the kernel's order whatever core computes it, so splitting rows
 //! changes no bit. Only the UniformQ15 scheme is split: its row-major rows are what
 //! [`kernel::dense_q15_product`] takes for any subset of rows, and each half of the 1200-neuron
 //! matrix (1.44 MB) fits its core's L2 cache. (The dense f32 kernel takes a square panel-layout
 //! matrix; splitting it needs a kernel over a range of panels, which `modrc-core` does not offer.)
+//! If the worker has not claimed the lower half when the calling core is done with the upper one
+//! (its core busy with other jobs), the calling core computes it too.
 
 use modrc_core::kernel;
 use modrc_core::readout::Readout;
 use modrc_core::{ReservoirDef, WeightScheme};
+
+use crate::two_core::{Rows, Worker};
 
 /// The `n × n` UniformQ15 weights of `def`, row-major: the row streams of `DenseQ15::fill`
 /// (one LCG step per two weights).
@@ -28,17 +33,14 @@ pub fn q15_rows(def: &ReservoirDef, n: usize) -> Vec<i16> {
     rows
 }
 
-/// A module (reservoir + readout, 2 outputs) whose recurrent product runs on two cores.
+/// A module (reservoir + readout, 2 outputs) whose reservoir step runs on two cores.
 pub struct SplitModule {
     def: ReservoirDef,
-    n: usize,
-    m: usize,
     mid: usize,
-    rows: Vec<i16>,
+    upper_rows: Vec<i16>,
     codes: Vec<i8>,
     bias: Vec<f32>,
     state: Vec<f32>,
-    next: Vec<f32>,
     pre: Vec<f32>,
     q: Vec<i16>,
     w_u: Vec<f32>,
@@ -46,35 +48,44 @@ pub struct SplitModule {
     w_y: Vec<f32>,
     w_b: Vec<f32>,
     previous: [f32; 2],
+    worker: Worker,
 }
 
 impl SplitModule {
-    /// Builds the Q15 rows of `def` and copies `readout`; `None` unless `def` is UniformQ15.
+    /// Builds the Q15 rows of `def` and copies `readout`; `None` unless `def` is UniformQ15 (or if
+    /// the worker thread cannot be started).
     pub fn new<const I: usize, const N: usize>(def: &ReservoirDef, readout: &Readout<I, N, 2>) -> Option<Self> {
         let (n, m) = (N, I);
         let mid = n / 2;
-        if def.scheme != WeightScheme::UniformQ15 {
+        if def.scheme != WeightScheme::UniformQ15 || mid == 0 {
             return None;
         }
-        let rows = q15_rows(def, n);
-        let codes = (0..n).flat_map(|i| (0..m).map(move |j| (i, j))).map(|(i, j)| def.input_code(i as u32, j as u32));
+        let mut upper_rows = q15_rows(def, n);
+        let mut codes: Vec<i8> =
+            (0..n).flat_map(|i| (0..m).map(move |j| (i, j))).map(|(i, j)| def.input_code(i as u32, j as u32)).collect();
+        let mut bias: Vec<f32> = (0..n).map(|i| def.bias_weight(i as u32)).collect();
+        let rows = Rows {
+            def: *def,
+            weights: upper_rows.split_off(mid * n),
+            codes: codes.split_off(mid * m),
+            bias: bias.split_off(mid),
+        };
+        let worker = Worker::spawn(rows, n).ok()?;
         Some(Self {
             def: *def,
-            n,
-            m,
             mid,
-            rows,
-            codes: codes.collect(),
-            bias: (0..n).map(|i| def.bias_weight(i as u32)).collect(),
+            upper_rows,
+            codes,
+            bias,
             state: vec![0.0; n],
-            next: vec![0.0; n],
-            pre: vec![0.0; n],
+            pre: vec![0.0; mid],
             q: vec![0; n],
             w_u: readout.w_u.as_flattened().to_vec(),
             w_x: readout.w_x.as_flattened().to_vec(),
             w_y: readout.w_y.as_flattened().to_vec(),
             w_b: readout.w_b.to_vec(),
             previous: [0.0; 2],
+            worker,
         })
     }
 
@@ -85,22 +96,14 @@ impl SplitModule {
 
     /// One step on normalised input `u` (length `I`): eq. (3) on two cores, then eq. (2).
     pub fn step_normalised(&mut self, u: &[f32]) -> [f32; 2] {
-        let (n, m, mid) = (self.n, self.m, self.mid);
         kernel::quantise_states(&self.state, &mut self.q);
-        self.next.copy_from_slice(&self.state);
-        let (pre_a, pre_b) = self.pre.split_at_mut(mid);
-        let (next_a, next_b) = self.next.split_at_mut(mid);
-        let (codes_a, codes_b) = self.codes.split_at(mid * m);
-        let (bias_a, bias_b) = self.bias.split_at(mid);
-        let (q, def) = (&self.q, &self.def);
-        let (rows_a, rows_b) = self.rows.split_at(mid * n);
-        let half = |rows: &[i16], pre: &mut [f32], next: &mut [f32], codes: &[i8], bias: &[f32]| {
-            kernel::dense_q15_product(rows, def.scale, q, pre);
-            kernel::add_input_and_bias(codes, def.input_magnitude, bias, u, pre);
-            kernel::leaky_update(def.leak_rate, pre, next);
-        };
-        rayon::join(|| half(rows_a, pre_a, next_a, codes_a, bias_a), || half(rows_b, pre_b, next_b, codes_b, bias_b));
-        core::mem::swap(&mut self.state, &mut self.next);
+        let (upper, lower) = self.state.split_at_mut(self.mid);
+        self.worker.post(&self.q, lower);
+        self.worker.post_input(Some(u));
+        kernel::dense_q15_product(&self.upper_rows, self.def.scale, &self.q, &mut self.pre);
+        kernel::add_input_and_bias(&self.codes, self.def.input_magnitude, &self.bias, u, &mut self.pre);
+        kernel::leaky_update(self.def.leak_rate, &self.pre, upper);
+        self.worker.finish(&self.q, Some(u), lower);
         let mut y = [0.0f32; 2];
         kernel::readout(&self.w_u, &self.w_x, &self.w_y, &self.w_b, u, &self.state, &self.previous, &mut y);
         self.previous = y;

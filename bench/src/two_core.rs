@@ -49,8 +49,8 @@ struct Io {
     q: Vec<i16>,
     /// The worker's rows of the S&CM state: `x(t−1)` in, `x(t)` out.
     state: Vec<f32>,
-    /// The normalised S&CM input `u(t)`, or `None` if the step was rejected.
-    u: Option<[f32; SCM_INPUTS]>,
+    /// The normalised input `u(t)`, or `None` if the step was rejected.
+    u: Option<Vec<f32>>,
 }
 
 struct Shared {
@@ -60,17 +60,21 @@ struct Shared {
     io: Mutex<Io>,
 }
 
-/// The lower share of the S&CM: rows `split .. n` (the worker's, unless taken back).
-struct Rows {
-    def: ReservoirDef,
-    weights: Vec<i16>,
-    codes: Vec<i8>,
-    bias: Vec<f32>,
+/// The lower share of a Q15 reservoir: rows `split .. n` (the worker's, unless taken back).
+pub(crate) struct Rows {
+    /// The reservoir's definition (scale, input magnitude, leak rate).
+    pub(crate) def: ReservoirDef,
+    /// The rows' Q15 weights, row-major.
+    pub(crate) weights: Vec<i16>,
+    /// The rows' input codes, row-major.
+    pub(crate) codes: Vec<i8>,
+    /// The rows' bias weights.
+    pub(crate) bias: Vec<f32>,
 }
 
 impl Rows {
     /// The rows' product, then (if the step goes ahead) their input term and leaky update.
-    fn step(&self, q: &[i16], u: Option<&[f32; SCM_INPUTS]>, pre: &mut [f32], state: &mut [f32]) {
+    fn step(&self, q: &[i16], u: Option<&[f32]>, pre: &mut [f32], state: &mut [f32]) {
         kernel::dense_q15_product(&self.weights, self.def.scale, q, pre);
         if let Some(u) = u {
             kernel::add_input_and_bias(&self.codes, self.def.input_magnitude, &self.bias, u, pre);
@@ -79,14 +83,14 @@ impl Rows {
     }
 }
 
-/// The second core: runs the lower rows of the S&CM step when it claims the posted job.
-struct Worker {
+/// The second core: runs the lower rows of a reservoir step when it claims the posted job.
+pub(crate) struct Worker {
     shared: Arc<Shared>,
     rows: Arc<Rows>,
     /// Scratch for the lower rows' pre-activations when the first core takes the job back.
     pre: Vec<f32>,
     /// Steps whose lower rows the first core took back.
-    taken_back: u64,
+    pub(crate) taken_back: u64,
     thread: Option<JoinHandle<()>>,
 }
 
@@ -110,7 +114,8 @@ fn wait_until(shared: &Shared, ready: impl Fn() -> bool) -> bool {
 }
 
 impl Worker {
-    fn spawn(rows: Rows, n: usize) -> std::io::Result<Self> {
+    /// Starts the worker thread for `rows` of a reservoir of `n` neurons.
+    pub(crate) fn spawn(rows: Rows, n: usize) -> std::io::Result<Self> {
         let lower = rows.bias.len();
         let shared = Arc::new(Shared {
             job: AtomicU8::new(NO_JOB),
@@ -136,7 +141,7 @@ impl Worker {
                 if !wait_until(&theirs, || theirs.input_ready.load(Ordering::Acquire)) {
                     return;
                 }
-                let u = lock().u;
+                let u = lock().u.clone();
                 if let Some(u) = &u {
                     let r = &their_rows;
                     kernel::add_input_and_bias(&r.codes, r.def.input_magnitude, &r.bias, u, &mut pre);
@@ -160,7 +165,7 @@ impl Worker {
     }
 
     /// Posts the lower rows' job: `q(t−1)` and their rows of `x(t−1)`.
-    fn post(&self, q: &[i16], state: &[f32]) {
+    pub(crate) fn post(&self, q: &[i16], state: &[f32]) {
         {
             let mut io = self.lock();
             io.q.copy_from_slice(q);
@@ -173,15 +178,21 @@ impl Worker {
     }
 
     /// Hands `u(t)` over (`None`: the step is rejected and the lower rows stay as they were).
-    fn post_input(&self, u: Option<[f32; SCM_INPUTS]>) {
-        self.lock().u = u;
+    pub(crate) fn post_input(&self, u: Option<&[f32]>) {
+        {
+            let mut io = self.lock();
+            match (&mut io.u, u) {
+                (Some(slot), Some(u)) if slot.len() == u.len() => slot.copy_from_slice(u),
+                (slot, u) => *slot = u.map(<[f32]>::to_vec),
+            }
+        }
         self.shared.input_ready.store(true, Ordering::Release);
         self.unpark();
     }
 
     /// The lower rows of `x(t)` into `state` (unless the step was rejected): the worker's, or, if it
     /// has not claimed the job yet, computed here on the calling core.
-    fn finish(&mut self, q: &[i16], u: Option<&[f32; SCM_INPUTS]>, state: &mut [f32]) {
+    pub(crate) fn finish(&mut self, q: &[i16], u: Option<&[f32]>, state: &mut [f32]) {
         let taken = self.shared.job.compare_exchange(POSTED, TAKEN_BACK, Ordering::AcqRel, Ordering::Acquire);
         if taken.is_ok() {
             self.taken_back += 1;
@@ -356,13 +367,13 @@ impl<const NO: usize, const NG: usize, WO: Recurrent<NO>, WG: Recurrent<NG>> Two
             let u = self.normaliser.apply(&scm_input(observation, &oa, &gs))?;
             Ok::<_, InputError>((oa, gs, u))
         })();
-        self.worker.post_input(first.as_ref().ok().map(|&(_, _, u)| u));
+        self.worker.post_input(first.as_ref().ok().map(|(_, _, u)| &u[..]));
         kernel::dense_q15_product(&self.upper_rows, self.def.scale, &self.q, &mut self.pre);
         if let Ok((_, _, u)) = &first {
             kernel::add_input_and_bias(&self.codes, self.def.input_magnitude, &self.bias, u, &mut self.pre);
             kernel::leaky_update(self.def.leak_rate, &self.pre, upper);
         }
-        self.worker.finish(&self.q, first.as_ref().ok().map(|(_, _, u)| u), lower);
+        self.worker.finish(&self.q, first.as_ref().ok().map(|(_, _, u)| &u[..]), lower);
         let (oa, gs, u) = first?;
         let mut scm = [0.0f32; 2];
         kernel::readout(&self.w_u, &self.w_x, &self.w_y, &self.w_b, &u, &self.state, &self.previous, &mut scm);
