@@ -10,7 +10,7 @@ use super::evaluate::run_seeded;
 use super::figures::{arena_scene, behaviour_trajectories, collision_points, fig9_series, trajectory};
 use super::metrics::{trace_csv, RunMetrics};
 use super::pipeline::{hierarchy_agent, module_agent, vector_modules_agent};
-use super::reproduce::{reproduce, ReproduceOptions};
+use super::reproduce::{reproduce, Ablation, ReproduceOptions};
 use crate::cli::load_blob;
 use crate::error::ToolError;
 use crate::plot::Shade;
@@ -92,6 +92,9 @@ pub struct ReproduceArgs {
     /// Seed of the demonstrations and reservoirs.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// Ablation list (default: full at the paper's sizes, short with --quick)
+    #[arg(long, value_enum)]
+    pub ablation: Option<Ablation>,
 }
 
 fn need(path: &Option<PathBuf>, flag: &str, controller: &str) -> Result<PathBuf, ToolError> {
@@ -172,7 +175,9 @@ pub fn reproduce_command(args: &ReproduceArgs, progress: &Progress) -> Result<()
     if args.seeds < 20 {
         return Err(ToolError::Options(format!("--seeds {} is below the minimum of 20", args.seeds)));
     }
-    let options = ReproduceOptions { quick: args.quick, out: args.out.clone(), seeds: args.seeds, seed: args.seed };
+    let ablation = args.ablation.unwrap_or(if args.quick { Ablation::Short } else { Ablation::Full });
+    let options =
+        ReproduceOptions { quick: args.quick, out: args.out.clone(), seeds: args.seeds, seed: args.seed, ablation };
     let results = reproduce(&options, progress)?;
     if !progress.is_quiet() {
         let t = &results.table1;

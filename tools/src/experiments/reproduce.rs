@@ -46,6 +46,19 @@ pub struct ReproduceOptions {
     pub seeds: usize,
     /// Seed of the demonstrations and the reservoirs.
     pub seed: u64,
+    /// Which ablation list to run.
+    pub ablation: Ablation,
+}
+
+/// The ablation list of a reproduction.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, Serialize)]
+pub enum Ablation {
+    /// The paper's protocol, Fig. 7 with fill 0, and the red-gated variants (4 variants).
+    Short,
+    /// Also fill, speed source and y_prev noise one at a time, input noise, no direct inputs,
+    /// half the data, half the neurons and the Q15 weight scheme (14 variants; the paper-size
+    /// reproduction then takes about 10 min on 2 cores).
+    Full,
 }
 
 /// The paper's own numbers the report compares with.
@@ -201,6 +214,8 @@ pub struct Results {
     pub fig5b: RunMetrics,
     /// The paper's Fig. 7 protocol in the red-period arena (seed 0).
     pub paper_protocol: PhaseMetrics,
+    /// Which ablation list was run.
+    pub ablation_list: Ablation,
     /// The ablation, one row per variant.
     pub ablation: Vec<AblationRow>,
     /// Name of the default variant (the ablation's best).
@@ -260,15 +275,9 @@ pub struct Risky {
     pub vector: Vec<RunMetrics>,
 }
 
-/// Whether the long ablation list was asked for (`MODRC_FULL_ABLATION=1`); it takes about an
-/// hour at the paper's sizes, so by default both modes run the short list.
-pub fn full_ablation_requested() -> bool {
-    std::env::var("MODRC_FULL_ABLATION").is_ok_and(|v| v == "1")
-}
-
-/// The ablation's variants around the paper's protocol: a short list by default, the long one
-/// (fill, speed source, noises, direct inputs, size, data length, weight scheme) on request.
-pub fn ablation_variants(neurons: u32, full: bool) -> Vec<ScmVariant> {
+/// The ablation's variants around the paper's protocol: the short list, or the full one (fill,
+/// speed source, noises, direct inputs, size, data length, weight scheme).
+pub fn ablation_variants(neurons: u32, list: Ablation) -> Vec<ScmVariant> {
     let paper = ScmVariant::paper(neurons);
     let v = |name: &str, f: &dyn Fn(&mut ScmVariant)| {
         let mut x = ScmVariant { name: name.into(), ..paper.clone() };
@@ -281,7 +290,7 @@ pub fn ablation_variants(neurons: u32, full: bool) -> Vec<ScmVariant> {
         x.feedback_noise = 0.1;
         x.red_gated = true;
     };
-    if !full {
+    if list == Ablation::Short {
         return vec![
             paper.clone(),
             v("fill 0, module speeds, y_prev noise 0.1 (Fig. 7)", &|x| {
@@ -304,7 +313,7 @@ pub fn ablation_variants(neurons: u32, full: bool) -> Vec<ScmVariant> {
             x.fill = 0.0;
             x.speeds_from_modules = true;
         }),
-        v("fill 0, module speeds, y_prev noise 0.1", &|x| {
+        v("fill 0, module speeds, y_prev noise 0.1 (Fig. 7)", &|x| {
             best_guess(x);
             x.red_gated = false;
         }),
@@ -522,7 +531,7 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
     ctx.scene(&scene, "fig8_paper_protocol")?;
 
     // 4. Ablation.
-    let variants = ablation_variants(scale.ablation_neurons, full_ablation_requested());
+    let variants = ablation_variants(scale.ablation_neurons, options.ablation);
     let mut ablation = Vec::new();
     for v in &variants {
         note(&format!("ablation: {} ({})", v.name, v.describe()));
@@ -534,10 +543,9 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
         .max_by(|a, b| a.score.partial_cmp(&b.score).unwrap_or(std::cmp::Ordering::Equal))
         .map(|r| r.variant.clone())
         .unwrap_or_else(|| paper_variant.clone());
-    let default_variant = ScmVariant {
-        neurons: if best.neurons == scale.ablation_neurons { sizes.scm_neurons } else { best.neurons },
-        ..best
-    };
+    // The ablation chooses how the S&CM is trained; the shipped hierarchy keeps the paper's size,
+    // all of the data and the paper's N(0, 1) weights, whichever of those variants scored best.
+    let default_variant = ScmVariant { neurons: sizes.scm_neurons, data_fraction: 1.0, q15: false, ..best };
     note(&format!("default hierarchy: {} at {} neurons", default_variant.name, default_variant.neurons));
     let default_scm = train_scm_variant(&demos, &oa.esn, &gs.esn, &default_variant, options.seed, progress)?;
     training.push(TrainingSummary {
@@ -630,6 +638,7 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
         fig5a,
         fig5b,
         paper_protocol,
+        ablation_list: options.ablation,
         ablation,
         default_variant,
         fig8,
@@ -652,5 +661,32 @@ pub fn time_pm(s: &Summary) -> String {
         "—".into()
     } else {
         format!("{} ± {}", minutes_seconds(s.mean), minutes_seconds(s.sd))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_full_ablation_covers_every_choice_the_issue_names_and_contains_the_short_list() {
+        let short = ablation_variants(300, Ablation::Short);
+        let full = ablation_variants(300, Ablation::Full);
+        assert!(short.iter().all(|v| full.contains(v)), "the short list is part of the full one");
+        let paper = ScmVariant::paper(300);
+        assert_eq!(full[0], paper);
+        let differs = |f: &dyn Fn(&ScmVariant) -> bool| full.iter().any(f);
+        assert!(differs(&|v| v.fill != paper.fill));
+        assert!(differs(&|v| v.speeds_from_modules != paper.speeds_from_modules));
+        assert!(differs(&|v| v.feedback_noise != paper.feedback_noise));
+        assert!(differs(&|v| v.input_noise != paper.input_noise));
+        assert!(differs(&|v| v.direct_inputs != paper.direct_inputs));
+        assert!(differs(&|v| v.neurons != paper.neurons));
+        assert!(differs(&|v| v.data_fraction != paper.data_fraction));
+        assert!(differs(&|v| v.q15 != paper.q15));
+        let mut names: Vec<_> = full.iter().map(|v| v.name.as_str()).collect();
+        names.sort_unstable();
+        names.dedup();
+        assert_eq!(names.len(), full.len(), "variant names are unique");
     }
 }
