@@ -213,6 +213,9 @@ pub struct ScmArgs {
     /// Where the present module's speed inputs come from.
     #[arg(long, value_enum, default_value_t = SpeedSource::Teachers)]
     pub speed_source: SpeedSource,
+    /// How the two datasets become the S&CM's training sequences.
+    #[arg(long, value_enum, default_value_t = Construction::Fig7)]
+    pub construction: Construction,
     /// Trained OA blob (with --speed-source modules).
     #[arg(long)]
     pub oa_blob: Option<PathBuf>,
@@ -228,6 +231,18 @@ pub struct ScmArgs {
     /// Readout fit.
     #[command(flatten)]
     pub fit: FitArgs,
+}
+
+/// The S&CM's training construction.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Construction {
+    /// The paper's Fig. 7: the OA demonstration followed by the GS one, each with the absent
+    /// module's speed inputs filled.
+    Fig7,
+    /// Fig. 7, then the OA part's camera blanked and the GS part reduced to the rows with red in
+    /// view: "no red" means "follow OA" (the shipped hierarchy's, with `--fill 0 --speed-source
+    /// modules --feedback-noise 0.1`).
+    RedGated,
 }
 
 /// `modrc predict`.
@@ -398,11 +413,21 @@ fn train_switch(args: &ScmArgs, progress: &Progress) -> Result<(), ToolError> {
     let layer = modules.as_ref().map(|(oa, gs)| FirstLayer { oa, gs });
     let scm = ScmOptions { fill: args.fill, speed_source: args.speed_source };
     let options = args.fit.options(args.reservoir.seed);
-    let trained = train_scm(&oa, &gs, &args.reservoir.overrides(), &options, &scm, layer, progress)?;
+    let over = args.reservoir.overrides();
+    let (esn, report, degenerate) = match args.construction {
+        Construction::Fig7 => {
+            let t = train_scm(&oa, &gs, &over, &options, &scm, layer, progress)?;
+            (t.trained.esn, t.trained.report, t.degenerate)
+        }
+        Construction::RedGated => {
+            let t = crate::experiments::pipeline::train_red_gated(&oa, &gs, &over, &options, &scm, layer, progress)?;
+            (t.esn, t.report, t.degenerate)
+        }
+    };
     let out = default_path(&args.out, "scm.blob");
-    write_bytes(&out, &trained.trained.esn.to_blob())?;
-    summarise(ModuleKind::SwitchCombination, &trained.trained.report, &out, progress);
-    if let Some(warning) = &trained.degenerate {
+    write_bytes(&out, &esn.to_blob())?;
+    summarise(ModuleKind::SwitchCombination, &report, &out, progress);
+    if let Some(warning) = &degenerate {
         eprintln!("warning: {warning}");
     }
     Ok(())

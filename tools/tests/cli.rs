@@ -160,6 +160,26 @@ fn record_train_inspect_predict_and_scm() {
         ],
         p,
     );
+    // The shipped construction from the command line, then the hierarchy it makes in closed loop.
+    let red_gated = [&args[..args.len() - 3], &["--construction", "red-gated", "--out", "scm3.blob"]].concat();
+    ok(&red_gated, p);
+    assert!(ok(&["inspect", "scm3.blob"], p).contains("construction=red-gated"));
+    let run = [
+        "run",
+        "--arena",
+        "hierarchy",
+        "--controller",
+        "hierarchy",
+        "--oa-blob",
+        "oa.blob",
+        "--gs-blob",
+        "gs.blob",
+        "--scm-blob",
+        "scm3.blob",
+        "--steps",
+        "200",
+    ];
+    assert!(ok(&run, p).contains("200 steps"));
 }
 
 #[test]

@@ -272,7 +272,9 @@ fn red_gated_sequences(
     Ok([oa_part, gated])
 }
 
-fn train_red_gated(
+/// Trains the S&CM on the red-gated construction (the shipped hierarchy's, with fill 0, module
+/// speeds and `y_prev` noise 0.1 in `reproduce`).
+pub fn train_red_gated(
     oa: &Dataset,
     gs: &Dataset,
     over: &ReservoirOverrides,
