@@ -204,12 +204,18 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
     let best = r.ablation.iter().max_by(|a, b| a.score.partial_cmp(&b.score).unwrap_or(std::cmp::Ordering::Equal));
     if let Some(b) = best {
         md.paragraph(&format!(
-            "**Default hierarchy**: `{}` ({}), the highest score; retrained with {} S&CM neurons, all of the \
-             data and N(0, 1) weights for the results below (the ablation chooses how the S&CM is trained, not \
-             its size or weights). It caught a target in the red period in {} of the runs, reached the target in scenario 1 in {} \
-             and in scenario 2 in {}, and kept moving outside the red period in {}.",
-            b.variant.name,
+            "**Default hierarchy**: `{}` ({}), the construction of the highest score{}; retrained with {} S&CM \
+             neurons, all of the data and N(0, 1) weights for the results below (the ablation chooses how the \
+             S&CM is trained, not its size or weights). The best row caught a target in the red period in {} of \
+             the runs, reached the target in scenario 1 in {} and in scenario 2 in {}, and kept moving outside \
+             the red period in {}.",
+            r.default_variant.name,
             r.default_variant.describe(),
+            if b.variant.name == r.default_variant.name {
+                String::new()
+            } else {
+                format!(" (row `{}`)", b.variant.name)
+            },
             r.default_variant.neurons,
             b.caught.display(),
             b.scenario1.success.display(),

@@ -545,7 +545,26 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
         .unwrap_or_else(|| paper_variant.clone());
     // The ablation chooses how the S&CM is trained; the shipped hierarchy keeps the paper's size,
     // all of the data and the paper's N(0, 1) weights, whichever of those variants scored best.
-    let default_variant = ScmVariant { neurons: sizes.scm_neurons, data_fraction: 1.0, q15: false, ..best };
+    let construction = |v: &ScmVariant| ScmVariant {
+        name: String::new(),
+        neurons: sizes.scm_neurons,
+        data_fraction: 1.0,
+        q15: false,
+        ..v.clone()
+    };
+    let default_variant = ScmVariant {
+        // Named after the listed variant with this construction at the ablation's own size and data.
+        name: variants
+            .iter()
+            .find(|v| {
+                v.neurons == scale.ablation_neurons
+                    && v.data_fraction == 1.0
+                    && !v.q15
+                    && construction(v) == construction(&best)
+            })
+            .map_or_else(|| best.name.clone(), |v| v.name.clone()),
+        ..construction(&best)
+    };
     note(&format!("default hierarchy: {} at {} neurons", default_variant.name, default_variant.neurons));
     let default_scm = train_scm_variant(&demos, &oa.esn, &gs.esn, &default_variant, options.seed, progress)?;
     training.push(TrainingSummary {
