@@ -57,7 +57,7 @@ pub enum Ablation {
     Short,
     /// Also fill, speed source and y_prev noise one at a time, input noise, no direct inputs,
     /// half the data, half the neurons and the Q15 weight scheme (14 variants; the paper-size
-    /// reproduction then takes about 10 min on 2 cores).
+    /// reproduction then takes 10–20 min on 2 cores).
     Full,
 }
 
