@@ -19,37 +19,21 @@ const GS_BOUND: f64 = 0.45;
 #[test]
 fn oa_and_gs_learn_below_the_bound_in_both_schemes() {
     for scheme in [Scheme::NormalF32, Scheme::UniformQ15] {
-        let oa = synthetic::obstacle_avoidance(3000, 1);
-        let t = train_module(
-            ModuleKind::ObstacleAvoidance,
-            &oa,
-            &small(100, scheme),
-            &TrainOptions::default(),
-            &Progress::hidden(),
-        )
-        .unwrap();
-        let r = &t.report;
-        println!(
-            "OA {scheme:?}: train {:.4} val {:.4} free {:.4} ridge {:e}",
-            r.nrmse_train, r.nrmse_validation, r.nrmse_free_run, r.ridge
-        );
-        assert!(r.nrmse_validation < OA_BOUND && r.nrmse_free_run < OA_BOUND, "{r:?}");
-        let gs = synthetic::goal_seeking(3000, 2);
-        let t = train_module(
-            ModuleKind::GoalSeeking,
-            &gs,
-            &small(100, scheme),
-            &TrainOptions::default(),
-            &Progress::hidden(),
-        )
-        .unwrap();
-        let r = &t.report;
-        println!(
-            "GS {scheme:?}: train {:.4} val {:.4} free {:.4} ridge {:e}",
-            r.nrmse_train, r.nrmse_validation, r.nrmse_free_run, r.ridge
-        );
-        assert!(r.nrmse_validation < GS_BOUND && r.nrmse_free_run < GS_BOUND, "{r:?}");
-        assert!((r.scale - 0.9 / r.raw_spectral_radius as f32).abs() < 1e-6);
+        let cases = [
+            (ModuleKind::ObstacleAvoidance, synthetic::obstacle_avoidance(3000, 1), OA_BOUND),
+            (ModuleKind::GoalSeeking, synthetic::goal_seeking(3000, 2), GS_BOUND),
+        ];
+        for (kind, data, bound) in cases {
+            let options = TrainOptions::default();
+            let t = train_module(kind, &data, &small(100, scheme), &options, &Progress::hidden()).unwrap();
+            let r = &t.report;
+            println!(
+                "{kind} {scheme:?}: train {:.4} val {:.4} free {:.4} ridge {:e}",
+                r.nrmse_train, r.nrmse_validation, r.nrmse_free_run, r.ridge
+            );
+            assert!(r.nrmse_validation < bound && r.nrmse_free_run < bound, "{kind}: {r:?}");
+            assert!((r.scale - 0.9 / r.raw_spectral_radius as f32).abs() < 1e-6);
+        }
     }
 }
 
