@@ -173,7 +173,7 @@ pub fn dense_q15_product_lockstep(rows: &[i16], n: usize, scale: f32, qs: &[i16]
     }
     // The pair kernel where every robot's states allow it (always, for states in [−1, 1]); both
     // sums are exact, so the choice changes no bit.
-    let dot = if kernel::pairs_are_exact(qs) { kernel::dot_q15_pairs } else { kernel::dot_q15 };
+    let dot = kernel::exact_dot_against(qs);
     for (i, row) in rows.chunks_exact(n).take(n).enumerate() {
         for (q, out) in qs.chunks_exact(n).zip(outs.chunks_exact_mut(n)) {
             out[i] = q15_to_pre(dot(row, q), scale);
@@ -223,7 +223,7 @@ impl<const N: usize> LockstepRecurrent<N> for SeededQ15<N> {
         for (q, x) in qs.iter_mut().zip(xs) {
             kernel::quantise_states(x, q);
         }
-        let dot = if kernel::pairs_are_exact(qs.as_flattened()) { kernel::dot_q15_pairs } else { kernel::dot_q15 };
+        let dot = kernel::exact_dot_against(qs.as_flattened());
         let mut row = [0i16; N];
         for i in 0..N {
             let mut lcg = crate::rng::RowLcg::for_row(self.def.seed, i as u32);

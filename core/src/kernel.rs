@@ -162,16 +162,30 @@ fn q15_to_pre(acc: i64, scale: f32) -> f32 {
 ///
 /// Each row's exact sum is formed two products per 32-bit lane (the shape of x86's `pmaddwd`, see
 /// `dot_q15_pairs`) unless `q` holds an `i16::MIN`, which no quantised state in `[−1, 1]` does
-/// (see [`quantise_q15`]); then it falls back to [`dot_q15`]. Both are exact, so the bits agree.
+/// (see [`quantise_q15`]), or the target is 32-bit ARM; then it is [`dot_q15`]
+/// (`exact_dot_against`). Both are exact, so the bits agree.
 pub fn dense_q15_product(rows: &[i16], scale: f32, q: &[i16], out: &mut [f32]) {
     let n = q.len();
     if n == 0 {
         out.fill(0.0);
         return;
     }
-    let dot = if pairs_are_exact(q) { dot_q15_pairs } else { dot_q15 };
+    let dot = exact_dot_against(q);
     for (acc, row) in out.iter_mut().zip(rows.chunks_exact(n)) {
         *acc = q15_to_pre(dot(row, q), scale);
+    }
+}
+
+/// The fastest exact dot product against `q` on this target: [`dot_q15_pairs`] where the pair
+/// shape vectorises and is exact for `q`, else [`dot_q15`]. On 32-bit ARM (no SIMD lanes; the
+/// Cortex-M4 has single-cycle `SMLAL`) the pair form costs about twice the instructions, so it is
+/// never used there. Both are exact, so the choice never changes a bit.
+#[inline]
+pub(crate) fn exact_dot_against(q: &[i16]) -> fn(&[i16], &[i16]) -> i64 {
+    if !cfg!(target_arch = "arm") && pairs_are_exact(q) {
+        dot_q15_pairs
+    } else {
+        dot_q15
     }
 }
 
