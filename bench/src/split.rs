@@ -15,7 +15,7 @@ use modrc_core::kernel;
 use modrc_core::readout::Readout;
 use modrc_core::{ReservoirDef, WeightScheme};
 
-use crate::two_core::{Rows, Worker};
+use crate::two_core::{Rows, TwoCoreError, Worker};
 
 /// The `n × n` UniformQ15 weights of `def`, row-major: the row streams of `DenseQ15::fill`
 /// (one LCG step per two weights).
@@ -33,10 +33,20 @@ pub fn q15_rows(def: &ReservoirDef, n: usize) -> Vec<i16> {
     rows
 }
 
-/// A module (reservoir + readout, 2 outputs) whose reservoir step runs on two cores.
+/// A module (reservoir + readout, 2 outputs) whose reservoir step runs on two cores: rows
+/// `.. split` on the calling core, rows `split ..` on the worker.
+///
+/// A step is two phases, so a caller can do other work while the worker multiplies: [`begin`]
+/// posts `q(t−1)` (the product does not need this step's input), then [`complete`] hands `u(t)`
+/// over, finishes the upper rows here and reads out once both halves are done ([`cancel`] instead
+/// when the step is rejected: the state stays as it was).
+///
+/// [`begin`]: Self::begin
+/// [`complete`]: Self::complete
+/// [`cancel`]: Self::cancel
 pub struct SplitModule {
     def: ReservoirDef,
-    mid: usize,
+    split: usize,
     upper_rows: Vec<i16>,
     codes: Vec<i8>,
     bias: Vec<f32>,
@@ -52,34 +62,43 @@ pub struct SplitModule {
 }
 
 impl SplitModule {
-    /// Builds the Q15 rows of `def` and copies `readout`; `None` unless `def` is UniformQ15 (or if
-    /// the worker thread cannot be started).
+    /// Split at the middle; `None` unless `def` is UniformQ15 (or if the worker cannot start).
     pub fn new<const I: usize, const N: usize>(def: &ReservoirDef, readout: &Readout<I, N, 2>) -> Option<Self> {
-        let (n, m) = (N, I);
-        let mid = n / 2;
-        if def.scheme != WeightScheme::UniformQ15 || mid == 0 {
-            return None;
+        Self::with_split(def, readout, N / 2).ok()
+    }
+
+    /// Builds the Q15 rows of `def` and copies `readout`; the worker takes rows `split ..`.
+    pub fn with_split<const I: usize, const N: usize>(
+        def: &ReservoirDef,
+        readout: &Readout<I, N, 2>,
+        split: usize,
+    ) -> Result<Self, TwoCoreError> {
+        if def.scheme != WeightScheme::UniformQ15 {
+            return Err(TwoCoreError::NotQ15);
         }
-        let mut upper_rows = q15_rows(def, n);
+        if split == 0 || split >= N {
+            return Err(TwoCoreError::BadSplit { split, neurons: N });
+        }
+        let mut upper_rows = q15_rows(def, N);
         let mut codes: Vec<i8> =
-            (0..n).flat_map(|i| (0..m).map(move |j| (i, j))).map(|(i, j)| def.input_code(i as u32, j as u32)).collect();
-        let mut bias: Vec<f32> = (0..n).map(|i| def.bias_weight(i as u32)).collect();
+            (0..N).flat_map(|i| (0..I).map(move |j| (i, j))).map(|(i, j)| def.input_code(i as u32, j as u32)).collect();
+        let mut bias: Vec<f32> = (0..N).map(|i| def.bias_weight(i as u32)).collect();
         let rows = Rows {
             def: *def,
-            weights: upper_rows.split_off(mid * n),
-            codes: codes.split_off(mid * m),
-            bias: bias.split_off(mid),
+            weights: upper_rows.split_off(split * N),
+            codes: codes.split_off(split * I),
+            bias: bias.split_off(split),
         };
-        let worker = Worker::spawn(rows, n).ok()?;
-        Some(Self {
+        let worker = Worker::spawn(rows, N).map_err(TwoCoreError::Spawn)?;
+        Ok(Self {
             def: *def,
-            mid,
+            split,
             upper_rows,
             codes,
             bias,
-            state: vec![0.0; n],
-            pre: vec![0.0; mid],
-            q: vec![0; n],
+            state: vec![0.0; N],
+            pre: vec![0.0; split],
+            q: vec![0; N],
             w_u: readout.w_u.as_flattened().to_vec(),
             w_x: readout.w_x.as_flattened().to_vec(),
             w_y: readout.w_y.as_flattened().to_vec(),
@@ -94,20 +113,48 @@ impl SplitModule {
         &self.state
     }
 
-    /// One step on normalised input `u` (length `I`): eq. (3) on two cores, then eq. (2).
-    pub fn step_normalised(&mut self, u: &[f32]) -> [f32; 2] {
+    /// Steps whose worker rows the calling core took back (the worker's core was busy).
+    pub fn steps_taken_back(&self) -> u64 {
+        self.worker.taken_back
+    }
+
+    /// Back to rest: `x = 0`, `y_prev = 0`.
+    pub fn reset(&mut self) {
+        self.state.fill(0.0);
+        self.previous = [0.0; 2];
+    }
+
+    /// Phase 1: quantises `x(t−1)` and posts the worker's rows of the product.
+    pub fn begin(&mut self) {
         kernel::quantise_states(&self.state, &mut self.q);
-        let (upper, lower) = self.state.split_at_mut(self.mid);
-        self.worker.post(&self.q, lower);
+        self.worker.post(&self.q, &self.state[self.split..]);
+    }
+
+    /// Phase 2 on normalised input `u(t)` (length `I`): eq. (3) on both cores, then eq. (2).
+    pub fn complete(&mut self, u: &[f32]) -> [f32; 2] {
         self.worker.post_input(Some(u));
         kernel::dense_q15_product(&self.upper_rows, self.def.scale, &self.q, &mut self.pre);
         kernel::add_input_and_bias(&self.codes, self.def.input_magnitude, &self.bias, u, &mut self.pre);
+        let (upper, lower) = self.state.split_at_mut(self.split);
         kernel::leaky_update(self.def.leak_rate, &self.pre, upper);
         self.worker.finish(&self.q, Some(u), lower);
         let mut y = [0.0f32; 2];
         kernel::readout(&self.w_u, &self.w_x, &self.w_y, &self.w_b, u, &self.state, &self.previous, &mut y);
         self.previous = y;
         y
+    }
+
+    /// Phase 2 of a rejected step: releases the worker; the state and `y_prev` stay as they were.
+    pub fn cancel(&mut self) {
+        self.worker.post_input(None);
+        self.worker.finish(&self.q, None, &mut self.state[self.split..]);
+    }
+
+    /// One step on normalised input `u` (length `I`): [`begin`](Self::begin), then
+    /// [`complete`](Self::complete).
+    pub fn step_normalised(&mut self, u: &[f32]) -> [f32; 2] {
+        self.begin();
+        self.complete(u)
     }
 }
 
@@ -131,6 +178,11 @@ mod tests {
         let mut two = SplitModule::new(def, &ro).unwrap();
         for k in 0..25 {
             let u: [f32; 20] = core::array::from_fn(|j| ((k * 20 + j) as f32 * 0.37).sin() * 2.0);
+            if k % 7 == 3 {
+                // A rejected step in between changes nothing.
+                two.begin();
+                two.cancel();
+            }
             let y1 = one.step_normalised(&u);
             let y2 = two.step_normalised(&u);
             assert_eq!(y1.map(f32::to_bits), y2.map(f32::to_bits), "step {k}");

@@ -26,11 +26,10 @@ use std::thread::JoinHandle;
 use modrc_core::controller::{ControlError, Controller, Observation, WheelSpeeds, CAMERA_BLOCKS, DISTANCE_SENSORS};
 use modrc_core::hierarchy::{scm_input, HierarchyOutputs, SCM_INPUTS};
 use modrc_core::normalise::{check_finite, unit_to_speed, InputError, ZScore};
-use modrc_core::readout::Readout;
 use modrc_core::recurrent::Recurrent;
-use modrc_core::{kernel, Esn, ReservoirDef, WeightScheme};
+use modrc_core::{kernel, Esn, ReservoirDef};
 
-use crate::split::q15_rows;
+use crate::split::SplitModule;
 
 /// States of the worker's job: none posted, posted, claimed by the worker, taken back by the
 /// first core (the worker had not started: its core is busy), or shutting down.
@@ -260,21 +259,8 @@ pub struct TwoCoreHierarchy<const NO: usize, const NG: usize, WO, WG> {
     pub oa: Esn<DISTANCE_SENSORS, NO, 2, WO>,
     /// Goal seeking, stepped on the first core.
     pub gs: Esn<CAMERA_BLOCKS, NG, 2, WG>,
-    def: ReservoirDef,
     normaliser: ZScore<SCM_INPUTS>,
-    split: usize,
-    upper_rows: Vec<i16>,
-    codes: Vec<i8>,
-    bias: Vec<f32>,
-    state: Vec<f32>,
-    pre: Vec<f32>,
-    q: Vec<i16>,
-    w_u: Vec<f32>,
-    w_x: Vec<f32>,
-    w_y: Vec<f32>,
-    w_b: Vec<f32>,
-    previous: [f32; 2],
-    worker: Worker,
+    scm: SplitModule,
     #[cfg(test)]
     test_pause: std::time::Duration,
 }
@@ -289,48 +275,11 @@ impl<const NO: usize, const NG: usize, WO: Recurrent<NO>, WG: Recurrent<NG>> Two
         scm: &Esn<SCM_INPUTS, NS, 2, WS>,
         split: usize,
     ) -> Result<Self, TwoCoreError> {
-        let def = *scm.definition();
-        if def.scheme != WeightScheme::UniformQ15 {
-            return Err(TwoCoreError::NotQ15);
-        }
-        let n = NS;
-        if split == 0 || split >= n {
-            return Err(TwoCoreError::BadSplit { split, neurons: n });
-        }
-        let mut weights = q15_rows(&def, n);
-        let lower_weights = weights.split_off(split * n);
-        let codes: Vec<i8> = (0..n)
-            .flat_map(|i| (0..SCM_INPUTS).map(move |j| (i, j)))
-            .map(|(i, j)| def.input_code(i as u32, j as u32))
-            .collect();
-        let mut bias: Vec<f32> = (0..n).map(|i| def.bias_weight(i as u32)).collect();
-        let mut codes_upper = codes;
-        let rows = Rows {
-            def,
-            weights: lower_weights,
-            codes: codes_upper.split_off(split * SCM_INPUTS),
-            bias: bias.split_off(split),
-        };
-        let worker = Worker::spawn(rows, n).map_err(TwoCoreError::Spawn)?;
-        let readout: &Readout<SCM_INPUTS, NS, 2> = scm.readout();
         Ok(Self {
             oa,
             gs,
-            def,
             normaliser: *scm.normaliser(),
-            split,
-            upper_rows: weights,
-            codes: codes_upper,
-            bias,
-            state: vec![0.0; n],
-            pre: vec![0.0; split],
-            q: vec![0; n],
-            w_u: readout.w_u.as_flattened().to_vec(),
-            w_x: readout.w_x.as_flattened().to_vec(),
-            w_y: readout.w_y.as_flattened().to_vec(),
-            w_b: readout.w_b.to_vec(),
-            previous: [0.0; 2],
-            worker,
+            scm: SplitModule::with_split(scm.definition(), scm.readout(), split)?,
             #[cfg(test)]
             test_pause: std::time::Duration::ZERO,
         })
@@ -338,13 +287,13 @@ impl<const NO: usize, const NG: usize, WO: Recurrent<NO>, WG: Recurrent<NG>> Two
 
     /// The S&CM state `x[k]`.
     pub fn scm_state(&self) -> &[f32] {
-        &self.state
+        self.scm.state()
     }
 
     /// How many steps so far ran the lower rows on the first core because the worker had not
     /// claimed them in time (its core busy); the others ran them on the worker.
     pub fn steps_taken_back(&self) -> u64 {
-        self.worker.taken_back
+        self.scm.steps_taken_back()
     }
 
     /// One step of all three modules, as [`Hierarchy::step`](modrc_core::Hierarchy::step) (same
@@ -355,9 +304,7 @@ impl<const NO: usize, const NG: usize, WO: Recurrent<NO>, WG: Recurrent<NG>> Two
             InputError::NonFinite { channel } => InputError::NonFinite { channel: channel + DISTANCE_SENSORS },
             other => other,
         })?;
-        kernel::quantise_states(&self.state, &mut self.q);
-        let (upper, lower) = self.state.split_at_mut(self.split);
-        self.worker.post(&self.q, lower);
+        self.scm.begin();
         #[cfg(test)]
         std::thread::sleep(self.test_pause); // lets the worker claim the job (both paths are tested)
                                              // First core: OA and GS, then the S&CM's upper rows, while the worker does the lower ones.
@@ -367,18 +314,13 @@ impl<const NO: usize, const NG: usize, WO: Recurrent<NO>, WG: Recurrent<NG>> Two
             let u = self.normaliser.apply(&scm_input(observation, &oa, &gs))?;
             Ok::<_, InputError>((oa, gs, u))
         })();
-        self.worker.post_input(first.as_ref().ok().map(|(_, _, u)| &u[..]));
-        kernel::dense_q15_product(&self.upper_rows, self.def.scale, &self.q, &mut self.pre);
-        if let Ok((_, _, u)) = &first {
-            kernel::add_input_and_bias(&self.codes, self.def.input_magnitude, &self.bias, u, &mut self.pre);
-            kernel::leaky_update(self.def.leak_rate, &self.pre, upper);
+        match first {
+            Ok((oa, gs, u)) => Ok(HierarchyOutputs { oa, gs, scm: self.scm.complete(&u) }),
+            Err(e) => {
+                self.scm.cancel();
+                Err(e.into())
+            }
         }
-        self.worker.finish(&self.q, first.as_ref().ok().map(|(_, _, u)| &u[..]), lower);
-        let (oa, gs, u) = first?;
-        let mut scm = [0.0f32; 2];
-        kernel::readout(&self.w_u, &self.w_x, &self.w_y, &self.w_b, &u, &self.state, &self.previous, &mut scm);
-        self.previous = scm;
-        Ok(HierarchyOutputs { oa, gs, scm })
     }
 }
 
@@ -393,8 +335,7 @@ impl<const NO: usize, const NG: usize, WO: Recurrent<NO>, WG: Recurrent<NG>> Con
     fn reset(&mut self) {
         self.oa.reset();
         self.gs.reset();
-        self.state.fill(0.0);
-        self.previous = [0.0; 2];
+        self.scm.reset();
     }
 }
 
