@@ -161,12 +161,7 @@ fn two_core(c: &mut Criterion) {
         b.iter(|| {
             let obs = sim.observe();
             let out = h.step(&obs);
-            let speeds = out.map_or(WheelSpeeds::STOP, |o| {
-                WheelSpeeds::new(
-                    modrc_core::normalise::unit_to_speed(o.scm[0]),
-                    modrc_core::normalise::unit_to_speed(o.scm[1]),
-                )
-            });
+            let speeds = out.map_or(WheelSpeeds::STOP, |o| o.wheel_speeds());
             black_box(sim.step(speeds))
         })
     });

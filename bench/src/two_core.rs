@@ -24,8 +24,8 @@ use std::sync::{Arc, Mutex, PoisonError};
 use std::thread::JoinHandle;
 
 use modrc_core::controller::{ControlError, Controller, Observation, WheelSpeeds, CAMERA_BLOCKS, DISTANCE_SENSORS};
-use modrc_core::hierarchy::{scm_input, HierarchyOutputs, SCM_INPUTS};
-use modrc_core::normalise::{check_finite, unit_to_speed, InputError, ZScore};
+use modrc_core::hierarchy::{check_senses, scm_input, HierarchyOutputs, SCM_INPUTS};
+use modrc_core::normalise::{InputError, ZScore};
 use modrc_core::recurrent::Recurrent;
 use modrc_core::{kernel, Esn, ReservoirDef};
 
@@ -299,11 +299,7 @@ impl<const NO: usize, const NG: usize, WO: Recurrent<NO>, WG: Recurrent<NG>> Two
     /// One step of all three modules, as [`Hierarchy::step`](modrc_core::Hierarchy::step) (same
     /// outputs, same errors; a non-finite sense is rejected before any module changes).
     pub fn step(&mut self, observation: &Observation) -> Result<HierarchyOutputs, ControlError> {
-        check_finite(&observation.distances)?;
-        check_finite(&observation.camera).map_err(|e| match e {
-            InputError::NonFinite { channel } => InputError::NonFinite { channel: channel + DISTANCE_SENSORS },
-            other => other,
-        })?;
+        check_senses(observation)?;
         self.scm.begin();
         #[cfg(test)]
         std::thread::sleep(self.test_pause); // lets the worker claim the job (both paths are tested)
@@ -328,8 +324,7 @@ impl<const NO: usize, const NG: usize, WO: Recurrent<NO>, WG: Recurrent<NG>> Con
     for TwoCoreHierarchy<NO, NG, WO, WG>
 {
     fn control(&mut self, observation: &Observation) -> Result<WheelSpeeds, ControlError> {
-        let out = self.step(observation)?;
-        Ok(WheelSpeeds::new(unit_to_speed(out.scm[0]), unit_to_speed(out.scm[1])))
+        Ok(self.step(observation)?.wheel_speeds())
     }
 
     fn reset(&mut self) {

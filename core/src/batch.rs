@@ -62,7 +62,7 @@ use crate::definition::{ModuleKind, ReservoirDef};
 use crate::esn::Esn;
 use crate::hierarchy::{scm_input, HierarchyOutputs, SCM_INPUTS};
 use crate::kernel::{self, Q15_PRODUCT_UNIT};
-use crate::normalise::{check_finite, unit_to_speed, InputError, ZScore};
+use crate::normalise::{check_finite, InputError, ZScore};
 use crate::readout::Readout;
 use crate::recurrent::{DenseF32, DenseQ15, FormError, FromDefinition, Recurrent, SeededF32, SeededQ15, SparseF32};
 
@@ -480,7 +480,7 @@ where
         observations: &[Observation; R],
     ) -> Result<[WheelSpeeds; R], LockstepError<ControlError>> {
         let out = self.step(observations)?;
-        Ok(out.map(|o| WheelSpeeds::new(unit_to_speed(o.scm[0]), unit_to_speed(o.scm[1]))))
+        Ok(out.map(|o| o.wheel_speeds()))
     }
 
     /// Every robot back to rest.

@@ -6,7 +6,7 @@
 
 use crate::controller::{ControlError, Controller, Observation, WheelSpeeds, CAMERA_BLOCKS, DISTANCE_SENSORS};
 use crate::esn::Esn;
-use crate::normalise::{check_finite, unit_to_speed};
+use crate::normalise::{check_finite, unit_to_speed, InputError};
 use crate::recurrent::Recurrent;
 
 /// Number of S&CM inputs.
@@ -20,6 +20,15 @@ pub fn scm_input(observation: &Observation, oa: &[f32; 2], gs: &[f32; 2]) -> [f3
         *slot = v;
     }
     u
+}
+
+/// Checks both senses of `observation` for finiteness, as the hierarchy's input: distances are
+/// channels 0–7, camera blocks 8–15. Every hierarchy form calls this before any module changes.
+pub fn check_senses(observation: &Observation) -> Result<(), InputError> {
+    check_finite(&observation.distances)?;
+    check_finite(&observation.camera).map_err(|e| match e {
+        InputError::NonFinite { channel } => InputError::NonFinite { channel: channel + DISTANCE_SENSORS },
+    })
 }
 
 /// The trained hierarchy with `NO`, `NG`, `NS` neurons in the OA, GS and S&CM reservoirs.
@@ -44,6 +53,13 @@ pub struct HierarchyOutputs {
     pub scm: [f32; 2],
 }
 
+impl HierarchyOutputs {
+    /// The wheel speeds (steps/s) the S&CM output commands (Fig. 6, C).
+    pub fn wheel_speeds(&self) -> WheelSpeeds {
+        WheelSpeeds::new(unit_to_speed(self.scm[0]), unit_to_speed(self.scm[1]))
+    }
+}
+
 impl<const NO: usize, const NG: usize, const NS: usize, WO, WG, WS> Hierarchy<NO, NG, NS, WO, WG, WS>
 where
     WO: Recurrent<NO>,
@@ -61,12 +77,7 @@ where
 
     /// One step of all three modules. A non-finite sense is rejected before any module changes.
     pub fn step(&mut self, observation: &Observation) -> Result<HierarchyOutputs, ControlError> {
-        check_finite(&observation.distances)?;
-        check_finite(&observation.camera).map_err(|e| match e {
-            crate::normalise::InputError::NonFinite { channel } => {
-                crate::normalise::InputError::NonFinite { channel: channel + DISTANCE_SENSORS }
-            }
-        })?;
+        check_senses(observation)?;
         let oa = self.oa.step(&observation.distances)?;
         let gs = self.gs.step(&observation.camera)?;
         let scm = self.scm.step(&scm_input(observation, &oa, &gs))?;
@@ -81,8 +92,7 @@ where
     WS: Recurrent<NS>,
 {
     fn control(&mut self, observation: &Observation) -> Result<WheelSpeeds, ControlError> {
-        let out = self.step(observation)?;
-        Ok(WheelSpeeds::new(unit_to_speed(out.scm[0]), unit_to_speed(out.scm[1])))
+        Ok(self.step(observation)?.wheel_speeds())
     }
 
     fn reset(&mut self) {
@@ -116,6 +126,22 @@ impl<const N: usize, W: Recurrent<N>> Controller for ModuleController<8, N, W> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn senses_are_checked_with_camera_channels_after_the_distances() {
+        let mut obs = Observation { distances: [100.0; 8], camera: [1.0; 8] };
+        assert_eq!(check_senses(&obs), Ok(()));
+        obs.camera[2] = f32::NAN;
+        assert_eq!(check_senses(&obs), Err(InputError::NonFinite { channel: 10 }));
+        obs.distances[5] = f32::INFINITY;
+        assert_eq!(check_senses(&obs), Err(InputError::NonFinite { channel: 5 }));
+    }
+
+    #[test]
+    fn the_scm_output_drives_the_wheels_times_300() {
+        let out = HierarchyOutputs { oa: [1.0, 1.0], gs: [-1.0, -1.0], scm: [0.5, -0.25] };
+        assert_eq!(out.wheel_speeds(), WheelSpeeds::new(150.0, -75.0));
+    }
 
     #[test]
     fn scm_input_follows_fig_6_order() {

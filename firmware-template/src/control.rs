@@ -7,7 +7,6 @@
 use embedded_hal::delay::DelayNs;
 use modrc_core::camera::{self, CameraImage, RedThreshold};
 use modrc_core::hierarchy::HierarchyOutputs;
-use modrc_core::normalise::unit_to_speed;
 use modrc_core::recurrent::Recurrent;
 use modrc_core::{ControlError, Hierarchy, Observation, WheelSpeeds};
 
@@ -35,7 +34,7 @@ where
 {
     let outcome = hierarchy.step(observation);
     let wheels = match &outcome {
-        Ok(out) => WheelSpeeds::new(unit_to_speed(out.scm[0]), unit_to_speed(out.scm[1])),
+        Ok(out) => out.wheel_speeds(),
         Err(_) => WheelSpeeds::STOP,
     };
     (outcome, wheels)

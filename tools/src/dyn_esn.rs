@@ -12,7 +12,7 @@ use std::sync::Arc;
 
 use modrc_core::blob::{self, BlobError, BlobView, ModuleParts, TrainingInfo};
 use modrc_core::controller::{ControlError, Controller, Observation, WheelSpeeds, CAMERA_BLOCKS, DISTANCE_SENSORS};
-use modrc_core::hierarchy::{scm_input, HierarchyOutputs, SCM_INPUTS};
+use modrc_core::hierarchy::{check_senses, scm_input, HierarchyOutputs, SCM_INPUTS};
 use modrc_core::kernel;
 use modrc_core::normalise::{self, check_finite, unit_to_speed, InputError};
 use modrc_core::rng::RowLcg;
@@ -572,11 +572,7 @@ impl DynHierarchy {
 
     /// One step of all three modules. A non-finite sense is rejected before any module changes.
     pub fn step(&mut self, observation: &Observation) -> Result<HierarchyOutputs, ControlError> {
-        check_finite(&observation.distances)?;
-        check_finite(&observation.camera).map_err(|e| match e {
-            InputError::NonFinite { channel } => InputError::NonFinite { channel: channel + DISTANCE_SENSORS },
-            other => other,
-        })?;
+        check_senses(observation)?;
         let pair = |y: &[f32]| [y[0], y[1]];
         let oa = pair(self.oa.step(&observation.distances)?);
         let gs = pair(self.gs.step(&observation.camera)?);
@@ -587,8 +583,7 @@ impl DynHierarchy {
 
 impl Controller for DynHierarchy {
     fn control(&mut self, observation: &Observation) -> Result<WheelSpeeds, ControlError> {
-        let out = self.step(observation)?;
-        Ok(WheelSpeeds::new(unit_to_speed(out.scm[0]), unit_to_speed(out.scm[1])))
+        Ok(self.step(observation)?.wheel_speeds())
     }
 
     fn reset(&mut self) {

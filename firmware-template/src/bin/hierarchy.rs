@@ -260,10 +260,7 @@ fn exercise(hierarchy: &mut Shipped, counter: &InstructionCounter) -> bool {
             }
         };
         let wheels = match &outcome {
-            Ok(out) => WheelSpeeds::new(
-                modrc_core::normalise::unit_to_speed(out.scm[0]),
-                modrc_core::normalise::unit_to_speed(out.scm[1]),
-            ),
+            Ok(out) => out.wheel_speeds(),
             Err(_) => WheelSpeeds::STOP,
         };
         checker.check("modules", k, &outcome, wheels, &record.expected);
