@@ -10,9 +10,8 @@ use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use modrc_bench::cputime::ThreadCpuTime;
-use modrc_bench::fixtures::{self, paper_def, paper_def_q15};
+use modrc_bench::fixtures::{self, PaperWeights};
 use modrc_bench::two_core::TwoCoreHierarchy;
-use modrc_core::{Hierarchy, ModuleKind};
 
 const STEPS: usize = 4096;
 
@@ -28,21 +27,8 @@ fn config() -> Criterion<ThreadCpuTime> {
 fn benches(c: &mut Criterion<ThreadCpuTime>) {
     let obs = fixtures::observations(STEPS, 11);
     let mut g = c.benchmark_group("case2");
-    let (oa, gs, scm) = (
-        paper_def(ModuleKind::ObstacleAvoidance),
-        paper_def(ModuleKind::GoalSeeking),
-        paper_def(ModuleKind::SwitchCombination),
-    );
-    let (wo, wg, ws) = (
-        fixtures::dense_f32::<300>(&oa).expect("oa"),
-        fixtures::dense_f32::<800>(&gs).expect("gs"),
-        fixtures::dense_f32::<1200>(&scm).expect("scm"),
-    );
-    let mut h = Hierarchy::new(
-        fixtures::module::<8, 300, _>(ModuleKind::ObstacleAvoidance, &oa, &*wo).expect("oa"),
-        fixtures::module::<8, 800, _>(ModuleKind::GoalSeeking, &gs, &*wg).expect("gs"),
-        fixtures::module::<20, 1200, _>(ModuleKind::SwitchCombination, &scm, &*ws).expect("scm"),
-    );
+    let weights = PaperWeights::dense_f32().expect("paper weights");
+    let mut h = weights.hierarchy().expect("hierarchy");
     let mut k = 0;
     g.bench_function("modrc-dense-f32", |b| {
         b.iter(|| {
@@ -51,21 +37,8 @@ fn benches(c: &mut Criterion<ThreadCpuTime>) {
         })
     });
 
-    let (oa, gs, scm) = (
-        paper_def_q15(ModuleKind::ObstacleAvoidance),
-        paper_def_q15(ModuleKind::GoalSeeking),
-        paper_def_q15(ModuleKind::SwitchCombination),
-    );
-    let (wo, wg, ws) = (
-        fixtures::dense_q15::<300>(&oa).expect("oa"),
-        fixtures::dense_q15::<800>(&gs).expect("gs"),
-        fixtures::dense_q15::<1200>(&scm).expect("scm"),
-    );
-    let mut h = Hierarchy::new(
-        fixtures::module::<8, 300, _>(ModuleKind::ObstacleAvoidance, &oa, &*wo).expect("oa"),
-        fixtures::module::<8, 800, _>(ModuleKind::GoalSeeking, &gs, &*wg).expect("gs"),
-        fixtures::module::<20, 1200, _>(ModuleKind::SwitchCombination, &scm, &*ws).expect("scm"),
-    );
+    let weights = PaperWeights::dense_q15().expect("paper weights");
+    let mut h = weights.hierarchy().expect("hierarchy");
     g.bench_function("modrc-dense-q15", |b| {
         b.iter(|| {
             k = (k + 1) % STEPS;
@@ -86,24 +59,9 @@ fn split() -> usize {
 /// The two-core hierarchy (Q15), on the wall clock: thread CPU time would miss the second core.
 fn two_core(c: &mut Criterion) {
     let obs = fixtures::observations(STEPS, 11);
-    let (oa, gs, scm) = (
-        paper_def_q15(ModuleKind::ObstacleAvoidance),
-        paper_def_q15(ModuleKind::GoalSeeking),
-        paper_def_q15(ModuleKind::SwitchCombination),
-    );
-    let (wo, wg, ws) = (
-        fixtures::dense_q15::<300>(&oa).expect("oa"),
-        fixtures::dense_q15::<800>(&gs).expect("gs"),
-        fixtures::dense_q15::<1200>(&scm).expect("scm"),
-    );
-    let scm_module = fixtures::module::<20, 1200, _>(ModuleKind::SwitchCombination, &scm, &*ws).expect("scm");
-    let mut h = TwoCoreHierarchy::new(
-        fixtures::module::<8, 300, _>(ModuleKind::ObstacleAvoidance, &oa, &*wo).expect("oa"),
-        fixtures::module::<8, 800, _>(ModuleKind::GoalSeeking, &gs, &*wg).expect("gs"),
-        &scm_module,
-        split(),
-    )
-    .expect("two-core hierarchy");
+    let weights = PaperWeights::dense_q15().expect("paper weights");
+    let (oa, gs, scm) = weights.modules().expect("modules");
+    let mut h = TwoCoreHierarchy::new(oa, gs, &scm, split()).expect("two-core hierarchy");
     let mut g = c.benchmark_group("case2");
     let mut k = 0;
     g.bench_function("modrc-2core-q15", |b| {

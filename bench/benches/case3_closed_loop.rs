@@ -15,10 +15,10 @@ use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use modrc_bench::cputime::ThreadCpuTime;
-use modrc_bench::fixtures::{self, paper_def, paper_def_q15};
+use modrc_bench::fixtures::{self, PaperWeights};
 use modrc_bench::two_core::TwoCoreHierarchy;
 use modrc_core::batch::{LockstepEsn, LockstepHierarchy};
-use modrc_core::{Controller, Hierarchy, ModuleKind, ReservoirDef, WheelSpeeds};
+use modrc_core::{Controller, ModuleKind, ReservoirDef, WheelSpeeds};
 use modrc_sim::{Arena, Simulation};
 
 const ARENA: &str = "hierarchy";
@@ -32,17 +32,8 @@ fn config() -> Criterion<ThreadCpuTime> {
         .configure_from_args()
 }
 
-fn defs(q15: bool) -> [ReservoirDef; 3] {
-    let kinds = [ModuleKind::ObstacleAvoidance, ModuleKind::GoalSeeking, ModuleKind::SwitchCombination];
-    if q15 {
-        kinds.map(paper_def_q15)
-    } else {
-        kinds.map(paper_def)
-    }
-}
-
 fn lockstep<const R: usize>(c: &mut Criterion<ThreadCpuTime>, arena: &Arena) {
-    let [oa, gs, scm] = defs(false);
+    let [oa, gs, scm] = fixtures::paper_defs(false);
     let wo = fixtures::dense_f32::<300>(&oa).expect("oa");
     let wg = fixtures::dense_f32::<800>(&gs).expect("gs");
     let ws = fixtures::dense_f32::<1200>(&scm).expect("scm");
@@ -95,7 +86,6 @@ fn benches(c: &mut Criterion<ThreadCpuTime>) {
     g.bench_function("sim-only", |b| b.iter(|| black_box(sim.step(WheelSpeeds::new(200.0, 180.0)))));
 
     for q15 in [false, true] {
-        let [oa, gs, scm] = defs(q15);
         let mut sim = Simulation::new(&arena, 1);
         let mut run = |g: &mut criterion::BenchmarkGroup<'_, _>, h: &mut dyn Controller, name: &str| {
             g.bench_function(name, |b| {
@@ -107,28 +97,12 @@ fn benches(c: &mut Criterion<ThreadCpuTime>) {
             });
         };
         if q15 {
-            let (wo, wg, ws) = (
-                fixtures::dense_q15::<300>(&oa).expect("oa"),
-                fixtures::dense_q15::<800>(&gs).expect("gs"),
-                fixtures::dense_q15::<1200>(&scm).expect("scm"),
-            );
-            let mut h = Hierarchy::new(
-                fixtures::module::<8, 300, _>(ModuleKind::ObstacleAvoidance, &oa, &*wo).expect("oa"),
-                fixtures::module::<8, 800, _>(ModuleKind::GoalSeeking, &gs, &*wg).expect("gs"),
-                fixtures::module::<20, 1200, _>(ModuleKind::SwitchCombination, &scm, &*ws).expect("scm"),
-            );
+            let weights = PaperWeights::dense_q15().expect("paper weights");
+            let mut h = weights.hierarchy().expect("hierarchy");
             run(&mut g, &mut h, "sim+hierarchy-q15");
         } else {
-            let (wo, wg, ws) = (
-                fixtures::dense_f32::<300>(&oa).expect("oa"),
-                fixtures::dense_f32::<800>(&gs).expect("gs"),
-                fixtures::dense_f32::<1200>(&scm).expect("scm"),
-            );
-            let mut h = Hierarchy::new(
-                fixtures::module::<8, 300, _>(ModuleKind::ObstacleAvoidance, &oa, &*wo).expect("oa"),
-                fixtures::module::<8, 800, _>(ModuleKind::GoalSeeking, &gs, &*wg).expect("gs"),
-                fixtures::module::<20, 1200, _>(ModuleKind::SwitchCombination, &scm, &*ws).expect("scm"),
-            );
+            let weights = PaperWeights::dense_f32().expect("paper weights");
+            let mut h = weights.hierarchy().expect("hierarchy");
             run(&mut g, &mut h, "sim+hierarchy-f32");
         }
     }
@@ -140,21 +114,10 @@ fn benches(c: &mut Criterion<ThreadCpuTime>) {
 /// One robot with the two-core hierarchy (Q15), on the wall clock; split row as in case 2.
 fn two_core(c: &mut Criterion) {
     let arena = modrc_sim::builtin::arena(ARENA).expect("built-in arena");
-    let [oa, gs, scm] = defs(true);
-    let (wo, wg, ws) = (
-        fixtures::dense_q15::<300>(&oa).expect("oa"),
-        fixtures::dense_q15::<800>(&gs).expect("gs"),
-        fixtures::dense_q15::<1200>(&scm).expect("scm"),
-    );
-    let scm_module = fixtures::module::<20, 1200, _>(ModuleKind::SwitchCombination, &scm, &*ws).expect("scm");
+    let weights = PaperWeights::dense_q15().expect("paper weights");
+    let (oa, gs, scm) = weights.modules().expect("modules");
     let split = std::env::var("MODRC_BENCH_SPLIT").ok().and_then(|s| s.parse().ok()).unwrap_or(250);
-    let mut h = TwoCoreHierarchy::new(
-        fixtures::module::<8, 300, _>(ModuleKind::ObstacleAvoidance, &oa, &*wo).expect("oa"),
-        fixtures::module::<8, 800, _>(ModuleKind::GoalSeeking, &gs, &*wg).expect("gs"),
-        &scm_module,
-        split,
-    )
-    .expect("two-core hierarchy");
+    let mut h = TwoCoreHierarchy::new(oa, gs, &scm, split).expect("two-core hierarchy");
     let mut sim = Simulation::new(&arena, 1);
     let mut g = c.benchmark_group("case3");
     g.bench_function("sim+2core-hierarchy-q15", |b| {

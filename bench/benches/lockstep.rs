@@ -132,12 +132,11 @@ fn benches(c: &mut Criterion<ThreadCpuTime>) {
     let dense_q = fixtures::dense_q15::<1200>(&def_q).expect("scm");
     for_groups!(scm_group, c, "q15", &def_q, &*dense_q, &raw);
 
-    let defs = [ModuleKind::ObstacleAvoidance, ModuleKind::GoalSeeking, ModuleKind::SwitchCombination].map(paper_def);
+    let defs = fixtures::paper_defs(false);
     let wo = fixtures::dense_f32::<300>(&defs[0]).expect("oa");
     let wg = fixtures::dense_f32::<800>(&defs[1]).expect("gs");
     for_hierarchies!(c, "f32", defs, (&*wo, &*wg, &*dense));
-    let defs_q =
-        [ModuleKind::ObstacleAvoidance, ModuleKind::GoalSeeking, ModuleKind::SwitchCombination].map(paper_def_q15);
+    let defs_q = fixtures::paper_defs(true);
     let wo = fixtures::dense_q15::<300>(&defs_q[0]).expect("oa");
     let wg = fixtures::dense_q15::<800>(&defs_q[1]).expect("gs");
     for_hierarchies!(c, "q15", defs_q, (&*wo, &*wg, &*dense_q));

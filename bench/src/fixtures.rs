@@ -10,7 +10,7 @@ use modrc_core::normalise::ZScore;
 use modrc_core::readout::Readout;
 use modrc_core::recurrent::{DenseF32, DenseQ15, FormError};
 use modrc_core::rng::SplitMix64;
-use modrc_core::{Esn, ModuleKind, ReservoirDef, WeightScheme};
+use modrc_core::{Esn, Hierarchy, ModuleKind, ReservoirDef, WeightScheme};
 
 /// Seed of every benchmark network.
 pub const SEED: u64 = 2024;
@@ -85,6 +85,68 @@ pub fn module<const I: usize, const N: usize, W: LockstepRecurrent<N>>(
 ) -> Result<Esn<I, N, 2, W>, FormError> {
     let reservoir = modrc_core::reservoir::Reservoir::with_weights(def, weights)?;
     Ok(Esn::from_parts(kind, normaliser(kind), reservoir, readout(def.seed ^ kind as u64)))
+}
+
+/// The paper-size hierarchy's definitions (OA 300, GS 800, S&CM 1200) and dense weights, on the
+/// heap; [`modules`](Self::modules) and [`hierarchy`](Self::hierarchy) borrow them.
+pub struct PaperWeights<WO, WG, WS> {
+    /// OA, GS and S&CM definitions.
+    pub defs: [ReservoirDef; 3],
+    /// OA weights.
+    pub oa: Box<WO>,
+    /// GS weights.
+    pub gs: Box<WG>,
+    /// S&CM weights.
+    pub scm: Box<WS>,
+}
+
+/// The hierarchy's three definitions (OA, GS, S&CM): [`paper_def`], or [`paper_def_q15`] with `q15`.
+pub fn paper_defs(q15: bool) -> [ReservoirDef; 3] {
+    let kinds = [ModuleKind::ObstacleAvoidance, ModuleKind::GoalSeeking, ModuleKind::SwitchCombination];
+    kinds.map(if q15 { paper_def_q15 } else { paper_def })
+}
+
+impl PaperWeights<DenseF32<300>, DenseF32<800>, DenseF32<1200>> {
+    /// The paper's N(0, 1) definitions in the dense f32 form.
+    pub fn dense_f32() -> Result<Self, FormError> {
+        let defs = paper_defs(false);
+        Ok(Self { oa: dense_f32(&defs[0])?, gs: dense_f32(&defs[1])?, scm: dense_f32(&defs[2])?, defs })
+    }
+}
+
+impl PaperWeights<DenseQ15<300>, DenseQ15<800>, DenseQ15<1200>> {
+    /// The UniformQ15 definitions in the dense Q15 form.
+    pub fn dense_q15() -> Result<Self, FormError> {
+        let defs = paper_defs(true);
+        Ok(Self { oa: dense_q15(&defs[0])?, gs: dense_q15(&defs[1])?, scm: dense_q15(&defs[2])?, defs })
+    }
+}
+
+/// The three paper-size modules over borrowed weights.
+pub type PaperModules<'w, WO, WG, WS> = (Esn<8, 300, 2, &'w WO>, Esn<8, 800, 2, &'w WG>, Esn<20, 1200, 2, &'w WS>);
+
+impl<WO, WG, WS> PaperWeights<WO, WG, WS>
+where
+    for<'w> &'w WO: LockstepRecurrent<300>,
+    for<'w> &'w WG: LockstepRecurrent<800>,
+    for<'w> &'w WS: LockstepRecurrent<1200>,
+{
+    /// OA, GS and S&CM modules ([`module`]) sharing these weights.
+    pub fn modules(&self) -> Result<PaperModules<'_, WO, WG, WS>, FormError> {
+        let [oa, gs, scm] = &self.defs;
+        Ok((
+            module(ModuleKind::ObstacleAvoidance, oa, &*self.oa)?,
+            module(ModuleKind::GoalSeeking, gs, &*self.gs)?,
+            module(ModuleKind::SwitchCombination, scm, &*self.scm)?,
+        ))
+    }
+
+    /// The hierarchy of [`modules`](Self::modules).
+    #[allow(clippy::type_complexity)]
+    pub fn hierarchy(&self) -> Result<Hierarchy<300, 800, 1200, &WO, &WG, &WS>, FormError> {
+        let (oa, gs, scm) = self.modules()?;
+        Ok(Hierarchy::new(oa, gs, scm))
+    }
 }
 
 /// `steps` raw input vectors of `I` channels for a module of `kind` (seeded).
