@@ -14,7 +14,7 @@ use crate::dyn_esn::DynEsn;
 use crate::error::ToolError;
 use crate::predict::{predict, write_prediction, Feedback, FirstLayerModules};
 use crate::progress::Progress;
-use crate::scm::{train_scm, Fill, FirstLayer, ScmOptions, SpeedSource};
+use crate::scm::{train_scm, Construction, Fill, FirstLayer, ScmOptions, SpeedSource};
 use crate::train::{log_grid, split_point, train_module, ReservoirOverrides, Scheme, TrainOptions, TrainReport};
 
 /// Learning robot behaviours by demonstration with modular reservoir networks.
@@ -233,18 +233,6 @@ pub struct ScmArgs {
     pub fit: FitArgs,
 }
 
-/// The S&CM's training construction.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum Construction {
-    /// The paper's Fig. 7: the OA demonstration followed by the GS one, each with the absent
-    /// module's speed inputs filled.
-    Fig7,
-    /// Fig. 7, then the OA part's camera blanked and the GS part reduced to the rows with red in
-    /// view: "no red" means "follow OA" (the shipped hierarchy's, with `--fill 0 --speed-source
-    /// modules --feedback-noise 0.1`).
-    RedGated,
-}
-
 /// `modrc predict`.
 #[derive(Debug, Args)]
 pub struct PredictArgs {
@@ -411,23 +399,13 @@ fn train_switch(args: &ScmArgs, progress: &Progress) -> Result<(), ToolError> {
         None
     };
     let layer = modules.as_ref().map(|(oa, gs)| FirstLayer { oa, gs });
-    let scm = ScmOptions { fill: args.fill, speed_source: args.speed_source };
+    let scm = ScmOptions { fill: args.fill, speed_source: args.speed_source, construction: args.construction };
     let options = args.fit.options(args.reservoir.seed);
-    let over = args.reservoir.overrides();
-    let (esn, report, degenerate) = match args.construction {
-        Construction::Fig7 => {
-            let t = train_scm(&oa, &gs, &over, &options, &scm, layer, progress)?;
-            (t.trained.esn, t.trained.report, t.degenerate)
-        }
-        Construction::RedGated => {
-            let t = crate::experiments::pipeline::train_red_gated(&oa, &gs, &over, &options, &scm, layer, progress)?;
-            (t.esn, t.report, t.degenerate)
-        }
-    };
+    let trained = train_scm(&oa, &gs, &args.reservoir.overrides(), &options, &scm, layer, progress)?;
     let out = default_path(&args.out, "scm.blob");
-    write_bytes(&out, &esn.to_blob())?;
-    summarise(ModuleKind::SwitchCombination, &report, &out, progress);
-    if let Some(warning) = &degenerate {
+    write_bytes(&out, &trained.trained.esn.to_blob())?;
+    summarise(ModuleKind::SwitchCombination, &trained.trained.report, &out, progress);
+    if let Some(warning) = &trained.degenerate {
         eprintln!("warning: {warning}");
     }
     Ok(())

@@ -35,6 +35,7 @@
 
 use std::fmt;
 
+use modrc_core::controller::CAMERA_BLOCKS;
 use modrc_core::hierarchy::SCM_INPUTS;
 use modrc_core::ModuleKind;
 
@@ -102,6 +103,18 @@ impl SpeedSource {
     }
 }
 
+/// How the two datasets become the S&CM's training sequences.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Construction {
+    /// The paper's Fig. 7: the OA demonstration followed by the GS one, each with the absent
+    /// module's speed inputs filled.
+    Fig7,
+    /// Fig. 7, then the OA part's camera blanked and the GS part reduced to the rows with red in
+    /// view: "no red" means "follow OA" (the shipped hierarchy's, with `--fill 0 --speed-source
+    /// modules --feedback-noise 0.1`).
+    RedGated,
+}
+
 /// The Fig. 7 choices.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ScmOptions {
@@ -109,11 +122,13 @@ pub struct ScmOptions {
     pub fill: Fill,
     /// The present module's speed inputs.
     pub speed_source: SpeedSource,
+    /// Fig. 7 as written, or red-gated.
+    pub construction: Construction,
 }
 
 impl Default for ScmOptions {
     fn default() -> Self {
-        Self { fill: Fill::Constant(1.0), speed_source: SpeedSource::Teachers }
+        Self { fill: Fill::Constant(1.0), speed_source: SpeedSource::Teachers, construction: Construction::Fig7 }
     }
 }
 
@@ -226,7 +241,7 @@ pub struct ScmTrained {
     pub degenerate: Option<String>,
 }
 
-/// Trains the S&CM on the Fig. 7 construction of `oa` and `gs`.
+/// Trains the S&CM on `scm.construction` of `oa` and `gs`.
 #[allow(clippy::too_many_arguments)]
 pub fn train_scm(
     oa: &Dataset,
@@ -238,15 +253,30 @@ pub fn train_scm(
     progress: &Progress,
 ) -> Result<ScmTrained, ToolError> {
     let def = reservoir.definition(ModuleKind::SwitchCombination)?;
-    let sequences = build_fig7(oa, gs, scm, modules)?;
+    let (sequences, text) = match scm.construction {
+        Construction::Fig7 => {
+            let text = format!(
+                "module=scm fill={} speed_source={} oa_rows={} gs_rows={} alignment=index-tiled parts=reset-each",
+                scm.fill,
+                scm.speed_source.name(),
+                oa.len(),
+                gs.len()
+            );
+            (build_fig7(oa, gs, scm, modules)?, text)
+        }
+        Construction::RedGated => {
+            let sequences = red_gated_sequences(oa, gs, scm, modules)?;
+            let text = format!(
+                "module=scm fill={} speed_source={} construction=red-gated oa_rows={} gs_rows_with_red={}",
+                scm.fill,
+                scm.speed_source.name(),
+                sequences[0].len(),
+                sequences[1].len()
+            );
+            (sequences, text)
+        }
+    };
     let speed_channels: Vec<usize> = (SPEED_INPUTS..SCM_INPUTS).collect();
-    let text = format!(
-        "module=scm fill={} speed_source={} oa_rows={} gs_rows={} alignment=index-tiled parts=reset-each",
-        scm.fill,
-        scm.speed_source.name(),
-        oa.len(),
-        gs.len()
-    );
     let mut trained = fit(
         ModuleKind::SwitchCombination,
         &def,
@@ -284,6 +314,45 @@ pub fn train_scm(
     );
     trained.esn = trained.esn.with_options(options_text);
     Ok(ScmTrained { trained, speed_inputs_nrmse, degenerate })
+}
+
+/// The red-gated construction: Fig. 7's two parts, then the OA part's camera blanked (no red) and
+/// the GS part reduced to the rows with red in view (kept in order as one sequence).
+fn red_gated_sequences(
+    oa: &Dataset,
+    gs: &Dataset,
+    scm: &ScmOptions,
+    layer: Option<FirstLayer<'_>>,
+) -> Result<[Sequence; 2], ToolError> {
+    let [mut oa_part, gs_part] = build_fig7(oa, gs, scm, layer)?;
+    // With the modules as speed sources, the OA part's GS inputs are what the GS module says when
+    // it sees no red (its search turn), exactly what it feeds the S&CM in closed loop.
+    let mut gs_module = layer.map(|l| l.gs.clone());
+    if let Some(m) = gs_module.as_mut() {
+        m.reset();
+    }
+    for row in oa_part.inputs.chunks_mut(SCM_INPUTS) {
+        row[..CAMERA_BLOCKS].fill(0.0);
+        if let Some(m) = gs_module.as_mut() {
+            let y = m.step(&[0.0; CAMERA_BLOCKS]).map_err(|e| ToolError::Options(format!("GS module: {e}")))?;
+            row[SPEED_INPUTS + 2] = y[0];
+            row[SPEED_INPUTS + 3] = y[1];
+        }
+    }
+    let mut gated = Sequence::default();
+    for (row, target) in gs_part.inputs.chunks(SCM_INPUTS).zip(&gs_part.targets) {
+        if row[..CAMERA_BLOCKS].iter().any(|&c| c > 0.5) {
+            gated.inputs.extend_from_slice(row);
+            gated.targets.push(*target);
+        }
+    }
+    if gated.is_empty() {
+        return Err(ToolError::DatasetContent {
+            what: "gs".into(),
+            message: "the red-gated construction needs rows with red in view; this demonstration has none".into(),
+        });
+    }
+    Ok([oa_part, gated])
 }
 
 #[cfg(test)]
@@ -336,7 +405,12 @@ mod tests {
     #[test]
     fn contradictory_choices_are_rejected() {
         let (oa, gs) = (tiny(0.0, 3), tiny(100.0, 2));
-        let e = build_fig7(&oa, &gs, &ScmOptions { fill: Fill::Module, speed_source: SpeedSource::Teachers }, None);
+        let e = build_fig7(
+            &oa,
+            &gs,
+            &ScmOptions { fill: Fill::Module, speed_source: SpeedSource::Teachers, ..Default::default() },
+            None,
+        );
         assert!(e.unwrap_err().to_string().contains("--fill module needs --speed-source modules"));
         let e = build_fig7(&oa, &gs, &ScmOptions { speed_source: SpeedSource::Modules, ..Default::default() }, None);
         assert!(e.unwrap_err().to_string().contains("--oa-blob and --gs-blob"));

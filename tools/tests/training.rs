@@ -126,7 +126,8 @@ fn scm_with_module_speeds_is_not_degenerate() {
     let oa_m = train_module(ModuleKind::ObstacleAvoidance, &oa, &small(40, Scheme::NormalF32), &opt, &p).unwrap().esn;
     let gs_m = train_module(ModuleKind::GoalSeeking, &gs, &small(40, Scheme::NormalF32), &opt, &p).unwrap().esn;
     let layer = modrc_tools::scm::FirstLayer { oa: &oa_m, gs: &gs_m };
-    let scm = ScmOptions { fill: Fill::Module, speed_source: modrc_tools::scm::SpeedSource::Modules };
+    let scm =
+        ScmOptions { fill: Fill::Module, speed_source: modrc_tools::scm::SpeedSource::Modules, ..Default::default() };
     let t = train_scm(
         &oa,
         &gs,

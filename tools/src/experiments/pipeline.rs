@@ -9,11 +9,9 @@ use crate::dataset::Dataset;
 use crate::dyn_esn::{DynEsn, DynHierarchy, DynModuleController};
 use crate::error::ToolError;
 use crate::progress::Progress;
-use modrc_core::controller::CAMERA_BLOCKS;
-use modrc_core::hierarchy::SCM_INPUTS;
 
-use crate::scm::{build_fig7, train_scm, Fill, FirstLayer, ScmOptions, SpeedSource, DEGENERATE_NRMSE, SPEED_INPUTS};
-use crate::train::{fit, train_module, ReservoirOverrides, Scheme, Sequence, TrainOptions, TrainReport};
+use crate::scm::{train_scm, Construction, Fill, FirstLayer, ScmOptions, SpeedSource};
+use crate::train::{train_module, ReservoirOverrides, Scheme, TrainOptions, TrainReport};
 
 use super::closed_loop::Agent;
 
@@ -185,11 +183,9 @@ pub fn train_scm_variant(
     let scm = ScmOptions {
         fill: Fill::Constant(variant.fill),
         speed_source: if variant.speeds_from_modules { SpeedSource::Modules } else { SpeedSource::Teachers },
+        construction: if variant.red_gated { Construction::RedGated } else { Construction::Fig7 },
     };
     let layer = variant.speeds_from_modules.then_some(FirstLayer { oa, gs });
-    if variant.red_gated {
-        return train_red_gated(&oa_data, &gs_data, &over, &options, &scm, layer, progress);
-    }
     let t = train_scm(&oa_data, &gs_data, &over, &options, &scm, layer, progress)?;
     Ok(TrainedScm {
         esn: t.trained.esn,
@@ -231,79 +227,4 @@ pub fn vector_modules_agent(oa: &DynEsn, gs: &DynEsn) -> Result<Agent, ToolError
         DynModuleController::new(oa.clone())?,
         DynModuleController::new(gs.clone())?,
     ))))
-}
-
-/// The red-gated construction: Fig. 7's two parts, then the OA part's camera blanked (no red) and
-/// the GS part reduced to the rows with red in view (kept in order as one sequence).
-fn red_gated_sequences(
-    oa: &Dataset,
-    gs: &Dataset,
-    scm: &ScmOptions,
-    layer: Option<FirstLayer<'_>>,
-) -> Result<[Sequence; 2], ToolError> {
-    let [mut oa_part, gs_part] = build_fig7(oa, gs, scm, layer)?;
-    // With the modules as speed sources, the OA part's GS inputs are what the GS module says when
-    // it sees no red (its search turn), exactly what it feeds the S&CM in closed loop.
-    let mut gs_module = layer.map(|l| l.gs.clone());
-    if let Some(m) = gs_module.as_mut() {
-        m.reset();
-    }
-    for row in oa_part.inputs.chunks_mut(SCM_INPUTS) {
-        row[..CAMERA_BLOCKS].fill(0.0);
-        if let Some(m) = gs_module.as_mut() {
-            let y = m.step(&[0.0; CAMERA_BLOCKS]).map_err(|e| ToolError::Options(format!("GS module: {e}")))?;
-            row[SPEED_INPUTS + 2] = y[0];
-            row[SPEED_INPUTS + 3] = y[1];
-        }
-    }
-    let mut gated = Sequence::default();
-    for (row, target) in gs_part.inputs.chunks(SCM_INPUTS).zip(&gs_part.targets) {
-        if row[..CAMERA_BLOCKS].iter().any(|&c| c > 0.5) {
-            gated.inputs.extend_from_slice(row);
-            gated.targets.push(*target);
-        }
-    }
-    if gated.is_empty() {
-        return Err(ToolError::DatasetContent {
-            what: "gs".into(),
-            message: "the red-gated construction needs rows with red in view; this demonstration has none".into(),
-        });
-    }
-    Ok([oa_part, gated])
-}
-
-/// Trains the S&CM on the red-gated construction (the shipped hierarchy's, with fill 0, module
-/// speeds and `y_prev` noise 0.1 in `reproduce`).
-pub fn train_red_gated(
-    oa: &Dataset,
-    gs: &Dataset,
-    over: &ReservoirOverrides,
-    options: &TrainOptions,
-    scm: &ScmOptions,
-    layer: Option<FirstLayer<'_>>,
-    progress: &Progress,
-) -> Result<TrainedScm, ToolError> {
-    let def = over.definition(ModuleKind::SwitchCombination)?;
-    let sequences = red_gated_sequences(oa, gs, scm, layer)?;
-    let text = format!(
-        "module=scm fill={} speed_source={} construction=red-gated oa_rows={} gs_rows_with_red={}",
-        scm.fill,
-        scm.speed_source.name(),
-        sequences[0].len(),
-        sequences[1].len()
-    );
-    let speed_channels: Vec<usize> = (SPEED_INPUTS..SCM_INPUTS).collect();
-    let trained = fit(
-        ModuleKind::SwitchCombination,
-        &def,
-        &sequences,
-        options,
-        &text,
-        &[("speed_inputs", speed_channels)],
-        progress,
-    )?;
-    let speed_inputs_nrmse = trained.report.baselines.get(1).map_or(f64::NAN, |b| b.nrmse_validation);
-    let degenerate = (speed_inputs_nrmse < DEGENERATE_NRMSE)
-        .then(|| format!("the speed inputs alone fit the targets (validation NRMSE {speed_inputs_nrmse:.4})"));
-    Ok(TrainedScm { esn: trained.esn, report: trained.report, speed_inputs_nrmse, degenerate })
 }
