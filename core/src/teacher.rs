@@ -1,7 +1,7 @@
 //! §IV teacher controllers: Braitenberg obstacle avoidance and red-target goal seeking.
 //!
-//! The teachers generate the demonstrations the networks imitate, so both are deliberately simple
-//! functions of one sense each, with one bit of memory:
+//! The teachers generate the demonstrations the networks imitate, so each is a deliberately simple
+//! function of one sense, with at most one bit of memory:
 //!
 //! * [`BraitenbergAvoidance`] (OA) reads only the 8 long-range distance values (0..255). It cruises
 //!   forward, turns away from obstacles ahead-left/ahead-right and **backs away** (negative wheel
@@ -12,12 +12,20 @@
 //!   `turn_front` term turns it), and a narrow pocket — both front diagonals close — brakes hard
 //!   (`brake_squeeze`) while a corridor with one close side does not. That is what lets the vector
 //!   method's two commands cancel in front of a target among obstacles (Fig. 10b).
+//! * [`SmoothAvoidance`] is an OA teacher designed to be *learnable*: a memoryless, smooth
+//!   Braitenberg vehicle (logistic proximities, a soft speed limit) whose ties always break
+//!   clockwise, so it has no standstill to settle in and gives the same readings the same label.
+//!   `BraitenbergAvoidance`'s remembered turn gives the same readings opposite labels, and its
+//!   imitation freezes where they average out. It is not the default: with it (and the simulator's
+//!   pose-continuous `DistanceSensorSpec::CONE` sensors) the learned OA drives without collisions
+//!   or stalls, but it explores less and the vector method built on it no longer stalls in the
+//!   risky configuration (`docs/oa-teacher.md`).
 //! * [`RedSeeker`] (GS) reads only the 8 camera blocks. It rotates in place while no block is red
 //!   (towards the side where red was last seen), drives towards red keeping the red blocks centred,
 //!   and stops once at least [`RedSeekerParams::stop_blocks`] blocks are red — the target then
 //!   fills that much of the view, which is how it judges distance from the camera alone.
 //!
-//! Both return speeds limited to ±[`MAX_WHEEL_SPEED`], never panic, and reject non-finite input
+//! All return speeds limited to ±[`MAX_WHEEL_SPEED`], never panic, and reject non-finite input
 //! with [`ControlError`] without changing their memory.
 
 use crate::controller::{ControlError, Controller, Observation, WheelSpeeds, CAMERA_BLOCKS};
@@ -194,6 +202,107 @@ impl Controller for BraitenbergAvoidance {
 
     fn reset(&mut self) {
         self.front_turn = None;
+    }
+}
+
+/// Parameters of [`SmoothAvoidance`]. Speeds in steps/s; sensor values on the raw 0..255 scale.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SmoothAvoidanceParams {
+    /// Forward speed with nothing near, before the soft limit (250 → 204 steps/s).
+    pub cruise: f32,
+    /// Raw value at which a sensor's proximity is ½: `p = 1 / (1 + exp(−(raw − centre) / width))`.
+    /// The default 175 is ≈ 28 cm from the body surface with the paper's linear 4–80 cm sensors.
+    pub proximity_centre: f32,
+    /// Raw units per e-fold of the proximity's logistic (its softness).
+    pub proximity_width: f32,
+    /// Forward speed removed per unit of front proximity (more than `cruise`: it backs away).
+    pub brake_front: f32,
+    /// Forward speed removed per unit of front-left plus front-right proximity.
+    pub brake_diagonal: f32,
+    /// Forward speed added per unit of rear proximity (half that for each rear diagonal), so it
+    /// does not back into something behind.
+    pub push_rear: f32,
+    /// Turn (half the wheel-speed difference) per unit of front-right − front-left proximity.
+    pub turn_diagonal: f32,
+    /// Turn per unit of right − left proximity.
+    pub turn_side: f32,
+    /// Clockwise turn per unit of front proximity (the tie-break in front of a wall).
+    pub turn_front: f32,
+    /// Clockwise turn in place when slow: `escape_turn · logistic((escape_speed − forward) /
+    /// escape_width)`. Larger than `turn_diagonal + turn_side`, so no side push can cancel it.
+    pub escape_turn: f32,
+    /// Forward speed at which the escape turn is half on.
+    pub escape_speed: f32,
+    /// Speed units per e-fold of the escape's logistic.
+    pub escape_width: f32,
+    /// Each wheel is limited softly, `max_speed · tanh(v / max_speed)` (≤ [`MAX_WHEEL_SPEED`]).
+    pub max_speed: f32,
+}
+
+impl SmoothAvoidanceParams {
+    /// The defaults: collision- and stall-free in every built-in arena (with 2 cm boards for
+    /// `oa-test`'s zero-thickness inner walls, which rays miss end-on).
+    pub const DEFAULT: Self = Self {
+        cruise: 250.0,
+        proximity_centre: 175.0,
+        proximity_width: 25.0,
+        brake_front: 450.0,
+        brake_diagonal: 150.0,
+        push_rear: 200.0,
+        turn_diagonal: 220.0,
+        turn_side: 90.0,
+        turn_front: 150.0,
+        escape_turn: 350.0,
+        escape_speed: 80.0,
+        escape_width: 30.0,
+        max_speed: MAX_WHEEL_SPEED,
+    };
+}
+
+impl Default for SmoothAvoidanceParams {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
+}
+
+/// `1 / (1 + e^(−x))`.
+fn logistic(x: f32) -> f32 {
+    1.0 / (1.0 + libm::expf(-x))
+}
+
+/// A learnable OA teacher: a smooth, memoryless Braitenberg vehicle on the 8 long-range sensors.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SmoothAvoidance {
+    /// The parameters.
+    pub params: SmoothAvoidanceParams,
+}
+
+impl SmoothAvoidance {
+    /// A teacher with the given parameters.
+    pub const fn new(params: SmoothAvoidanceParams) -> Self {
+        Self { params }
+    }
+
+    /// The speeds for raw distance values (0..255).
+    fn speeds(&self, raw: &[f32; 8]) -> WheelSpeeds {
+        let q = &self.params;
+        let p = raw.map(|r| logistic((r - q.proximity_centre) / q.proximity_width.max(f32::MIN_POSITIVE)));
+        let forward = q.cruise - q.brake_front * p[FRONT] - q.brake_diagonal * (p[FRONT_LEFT] + p[FRONT_RIGHT])
+            + q.push_rear * (p[REAR] + 0.5 * (p[REAR_LEFT] + p[REAR_RIGHT]));
+        // Positive = counter-clockwise (left): away from the nearer right side.
+        let side_turn = q.turn_diagonal * (p[FRONT_RIGHT] - p[FRONT_LEFT]) + q.turn_side * (p[RIGHT] - p[LEFT]);
+        let slow = logistic((q.escape_speed - forward) / q.escape_width.max(f32::MIN_POSITIVE));
+        let turn = side_turn - q.turn_front * p[FRONT] - q.escape_turn * slow;
+        let limit = q.max_speed.max(f32::MIN_POSITIVE);
+        let soft = |v: f32| limit * libm::tanhf(v / limit);
+        WheelSpeeds::new(soft(forward - turn), soft(forward + turn))
+    }
+}
+
+impl Controller for SmoothAvoidance {
+    fn control(&mut self, observation: &Observation) -> Result<WheelSpeeds, ControlError> {
+        check_finite(&observation.distances)?;
+        Ok(self.speeds(&observation.distances))
     }
 }
 
@@ -403,6 +512,70 @@ mod tests {
         let mut c = [0.0; 8];
         c[5] = f32::INFINITY;
         assert!(RedSeeker::default().control(&obs([0.0; 8], c)).is_err());
+    }
+
+    fn smooth(distances: [f32; 8]) -> WheelSpeeds {
+        SmoothAvoidance::default().control(&obs(distances, [0.0; 8])).unwrap()
+    }
+
+    #[test]
+    fn smooth_oa_cruises_and_backs_away() {
+        let s = smooth([0.0; 8]);
+        assert!((s.left - s.right).abs() < 3.0 && s.left > 190.0, "nearly straight at the soft cruise: {s:?}");
+        let mut d = [0.0; 8];
+        d[FRONT] = 255.0;
+        let s = smooth(d);
+        assert!(s.left + s.right < 0.0 && s.left > s.right, "reverses turning clockwise: {s:?}");
+        d[REAR] = 255.0;
+        let s = smooth(d);
+        assert!(s.left + s.right >= 0.0 && s.left - s.right > 100.0, "turns in place, not into the rear: {s:?}");
+        let mut d = [0.0; 8];
+        d[FRONT_LEFT] = 230.0;
+        let s = smooth(d);
+        assert!(s.left > s.right, "obstacle ahead-left: turn right {s:?}");
+        let mut d = [0.0; 8];
+        d[RIGHT] = 230.0;
+        let s = smooth(d);
+        assert!(s.right > s.left, "obstacle right: turn left {s:?}");
+    }
+
+    #[test]
+    fn smooth_oa_is_memoryless_and_smooth() {
+        let mut t = SmoothAvoidance::default();
+        let d = [220.0, 200.0, 0.0, 97.0, 117.0, 195.0, 184.0, 187.0];
+        let first = t.control(&obs(d, [0.0; 8])).unwrap();
+        t.control(&obs([255.0; 8], [0.0; 8])).unwrap();
+        assert_eq!(t.control(&obs(d, [0.0; 8])).unwrap(), first, "the same readings, the same command");
+        // One raw unit on any sensor moves a wheel by at most a few steps/s.
+        for i in 0..8 {
+            let mut e = d;
+            e[i] += 1.0;
+            let s = t.control(&obs(e, [0.0; 8])).unwrap();
+            assert!((s.left - first.left).abs() < 8.0 && (s.right - first.right).abs() < 8.0, "sensor {i}: {s:?}");
+        }
+        let mut bad = d;
+        bad[2] = f32::NAN;
+        assert!(t.control(&obs(bad, [0.0; 8])).is_err());
+    }
+
+    #[test]
+    fn smooth_oa_never_stands_still() {
+        // Every combination of five readings per sensor: some wheel always turns at ≥ 50 steps/s,
+        // so a dead end, a corner or balanced pushes leave the teacher no standstill to settle in.
+        let levels = [0.0, 150.0, 175.0, 215.0, 255.0];
+        let mut slowest = f32::INFINITY;
+        for code in 0..levels.len().pow(8) {
+            let mut d = [0.0; 8];
+            let mut c = code;
+            for v in d.iter_mut() {
+                *v = levels[c % levels.len()];
+                c /= levels.len();
+            }
+            let s = smooth(d);
+            assert!(s.left.abs() <= 300.0 && s.right.abs() <= 300.0);
+            slowest = slowest.min(s.left.abs().max(s.right.abs()));
+        }
+        assert!(slowest >= 50.0, "slowest command {slowest} steps/s");
     }
 
     #[test]

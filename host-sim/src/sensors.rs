@@ -1,10 +1,16 @@
-//! The robot's senses: the paper's 8 long-range distance rays and the 120-column camera.
+//! The robot's senses: the paper's 8 long-range distance sensors and the 120-column camera.
 //!
-//! **Distance sensors.** Single rays every 45°, sensor 0 facing forward, counter-clockwise. Each
-//! ray starts **on the body surface** (body radius from the centre) and its distance `d` is
-//! measured from there: value = 255 for `d ≤ 0.04 m`, falling linearly to 0 at `d ≥ 0.80 m`
-//! (`255 · (0.80 − d) / 0.76`). Noise, if enabled, is seeded Gaussian added before clamping to
-//! 0..255.
+//! **Distance sensors.** One sensor every 45°, sensor 0 facing forward, counter-clockwise, each on
+//! the body surface (body radius from the centre). A ray's distance `d` is measured from there:
+//! value = 255 for `d ≤ 0.04 m`, falling linearly to 0 at `d ≥ 0.80 m` (`255 · (0.80 − d) / 0.76`).
+//! The paper models each sensor as a **single ray** ([`DistanceSensorSpec::PAPER`], the default).
+//! A single ray makes a reading jump (e.g. 230 ↔ 5) whenever it grazes an edge, so a reading is
+//! not continuous in the pose, and a memoryless controller can lock into a step-to-step flicker
+//! there. [`DistanceSensorSpec::CONE`] is a narrow beam instead, as on the real robot:
+//! [`DistanceSensorSpec::rays`] rays fanned evenly over ±[`DistanceSensorSpec::cone_half_angle`]
+//! from the sensor, the value the mean of their values, so an edge entering the beam moves the
+//! reading in steps of 1/7. Noise, if enabled, is seeded Gaussian added to that value before
+//! clamping to 0..255.
 //!
 //! **Camera.** A pinhole camera with a 99.5° horizontal field of view at `camera_offset` ahead
 //! of the centre, rendering 120 columns (one ray per column through the column's centre on the
@@ -21,19 +27,26 @@ use crate::world::{World, BACKGROUND_COLOUR};
 /// Geometry and response of the long-range distance sensors.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DistanceSensorSpec {
-    /// Distance (m, from the body surface) at and below which a sensor reads 255.
+    /// Distance (m, from the body surface) at and below which a ray reads 255.
     pub min_range: f64,
-    /// Distance (m, from the body surface) at and beyond which a sensor reads 0.
+    /// Distance (m, from the body surface) at and beyond which a ray reads 0.
     pub max_range: f64,
     /// Standard deviation of additive Gaussian noise, raw units (0 = noise-free, the paper's model).
     pub noise_std: f64,
+    /// Rays per sensor (1 = the paper's single ray).
+    pub rays: usize,
+    /// Half the beam's opening angle, radians (the outer rays' bearing from the sensor's axis).
+    pub cone_half_angle: f64,
 }
 
 impl DistanceSensorSpec {
-    /// The paper's sensors: 4–80 cm, no noise.
-    pub const PAPER: Self = Self { min_range: 0.04, max_range: 0.80, noise_std: 0.0 };
+    /// The paper's sensors: 4–80 cm, single rays, no noise.
+    pub const PAPER: Self = Self { min_range: 0.04, max_range: 0.80, noise_std: 0.0, rays: 1, cone_half_angle: 0.0 };
 
-    /// The noise-free value (0..255) for a surface at `d` metres from the body surface
+    /// The paper's range and response with each sensor a beam of 7 rays over ±10°.
+    pub const CONE: Self = Self { rays: 7, cone_half_angle: 10.0 * std::f64::consts::PI / 180.0, ..Self::PAPER };
+
+    /// The noise-free value (0..255) of one ray whose surface is `d` metres from the body surface
     /// (`None` = nothing within range).
     pub fn value(&self, d: Option<f64>) -> f64 {
         match d {
@@ -42,6 +55,32 @@ impl DistanceSensorSpec {
             Some(d) if d >= self.max_range => 0.0,
             Some(d) => 255.0 * (self.max_range - d) / (self.max_range - self.min_range),
         }
+    }
+
+    /// Bearing of ray `j` (of [`Self::rays`]) from its sensor's axis, radians.
+    pub fn ray_offset(&self, j: usize) -> f64 {
+        if self.rays <= 1 {
+            return 0.0;
+        }
+        self.cone_half_angle * (2.0 * j as f64 / (self.rays - 1) as f64 - 1.0)
+    }
+
+    /// The noise-free values (0..255) of the 8 sensors, each the mean over its rays.
+    pub fn values(&self, world: &World, pose: Pose, body_radius: f64) -> [f64; SENSOR_COUNT] {
+        let rays = self.rays.max(1);
+        let forward = Vec2::from_angle(pose.heading);
+        let mut out = [0.0; SENSOR_COUNT];
+        for (i, v) in out.iter_mut().enumerate() {
+            let axis = to_world(SENSOR_DIRECTIONS[i], forward);
+            let origin = pose.position + axis * body_radius;
+            let sum: f64 = (0..rays)
+                .map(|j| {
+                    self.value(world.cast(origin, axis.rotated(self.ray_offset(j)), self.max_range).map(|h| h.distance))
+                })
+                .sum();
+            *v = sum / rays as f64;
+        }
+        out
     }
 }
 
@@ -72,18 +111,9 @@ const SENSOR_DIRECTIONS: [Vec2; SENSOR_COUNT] = [
     Vec2::new(D, -D),
 ];
 
-/// Distance (m) from the body surface along each sensor ray to the first solid, `None` beyond
-/// `max_range`.
-pub fn sensor_distances(world: &World, pose: Pose, body_radius: f64, max_range: f64) -> [Option<f64>; SENSOR_COUNT] {
-    let mut out = [None; SENSOR_COUNT];
-    let forward = Vec2::from_angle(pose.heading);
-    for (i, o) in out.iter_mut().enumerate() {
-        let dir = SENSOR_DIRECTIONS[i];
-        let dir = Vec2::new(forward.x * dir.x - forward.y * dir.y, forward.y * dir.x + forward.x * dir.y);
-        let origin = pose.position + dir * body_radius;
-        *o = world.cast(origin, dir, max_range).map(|h| h.distance);
-    }
-    out
+/// `v` (robot frame) in the world frame of a robot whose heading is the unit vector `forward`.
+fn to_world(v: Vec2, forward: Vec2) -> Vec2 {
+    Vec2::new(forward.x * v.x - forward.y * v.y, forward.y * v.x + forward.x * v.y)
 }
 
 /// The camera's optics.
@@ -263,6 +293,43 @@ mod tests {
         assert_eq!(s.value(Some(0.80)), 0.0);
         assert_eq!(s.value(None), 0.0);
         assert!((s.value(Some(0.42)) - 127.5).abs() < 1e-9);
+    }
+
+    #[test]
+    fn a_cone_averages_its_rays_and_a_single_ray_is_the_papers() {
+        use crate::geometry::Segment;
+        // A wall across the robot's path, 0.2 m ahead of the front sensor (body radius 0.037 m).
+        let r = 0.037;
+        let wall = Segment { a: Vec2::new(r + 0.2, -1.0), b: Vec2::new(r + 0.2, 1.0) };
+        let world = World::new(vec![wall], Vec::new());
+        let pose = Pose { position: Vec2::ZERO, heading: 0.0 };
+        let paper = DistanceSensorSpec::PAPER.values(&world, pose, r)[0];
+        assert!((paper - DistanceSensorSpec::PAPER.value(Some(0.2))).abs() < 1e-9);
+        let cone = DistanceSensorSpec::CONE;
+        let want: f64 = (0..cone.rays).map(|j| cone.value(Some(0.2 / cone.ray_offset(j).cos()))).sum::<f64>() / 7.0;
+        assert!((cone.values(&world, pose, r)[0] - want).abs() < 1e-9);
+        assert!(want < paper, "oblique rays see the wall farther");
+        assert_eq!(cone.ray_offset(0), -cone.cone_half_angle);
+        assert_eq!(cone.ray_offset(3), 0.0);
+        assert_eq!(cone.ray_offset(6), cone.cone_half_angle);
+    }
+
+    #[test]
+    fn a_cone_reading_changes_in_small_steps_where_a_single_ray_jumps() {
+        use crate::geometry::Segment;
+        // A wall edge swept across the front sensor's axis by turning the robot.
+        let r = 0.037;
+        let edge = Segment { a: Vec2::new(0.3, 0.0), b: Vec2::new(0.3, 1.0) };
+        let world = World::new(vec![edge], Vec::new());
+        let largest_step = |spec: DistanceSensorSpec| {
+            let readings: Vec<f64> = (-100..=100)
+                .map(|k| spec.values(&world, Pose { position: Vec2::ZERO, heading: f64::from(k) * 0.002 }, r)[0])
+                .collect();
+            readings.windows(2).map(|w| (w[1] - w[0]).abs()).fold(0.0, f64::max)
+        };
+        let (single, cone) = (largest_step(DistanceSensorSpec::PAPER), largest_step(DistanceSensorSpec::CONE));
+        assert!(single > 150.0, "the single ray jumps by {single}");
+        assert!(cone < single / 5.0, "the cone steps by at most {cone}");
     }
 
     #[test]

@@ -11,7 +11,7 @@ use rand_core::RngCore;
 
 use crate::arena::Arena;
 use crate::robot::{integrate, Pose, RobotSpec};
-use crate::sensors::{sensor_distances, CameraRenderer, CameraSpec, DistanceSensorSpec, SENSOR_COUNT};
+use crate::sensors::{CameraRenderer, CameraSpec, DistanceSensorSpec, SENSOR_COUNT};
 use crate::supervisor::Supervisor;
 use crate::trace::{Collision, StepRecord, Trace};
 use crate::world::World;
@@ -152,10 +152,9 @@ impl Simulation {
 
     fn compute_senses(&mut self) -> Observation {
         let spec = self.config.sensors;
-        let d = sensor_distances(&self.world, self.pose, self.config.robot.body_radius, spec.max_range);
+        let values = spec.values(&self.world, self.pose, self.config.robot.body_radius);
         let mut distances = [0.0f32; SENSOR_COUNT];
-        for (out, d) in distances.iter_mut().zip(d) {
-            let mut v = spec.value(d);
+        for (out, mut v) in distances.iter_mut().zip(values) {
             if spec.noise_std > 0.0 {
                 v = (v + spec.noise_std * self.gaussian()).clamp(0.0, 255.0);
             }
