@@ -451,15 +451,17 @@ mod tests {
     }
 
     #[test]
-    fn oa_turns_away_from_the_nearer_side() {
-        let mut d = [0.0; 8];
-        d[FRONT_LEFT] = 230.0;
-        let s = oa(d);
-        assert!(s.left > s.right, "obstacle ahead-left: turn right {s:?}");
-        let mut d = [0.0; 8];
-        d[RIGHT] = 230.0;
-        let s = oa(d);
-        assert!(s.right > s.left, "obstacle right: turn left {s:?}");
+    fn both_oa_teachers_turn_away_from_the_nearer_side() {
+        for teacher in [oa as fn([f32; 8]) -> WheelSpeeds, smooth] {
+            let mut d = [0.0; 8];
+            d[FRONT_LEFT] = 230.0;
+            let s = teacher(d);
+            assert!(s.left > s.right, "obstacle ahead-left: turn right {s:?}");
+            let mut d = [0.0; 8];
+            d[RIGHT] = 230.0;
+            let s = teacher(d);
+            assert!(s.right > s.left, "obstacle right: turn left {s:?}");
+        }
     }
 
     #[test]
@@ -529,14 +531,6 @@ mod tests {
         d[REAR] = 255.0;
         let s = smooth(d);
         assert!(s.left + s.right >= 0.0 && s.left - s.right > 100.0, "turns in place, not into the rear: {s:?}");
-        let mut d = [0.0; 8];
-        d[FRONT_LEFT] = 230.0;
-        let s = smooth(d);
-        assert!(s.left > s.right, "obstacle ahead-left: turn right {s:?}");
-        let mut d = [0.0; 8];
-        d[RIGHT] = 230.0;
-        let s = smooth(d);
-        assert!(s.right > s.left, "obstacle right: turn left {s:?}");
     }
 
     #[test]
