@@ -306,7 +306,8 @@ mod tests {
         let paper = DistanceSensorSpec::PAPER.values(&world, pose, r)[0];
         assert!((paper - DistanceSensorSpec::PAPER.value(Some(0.2))).abs() < 1e-9);
         let cone = DistanceSensorSpec::CONE;
-        let want: f64 = (0..cone.rays).map(|j| cone.value(Some(0.2 / cone.ray_offset(j).cos()))).sum::<f64>() / 7.0;
+        let want: f64 =
+            (0..cone.rays).map(|j| cone.value(Some(0.2 / cone.ray_offset(j).cos()))).sum::<f64>() / cone.rays as f64;
         assert!((cone.values(&world, pose, r)[0] - want).abs() < 1e-9);
         assert!(want < paper, "oblique rays see the wall farther");
         assert_eq!(cone.ray_offset(0), -cone.cone_half_angle);

@@ -22,7 +22,7 @@ use modrc_sim::metrics::{collision_count, motion_summary};
 use modrc_sim::sensors::DistanceSensorSpec;
 use modrc_sim::{builtin, Arena, SimConfig, Simulation};
 use modrc_tools::dataset::Dataset;
-use modrc_tools::experiments::closed_loop::perturbed_start;
+use modrc_tools::experiments::closed_loop::{perturbed_start, Perturbation};
 use modrc_tools::experiments::reproduce::PERTURBATION;
 use modrc_tools::progress::Progress;
 use modrc_tools::record::sample_of;
@@ -38,7 +38,7 @@ const ARENAS: [&str; 4] = ["oa-train", "scenario2", "risky", "hierarchy"];
 type MakeController = fn() -> Box<dyn Controller>;
 
 /// Collisions, stall and 10 cm cells visited of one run.
-#[derive(Clone, Copy, Default)]
+#[derive(Clone, Copy)]
 struct Outcome {
     collisions: usize,
     stalled: bool,
@@ -46,7 +46,7 @@ struct Outcome {
 }
 
 fn run(arena: &Arena, config: SimConfig, start: u64, controller: &mut dyn Controller) -> Outcome {
-    let arena = perturbed_start(arena, start, if start == 0 { &NO_PERTURBATION } else { &PERTURBATION });
+    let arena = perturbed_start(arena, start, if start == 0 { &Perturbation::NONE } else { &PERTURBATION });
     let mut config = config;
     if start > 0 {
         config.sensors.noise_std = PERTURBATION.sensor_noise;
@@ -61,9 +61,6 @@ fn run(arena: &Arena, config: SimConfig, start: u64, controller: &mut dyn Contro
         cells: cells.len(),
     }
 }
-
-const NO_PERTURBATION: modrc_tools::experiments::closed_loop::Perturbation =
-    modrc_tools::experiments::closed_loop::Perturbation::NONE;
 
 /// Every arena × start for one controller (built fresh per run by `make`).
 fn evaluate(
@@ -85,9 +82,16 @@ fn row(teacher: &str, sensors: &str, who: &str, outcomes: &[Outcome]) {
 }
 
 fn main() {
-    let mut args = std::env::args().skip(1).map(|a| a.parse::<u64>().expect("SEEDS and STARTS are integers"));
-    let seeds = args.next().unwrap_or(10);
-    let starts = args.next().unwrap_or(4);
+    let args: Result<Vec<u64>, _> = std::env::args().skip(1).map(|a| a.parse::<u64>()).collect();
+    let (seeds, starts) = match args.as_deref() {
+        Ok([]) => (10, 4),
+        Ok([seeds]) => (*seeds, 4),
+        Ok([seeds, starts]) => (*seeds, *starts),
+        _ => {
+            eprintln!("usage: learnable_oa [SEEDS [STARTS]] (positive integers; defaults 10 and 4)");
+            std::process::exit(2);
+        }
+    };
     let boards = Arena::from_toml_str(include_str!("oa-test-boards.toml")).expect("valid arena");
     let mut arenas = vec![boards];
     arenas.extend(ARENAS.iter().map(|n| builtin::arena(n).expect("built-in arena")));
