@@ -12,9 +12,10 @@ use cpu_time::ThreadTime;
 
 use modrc_bench::fixtures::{self, paper_def};
 use modrc_bench::train;
+use modrc_core::recurrent::Recurrent;
 use modrc_core::reservoir::Reservoir;
 use modrc_core::rng::SplitMix64;
-use modrc_core::ModuleKind;
+use modrc_core::{ModuleKind, ReservoirDef};
 use nalgebra::{DMatrix, DVector};
 use reservoir_core::trainer::Trainer as _;
 use reservoir_train::{DenseReservoir, RidgeReadout, RidgeTrainer};
@@ -24,6 +25,42 @@ const RIDGE: f64 = 1e-6;
 
 fn env_usize(name: &str, default: usize) -> usize {
     std::env::var(name).ok().and_then(|v| v.parse().ok()).unwrap_or(default)
+}
+
+/// Thread CPU seconds of each repeat of one modrc weight form's fit.
+#[derive(Default)]
+struct FitTimes {
+    harvest: Vec<f64>,
+    fit: Vec<f64>,
+    total: Vec<f64>,
+}
+
+/// Harvests and fits the S&CM readout `repeats` times with `weights`, from a fresh reservoir each.
+fn time_modrc_fits<W: Recurrent<1200> + Copy>(
+    label: &str,
+    def: &ReservoirDef,
+    weights: W,
+    repeats: usize,
+    inputs: &[[f32; 20]],
+    targets: &[[f32; 2]],
+) -> FitTimes {
+    let mut times = FitTimes::default();
+    for rep in 0..repeats {
+        let mut reservoir = Reservoir::<20, 1200, _>::with_weights(def, weights).expect("reservoir");
+        let t0 = ThreadTime::now();
+        let (w, timings) = train::train(&mut reservoir, inputs, targets, RIDGE).expect("fit");
+        let elapsed = t0.elapsed().as_secs_f64();
+        assert_eq!(w.shape(), (20 + 1200 + 2 + 1, 2));
+        times.harvest.push(timings.harvest.as_secs_f64());
+        times.fit.push(timings.fit.as_secs_f64());
+        times.total.push(elapsed);
+        eprintln!(
+            "case4 {label} #{rep}: harvest {:.3} s, fit {:.3} s",
+            timings.harvest.as_secs_f64(),
+            timings.fit.as_secs_f64()
+        );
+    }
+    times
 }
 
 fn main() {
@@ -45,39 +82,8 @@ fn main() {
     // The same S&CM in the UniformQ15 scheme (i16 weights: half the bytes per step).
     let def_q = fixtures::paper_def_q15(ModuleKind::SwitchCombination);
     let weights_q = fixtures::dense_q15::<1200>(&def_q).expect("scm weights");
-    let (mut harvest_q, mut fit_q, mut total_q) = (vec![], vec![], vec![]);
-    for rep in 0..repeats {
-        let mut reservoir = Reservoir::<20, 1200, _>::with_weights(&def_q, &*weights_q).expect("reservoir");
-        let t0 = ThreadTime::now();
-        let (w, timings) = train::train(&mut reservoir, &inputs, &targets, RIDGE).expect("fit");
-        let elapsed = t0.elapsed().as_secs_f64();
-        assert_eq!(w.shape(), (20 + 1200 + 2 + 1, 2));
-        harvest_q.push(timings.harvest.as_secs_f64());
-        fit_q.push(timings.fit.as_secs_f64());
-        total_q.push(elapsed);
-        eprintln!(
-            "case4 modrc-q15 #{rep}: harvest {:.3} s, fit {:.3} s",
-            timings.harvest.as_secs_f64(),
-            timings.fit.as_secs_f64()
-        );
-    }
-
-    let (mut harvest, mut fit, mut total) = (vec![], vec![], vec![]);
-    for rep in 0..repeats {
-        let mut reservoir = Reservoir::<20, 1200, _>::with_weights(&def, &*weights).expect("reservoir");
-        let t0 = ThreadTime::now();
-        let (w, timings) = train::train(&mut reservoir, &inputs, &targets, RIDGE).expect("fit");
-        let elapsed = t0.elapsed().as_secs_f64();
-        assert_eq!(w.shape(), (20 + 1200 + 2 + 1, 2));
-        harvest.push(timings.harvest.as_secs_f64());
-        fit.push(timings.fit.as_secs_f64());
-        total.push(elapsed);
-        eprintln!(
-            "case4 modrc #{rep}: harvest {:.3} s, fit {:.3} s",
-            timings.harvest.as_secs_f64(),
-            timings.fit.as_secs_f64()
-        );
-    }
+    let q15 = time_modrc_fits("modrc-q15", &def_q, &*weights_q, repeats, &inputs, &targets);
+    let f32 = time_modrc_fits("modrc", &def, &*weights, repeats, &inputs, &targets);
 
     // The peer: reservoir-train's RidgeTrainer over reservoir-infer's DenseReservoir (f64; it
     // accumulates XᵀX with one rank-1 update per sample, then solves by LU).
@@ -106,12 +112,12 @@ fn main() {
     let doc = serde_json::json!({
         "meta": { "samples": SAMPLES, "features": 1223, "ridge": RIDGE },
         "results": [
-            entry("modrc/harvest/f32-states-f64-gram", &harvest),
-            entry("modrc/fit/f64-cholesky", &fit),
-            entry("modrc/end-to-end", &total),
-            entry("modrc-q15/harvest/q15-weights-f32-states-f64-gram", &harvest_q),
-            entry("modrc-q15/fit/f64-cholesky", &fit_q),
-            entry("modrc-q15/end-to-end", &total_q),
+            entry("modrc/harvest/f32-states-f64-gram", &f32.harvest),
+            entry("modrc/fit/f64-cholesky", &f32.fit),
+            entry("modrc/end-to-end", &f32.total),
+            entry("modrc-q15/harvest/q15-weights-f32-states-f64-gram", &q15.harvest),
+            entry("modrc-q15/fit/f64-cholesky", &q15.fit),
+            entry("modrc-q15/end-to-end", &q15.total),
             entry("reservoir-train/end-to-end/f64", &peer_total),
         ],
     });
