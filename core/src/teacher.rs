@@ -20,6 +20,10 @@
 //!   pose-continuous `DistanceSensorSpec::CONE` sensors) the learned OA drives without collisions
 //!   or stalls, but it explores less and the vector method built on it no longer stalls in the
 //!   risky configuration (`docs/oa-teacher.md`).
+//! * [`WallFollower`] is a memoryless OA teacher that also *explores*: it reacts late and holds a
+//!   wall on its left, so it runs along borders and through gaps. Recorded with action noise and
+//!   trained with noise on `y_prev`, its imitation explores most and almost never stalls, but
+//!   still brushes corners (`docs/oa-teacher.md`); it is not yet the default.
 //! * [`RedSeeker`] (GS) reads only the 8 camera blocks. It rotates in place while no block is red
 //!   (towards the side where red was last seen), drives towards red keeping the red blocks centred,
 //!   and stops once at least [`RedSeekerParams::stop_blocks`] blocks are red — the target then
@@ -30,6 +34,9 @@
 
 use crate::controller::{ControlError, Controller, Observation, WheelSpeeds, CAMERA_BLOCKS};
 use crate::normalise::{check_finite, MAX_WHEEL_SPEED};
+
+mod wall_follower;
+pub use wall_follower::{WallFollower, WallFollowerParams};
 
 /// Index of the forward distance sensor; the others follow counter-clockwise every 45°.
 const FRONT: usize = 0;

@@ -1,13 +1,15 @@
 //! Which OA teacher and sensor model can a 300-neuron reservoir imitate in closed loop?
 //!
 //! For each OA teacher (`BraitenbergAvoidance`, the default, which remembers its turn direction;
-//! `SmoothAvoidance`, memoryless and smooth) and each sensor model (the paper's single rays; a
-//! 7-ray ±10° cone) this records the teacher for 20 000 steps in `oa-train`, trains the paper's
-//! 300-neuron OA reservoir (no bias) and one with a bias of 1.0 on half its neurons over several
-//! reservoir seeds, and drives every module — and the teacher itself — for 4000 steps from
-//! several perturbed starts in five arenas. It prints, per row, the runs, the collisions, the runs
-//! with a stall (< 1 cm and < 0.1 rad in 10 s) and the 10 cm cells visited per run (how much of
-//! the arena it explores). `docs/oa-teacher.md` discusses the numbers.
+//! `SmoothAvoidance`, memoryless and smooth; `WallFollower`, memoryless and exploring) and each
+//! sensor model (the paper's single rays; a 7-ray ±10° cone) this records the teacher for 20 000
+//! steps in `oa-train`, trains the paper's 300-neuron OA reservoir (no bias) and one with a bias of
+//! 1.0 on half its neurons over several reservoir seeds, and drives every module — and the teacher
+//! itself — for 4000 steps from several perturbed starts in five arenas. The wall follower gets a
+//! third recipe on single rays: recorded with action noise (`ActionNoise::RECOVERY`) and trained
+//! with noise 0.6 on `y_prev`, plus the bias. It prints, per row, the runs, the collisions, the
+//! runs with a stall (< 1 cm and < 0.1 rad in 10 s) and the 10 cm cells visited per run (how much
+//! of the arena it explores). `docs/oa-teacher.md` discusses the numbers.
 //!
 //! ```text
 //! cargo run --release -p modrc-tools --example learnable_oa [-- SEEDS [STARTS]]
@@ -16,16 +18,14 @@
 
 use std::collections::HashSet;
 
-use modrc_core::teacher::{BraitenbergAvoidance, SmoothAvoidance};
 use modrc_core::{Controller, ModuleKind};
 use modrc_sim::metrics::{collision_count, motion_summary};
 use modrc_sim::sensors::DistanceSensorSpec;
 use modrc_sim::{builtin, Arena, SimConfig, Simulation};
-use modrc_tools::dataset::Dataset;
 use modrc_tools::experiments::closed_loop::{perturbed_start, Perturbation};
 use modrc_tools::experiments::reproduce::PERTURBATION;
 use modrc_tools::progress::Progress;
-use modrc_tools::record::sample_of;
+use modrc_tools::record::{record_with, ActionNoise, OaTeacher, RecordOptions};
 use modrc_tools::train::{train_module, ReservoirOverrides, TrainOptions};
 use modrc_tools::DynModuleController;
 use rayon::prelude::*;
@@ -34,8 +34,18 @@ const DEMONSTRATION_STEPS: usize = 20_000;
 const RUN_STEPS: usize = 4000;
 const ARENAS: [&str; 4] = ["oa-train", "scenario2", "risky", "hierarchy"];
 
-/// Builds a fresh controller for one run.
-type MakeController = fn() -> Box<dyn Controller>;
+/// One training recipe: name, bias fraction (bias 1.0), action noise while recording, `y_prev` noise.
+type Recipe = (&'static str, f32, ActionNoise, f32);
+
+/// A sensor model with its name.
+type Sensors = (&'static str, DistanceSensorSpec);
+
+/// One block of rows: teacher name, teacher, sensors, recipes.
+type Block = (&'static str, OaTeacher, Sensors, &'static [Recipe]);
+
+const PAPER: Recipe = ("paper: no bias", 0.0, ActionNoise::NONE, 0.0);
+const BIAS: Recipe = ("bias 1.0 on half", 0.5, ActionNoise::NONE, 0.0);
+const RECOVERY: Recipe = ("bias, action noise 60, y_prev noise 0.6", 0.5, ActionNoise::RECOVERY, 0.6);
 
 /// Collisions, stall and 10 cm cells visited of one run.
 #[derive(Clone, Copy)]
@@ -95,53 +105,51 @@ fn main() {
     let boards = Arena::from_toml_str(include_str!("oa-test-boards.toml")).expect("valid arena");
     let mut arenas = vec![boards];
     arenas.extend(ARENAS.iter().map(|n| builtin::arena(n).expect("built-in arena")));
-    let train_arena = builtin::arena("oa-train").expect("built-in arena");
-    let teachers: [(&str, MakeController); 2] = [
-        ("BraitenbergAvoidance (memory)", || Box::new(BraitenbergAvoidance::default())),
-        ("SmoothAvoidance", || Box::new(SmoothAvoidance::default())),
+    let single: Sensors = ("single ray", DistanceSensorSpec::PAPER);
+    let cone: Sensors = ("cone 7 × ±10°", DistanceSensorSpec::CONE);
+    let rows: [Block; 6] = [
+        ("BraitenbergAvoidance (memory)", OaTeacher::Braitenberg, single, &[PAPER, BIAS]),
+        ("BraitenbergAvoidance (memory)", OaTeacher::Braitenberg, cone, &[PAPER, BIAS]),
+        ("SmoothAvoidance", OaTeacher::Smooth, single, &[PAPER, BIAS]),
+        ("SmoothAvoidance", OaTeacher::Smooth, cone, &[PAPER, BIAS]),
+        ("WallFollower", OaTeacher::WallFollower, single, &[PAPER, BIAS, RECOVERY]),
+        ("WallFollower", OaTeacher::WallFollower, cone, &[PAPER, BIAS]),
     ];
-    let sensor_models = [("single ray", DistanceSensorSpec::PAPER), ("cone 7 × ±10°", DistanceSensorSpec::CONE)];
-    let recipes = [("paper: no bias", 0.0), ("bias 1.0 on half", 0.5)];
 
     println!("| OA teacher | sensors | driven by | runs | collisions | stalled runs | cells per run |");
     println!("|---|---|---|---|---|---|---|");
-    for (teacher_name, make_teacher) in teachers {
-        for (sensor_name, sensors) in sensor_models {
-            let config = SimConfig { sensors, ..SimConfig::default() };
-            let mut sim = Simulation::with_config(&train_arena, 1, config);
-            let mut teacher = make_teacher();
-            let samples = (0..DEMONSTRATION_STEPS)
-                .map(|_| {
-                    let speeds = teacher.control(&sim.observe()).expect("finite senses");
-                    sample_of(&sim.step(speeds))
+    for (teacher_name, teacher, (sensor_name, sensors), recipes) in rows {
+        let config = SimConfig { sensors, ..SimConfig::default() };
+        let make_teacher = move || teacher.controller();
+        row(teacher_name, sensor_name, "the teacher", &evaluate(&arenas, config, starts, &make_teacher));
+        for &(recipe, bias_fraction, action_noise, feedback_noise) in recipes {
+            let options = RecordOptions { oa_teacher: teacher, action_noise, sim: config };
+            let data = record_with(
+                ModuleKind::ObstacleAvoidance,
+                "oa-train",
+                DEMONSTRATION_STEPS,
+                1,
+                &options,
+                &Progress::hidden(),
+            )
+            .expect("a recordable demonstration");
+            let outcomes: Vec<Outcome> = (1..=seeds)
+                .flat_map(|seed| {
+                    let reservoir = ReservoirOverrides {
+                        bias: Some(1.0),
+                        bias_fraction: Some(bias_fraction),
+                        seed,
+                        ..ReservoirOverrides::default()
+                    };
+                    let options = TrainOptions { noise_seed: seed, feedback_noise, ..TrainOptions::default() };
+                    let trained =
+                        train_module(ModuleKind::ObstacleAvoidance, &data, &reservoir, &options, &Progress::hidden())
+                            .expect("trainable demonstration");
+                    let module = DynModuleController::new(trained.esn).expect("an OA module");
+                    evaluate(&arenas, config, starts, &move || -> Box<dyn Controller> { Box::new(module.clone()) })
                 })
                 .collect();
-            let data = Dataset { samples };
-            row(teacher_name, sensor_name, "the teacher", &evaluate(&arenas, config, starts, &make_teacher));
-            for (recipe, bias_fraction) in recipes {
-                let outcomes: Vec<Outcome> = (1..=seeds)
-                    .flat_map(|seed| {
-                        let reservoir = ReservoirOverrides {
-                            bias: Some(1.0),
-                            bias_fraction: Some(bias_fraction),
-                            seed,
-                            ..ReservoirOverrides::default()
-                        };
-                        let options = TrainOptions { noise_seed: seed, ..TrainOptions::default() };
-                        let trained = train_module(
-                            ModuleKind::ObstacleAvoidance,
-                            &data,
-                            &reservoir,
-                            &options,
-                            &Progress::hidden(),
-                        )
-                        .expect("trainable demonstration");
-                        let module = DynModuleController::new(trained.esn).expect("an OA module");
-                        evaluate(&arenas, config, starts, &move || -> Box<dyn Controller> { Box::new(module.clone()) })
-                    })
-                    .collect();
-                row(teacher_name, sensor_name, &format!("learned, {recipe}"), &outcomes);
-            }
+            row(teacher_name, sensor_name, &format!("learned, {recipe}"), &outcomes);
         }
     }
 }

@@ -14,6 +14,7 @@ use crate::dyn_esn::DynEsn;
 use crate::error::ToolError;
 use crate::predict::{predict, write_prediction, Feedback, FirstLayerModules};
 use crate::progress::Progress;
+use crate::record::{ActionNoise, OaTeacher, RecordOptions};
 use crate::scm::{train_scm, Construction, Fill, FirstLayer, ScmOptions, SpeedSource};
 use crate::train::{log_grid, split_point, train_module, ReservoirOverrides, Scheme, TrainOptions, TrainReport};
 
@@ -68,6 +69,28 @@ impl Behaviour {
     }
 }
 
+/// The OA teacher of `modrc record oa` (`docs/oa-teacher.md`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, ValueEnum)]
+pub enum OaTeacherArg {
+    /// BraitenbergAvoidance: remembers its turn direction (the default).
+    #[default]
+    Braitenberg,
+    /// SmoothAvoidance: memoryless, reacts early.
+    Smooth,
+    /// WallFollower: memoryless, reacts late, follows walls on its left.
+    WallFollower,
+}
+
+impl From<OaTeacherArg> for OaTeacher {
+    fn from(arg: OaTeacherArg) -> Self {
+        match arg {
+            OaTeacherArg::Braitenberg => Self::Braitenberg,
+            OaTeacherArg::Smooth => Self::Smooth,
+            OaTeacherArg::WallFollower => Self::WallFollower,
+        }
+    }
+}
+
 /// `modrc record`.
 #[derive(Debug, Args)]
 pub struct RecordArgs {
@@ -85,6 +108,16 @@ pub struct RecordArgs {
     /// Output CSV (default: oa.csv / gs.csv).
     #[arg(long, short)]
     pub out: Option<PathBuf>,
+    /// The OA teacher.
+    #[arg(long, value_enum, default_value_t = OaTeacherArg::Braitenberg)]
+    pub teacher: OaTeacherArg,
+    /// σ of the noise added to the executed wheel speeds, steps/s; the labels stay the teacher's
+    /// (e.g. 60 with `--teacher wall-follower`; `docs/oa-teacher.md`).
+    #[arg(long, default_value_t = 0.0)]
+    pub action_noise: f32,
+    /// Correlation time of that noise, s.
+    #[arg(long, default_value_t = 1.0)]
+    pub action_noise_time: f32,
 }
 
 /// `modrc train …`.
@@ -120,6 +153,9 @@ pub struct ReservoirArgs {
     /// Fraction of neurons with the bias weight (paper: S&CM 1, OA and GS 0)
     #[arg(long)]
     pub bias_fraction: Option<f32>,
+    /// Magnitude of the nonzero input weights (paper: 0.1).
+    #[arg(long)]
+    pub input_magnitude: Option<f32>,
     /// Weight scheme.
     #[arg(long, value_enum, default_value_t = Scheme::NormalF32)]
     pub scheme: Scheme,
@@ -137,6 +173,7 @@ impl ReservoirArgs {
             connection_fraction: self.connection_fraction,
             bias: self.bias,
             bias_fraction: self.bias_fraction,
+            input_magnitude: self.input_magnitude,
             scheme: self.scheme,
             seed: self.seed,
         }
@@ -350,7 +387,12 @@ fn record(args: &RecordArgs, progress: &Progress) -> Result<(), ToolError> {
         Behaviour::Gs => "gs-train",
     };
     let arena = args.arena.as_deref().unwrap_or(default_arena);
-    let data = crate::record::record(args.behaviour.module(), arena, args.steps, args.seed, progress)?;
+    let options = RecordOptions {
+        oa_teacher: args.teacher.into(),
+        action_noise: ActionNoise { std_steps_s: args.action_noise, correlation_s: args.action_noise_time },
+        ..RecordOptions::default()
+    };
+    let data = crate::record::record_with(args.behaviour.module(), arena, args.steps, args.seed, &options, progress)?;
     let out = default_path(&args.out, &format!("{}.csv", args.behaviour.module()));
     data.write_csv(&out)?;
     if !progress.is_quiet() {

@@ -1,16 +1,25 @@
 //! Recording a teacher's demonstration in the simulator (`modrc record`, §IV, Fig. 4).
 //!
-//! The teacher ([`BraitenbergAvoidance`] for OA, [`RedSeeker`] for GS) drives the robot in its
-//! training arena (`oa-train`: a cube moved at random moments; `gs-train`: the red object moved on
-//! each catch) or in any built-in or TOML arena; every control step becomes one dataset row: the
-//! senses at the start of the step, the speeds the teacher chose, and what the supervisor did.
+//! The teacher (an [`OaTeacher`] for OA, [`BraitenbergAvoidance`] by default; [`RedSeeker`] for
+//! GS) drives the robot in its training arena (`oa-train`: a cube moved at random moments;
+//! `gs-train`: the red object moved on each catch) or in any built-in or TOML arena; every control
+//! step becomes one dataset row: the senses at the start of the step, the speeds the teacher
+//! chose, and what the supervisor did.
+//!
+//! With [`ActionNoise`] the robot executes the teacher's command plus seeded, time-correlated
+//! noise while the row keeps the teacher's own command as the label (DART-style noise
+//! injection): the demonstration then also shows how the teacher recovers from the near misses a
+//! slightly wrong imitation drives into. It only makes sense for a memoryless teacher, whose label
+//! depends on the readings alone.
 
 use std::path::Path;
 
-use modrc_core::teacher::{BraitenbergAvoidance, RedSeeker};
-use modrc_core::{Controller, ModuleKind};
+use modrc_core::normalise::MAX_WHEEL_SPEED;
+use modrc_core::rng::{mix64, SplitMix64};
+use modrc_core::teacher::{BraitenbergAvoidance, RedSeeker, SmoothAvoidance, WallFollower};
+use modrc_core::{Controller, ModuleKind, WheelSpeeds};
 use modrc_sim::trace::{EventKind, StepRecord};
-use modrc_sim::{builtin, Arena, Simulation};
+use modrc_sim::{builtin, Arena, SimConfig, Simulation};
 
 use crate::dataset::{Dataset, Sample};
 use crate::error::ToolError;
@@ -56,7 +65,82 @@ pub fn sample_of(record: &StepRecord) -> Sample {
     }
 }
 
-/// Runs the teacher of `kind` for `steps` control steps in `arena` (a name or a file).
+/// Which controller demonstrates obstacle avoidance (`docs/oa-teacher.md` compares them).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum OaTeacher {
+    /// [`BraitenbergAvoidance`]: remembers its turn direction (the default).
+    #[default]
+    Braitenberg,
+    /// [`SmoothAvoidance`]: memoryless and smooth, reacts early.
+    Smooth,
+    /// [`WallFollower`]: memoryless, reacts late and follows walls on its left.
+    WallFollower,
+}
+
+impl OaTeacher {
+    /// A fresh teacher.
+    pub fn controller(self) -> Box<dyn Controller> {
+        match self {
+            Self::Braitenberg => Box::new(BraitenbergAvoidance::default()),
+            Self::Smooth => Box::new(SmoothAvoidance::default()),
+            Self::WallFollower => Box::new(WallFollower::default()),
+        }
+    }
+}
+
+/// Seeded noise added to the executed wheel speeds while recording; the label stays the
+/// teacher's command. Forward and turn components are independent Ornstein–Uhlenbeck processes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ActionNoise {
+    /// Stationary standard deviation of each component, steps/s (0 = none).
+    pub std_steps_s: f32,
+    /// Correlation time, s.
+    pub correlation_s: f32,
+}
+
+impl ActionNoise {
+    /// No noise: the robot executes the teacher's command.
+    pub const NONE: Self = Self { std_steps_s: 0.0, correlation_s: 1.0 };
+
+    /// The setting measured in `docs/oa-teacher.md` for [`OaTeacher::WallFollower`]: σ = 60
+    /// steps/s, correlated over 1 s.
+    pub const RECOVERY: Self = Self { std_steps_s: 60.0, correlation_s: 1.0 };
+
+    fn validate(&self) -> Result<(), ToolError> {
+        let ok = self.std_steps_s.is_finite()
+            && self.std_steps_s >= 0.0
+            && self.correlation_s.is_finite()
+            && self.correlation_s > 0.0;
+        if ok {
+            Ok(())
+        } else {
+            Err(ToolError::Options(format!(
+                "action noise needs a finite σ ≥ 0 and a correlation time > 0 (got σ {} steps/s, {} s)",
+                self.std_steps_s, self.correlation_s
+            )))
+        }
+    }
+}
+
+/// Everything that shapes a recording besides arena, length and seed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RecordOptions {
+    /// The OA teacher (ignored for GS).
+    pub oa_teacher: OaTeacher,
+    /// Noise on the executed speeds.
+    pub action_noise: ActionNoise,
+    /// The simulator's robot and sensor models.
+    pub sim: SimConfig,
+}
+
+impl Default for RecordOptions {
+    /// The default teacher without action noise.
+    fn default() -> Self {
+        Self { oa_teacher: OaTeacher::default(), action_noise: ActionNoise::NONE, sim: SimConfig::default() }
+    }
+}
+
+/// Runs the default teacher of `kind` for `steps` control steps in `arena` (a name or a file).
 pub fn record(
     kind: ModuleKind,
     arena: &str,
@@ -64,15 +148,29 @@ pub fn record(
     seed: u64,
     progress: &Progress,
 ) -> Result<Dataset, ToolError> {
+    record_with(kind, arena, steps, seed, &RecordOptions::default(), progress)
+}
+
+/// Runs the teacher of `kind` chosen by `options` for `steps` control steps in `arena`.
+pub fn record_with(
+    kind: ModuleKind,
+    arena: &str,
+    steps: usize,
+    seed: u64,
+    options: &RecordOptions,
+    progress: &Progress,
+) -> Result<Dataset, ToolError> {
+    options.action_noise.validate()?;
     let arena = resolve_arena(arena)?;
     let mut teacher: Box<dyn Controller> = match kind {
-        ModuleKind::ObstacleAvoidance => Box::new(BraitenbergAvoidance::default()),
+        ModuleKind::ObstacleAvoidance => options.oa_teacher.controller(),
         ModuleKind::GoalSeeking => Box::new(RedSeeker::default()),
         ModuleKind::SwitchCombination => {
             return Err(ToolError::Options("the S&CM has no teacher; record oa and gs".into()));
         }
     };
-    let mut sim = Simulation::new(&arena, seed);
+    let mut sim = Simulation::with_config(&arena, seed, options.sim);
+    let mut noise = OrnsteinUhlenbeck::new(options.action_noise, sim.config().robot.control_step, seed);
     let bar = progress.bar(steps as u64, &format!("recording {kind} in {}", arena.name));
     let mut samples = Vec::with_capacity(steps);
     for k in 0..steps {
@@ -80,11 +178,78 @@ pub fn record(
         let speeds = teacher
             .control(&observation)
             .map_err(|e| ToolError::Simulation(format!("the {kind} teacher failed at step {k}: {e}")))?;
-        samples.push(sample_of(&sim.step(speeds)));
+        let executed = noise.perturb(speeds);
+        let mut sample = sample_of(&sim.step(executed));
+        (sample.left_steps_s, sample.right_steps_s) = (speeds.left, speeds.right);
+        samples.push(sample);
         if k % 500 == 499 {
             bar.inc(500);
         }
     }
     bar.finish_and_clear();
     Ok(Dataset { samples })
+}
+
+/// Two independent Ornstein–Uhlenbeck processes (forward, turn) sampled every control step.
+struct OrnsteinUhlenbeck {
+    rng: SplitMix64,
+    std: f32,
+    decay: f32,
+    forward: f32,
+    turn: f32,
+}
+
+impl OrnsteinUhlenbeck {
+    fn new(noise: ActionNoise, control_step_s: f64, seed: u64) -> Self {
+        let decay = (-(control_step_s as f32) / noise.correlation_s).exp();
+        Self { rng: SplitMix64::new(mix64(seed ^ 0xAC71_0A5E)), std: noise.std_steps_s, decay, forward: 0.0, turn: 0.0 }
+    }
+
+    /// `speeds` plus the next noise sample, limited to ±[`MAX_WHEEL_SPEED`]; unchanged without noise.
+    fn perturb(&mut self, speeds: WheelSpeeds) -> WheelSpeeds {
+        if self.std == 0.0 {
+            return speeds;
+        }
+        let innovation = self.std * (1.0 - self.decay * self.decay).sqrt();
+        self.forward = self.decay * self.forward + innovation * self.rng.next_normal();
+        self.turn = self.decay * self.turn + innovation * self.rng.next_normal();
+        WheelSpeeds::new(speeds.left + self.forward - self.turn, speeds.right + self.forward + self.turn)
+            .limited(MAX_WHEEL_SPEED)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn action_noise_moves_the_robot_but_not_the_labels() {
+        let p = Progress::hidden();
+        let options = RecordOptions { oa_teacher: OaTeacher::WallFollower, ..RecordOptions::default() };
+        let clean = record_with(ModuleKind::ObstacleAvoidance, "oa-train", 400, 3, &options, &p).unwrap();
+        let noisy_options = RecordOptions { action_noise: ActionNoise::RECOVERY, ..options };
+        let noisy = record_with(ModuleKind::ObstacleAvoidance, "oa-train", 400, 3, &noisy_options, &p).unwrap();
+        let again = record_with(ModuleKind::ObstacleAvoidance, "oa-train", 400, 3, &noisy_options, &p).unwrap();
+        assert_eq!(noisy.samples, again.samples, "seeded: the same bits");
+        let last = |d: &Dataset| d.samples.last().map(|s| (s.x_m, s.y_m)).unwrap();
+        assert_ne!(last(&clean), last(&noisy), "the noise changes the path");
+        // Every label is the teacher's command on that row's readings.
+        let mut teacher = WallFollower::default();
+        for s in &noisy.samples {
+            let obs = modrc_core::Observation { distances: s.distances, camera: s.camera };
+            let label = teacher.control(&obs).unwrap();
+            assert_eq!((label.left, label.right), (s.left_steps_s, s.right_steps_s));
+        }
+    }
+
+    #[test]
+    fn bad_action_noise_is_refused() {
+        let p = Progress::hidden();
+        for (std_steps_s, correlation_s) in [(-1.0, 1.0), (f32::NAN, 1.0), (60.0, 0.0)] {
+            let options =
+                RecordOptions { action_noise: ActionNoise { std_steps_s, correlation_s }, ..Default::default() };
+            let err = record_with(ModuleKind::ObstacleAvoidance, "oa-train", 10, 1, &options, &p).unwrap_err();
+            assert!(err.to_string().contains("action noise"), "{err}");
+        }
+    }
 }

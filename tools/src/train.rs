@@ -115,6 +115,8 @@ pub struct ReservoirOverrides {
     pub bias: Option<f32>,
     /// Fraction of neurons with the bias weight.
     pub bias_fraction: Option<f32>,
+    /// Magnitude of the nonzero input weights `W_i^r` (paper: 0.1).
+    pub input_magnitude: Option<f32>,
     /// Weight scheme.
     pub scheme: Scheme,
     /// Seed of the reservoir's weights.
@@ -150,6 +152,9 @@ impl ReservoirOverrides {
         }
         if let Some(v) = self.bias_fraction {
             def.bias_fraction = v;
+        }
+        if let Some(v) = self.input_magnitude {
+            def.input_magnitude = v;
         }
         def.validate().map_err(|e| ToolError::Options(e.to_string()))?;
         Ok(def)

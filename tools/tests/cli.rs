@@ -252,6 +252,26 @@ fn every_error_path_is_specific_and_non_zero() {
     std::fs::write(f.file("broken.toml"), "name = 3\n").unwrap();
     let e = fails(&["record", "oa", "--arena", "broken.toml", "--steps", "50", "-q"], p);
     assert!(e.contains("broken.toml"), "{e}");
+    // The wall follower with action noise records; a negative σ is refused.
+    ok(
+        &[
+            "record",
+            "oa",
+            "--teacher",
+            "wall-follower",
+            "--action-noise",
+            "60",
+            "--steps",
+            "50",
+            "--out",
+            "w.csv",
+            "-q",
+        ],
+        p,
+    );
+    let e = fails(&["record", "oa", "--action-noise=-5", "--steps", "50", "--out", "neg.csv", "-q"], p);
+    assert!(e.contains("action noise needs a finite σ ≥ 0"), "{e}");
+    assert!(!f.file("neg.csv").exists(), "nothing written on a refused flag");
     // Contradictory flags.
     let e =
         fails(&["train", "oa", "--data", "oa.csv", "--scheme", "uniform-q15", "--connection-fraction", "0.5", "-q"], p);
