@@ -247,8 +247,7 @@ pub struct SmoothAvoidanceParams {
 }
 
 impl SmoothAvoidanceParams {
-    /// The defaults: collision- and stall-free in every built-in arena (with 2 cm boards for
-    /// `oa-test`'s zero-thickness inner walls, which rays miss end-on).
+    /// The defaults: collision- and stall-free in every built-in arena.
     pub const DEFAULT: Self = Self {
         cruise: 250.0,
         proximity_centre: 175.0,
@@ -414,6 +413,25 @@ impl Controller for RedSeeker {
     }
 }
 
+/// The slowest command (the faster wheel's |speed|, steps/s) of `teacher` over every combination
+/// of `levels` on the 8 sensors, checking each command's limits on the way.
+#[cfg(test)]
+fn slowest_command(levels: &[f32; 5], teacher: fn([f32; 8]) -> WheelSpeeds) -> f32 {
+    let mut slowest = f32::INFINITY;
+    for code in 0..levels.len().pow(8) {
+        let mut d = [0.0; 8];
+        let mut c = code;
+        for v in d.iter_mut() {
+            *v = levels[c % levels.len()];
+            c /= levels.len();
+        }
+        let s = teacher(d);
+        assert!(s.left.abs() <= MAX_WHEEL_SPEED && s.right.abs() <= MAX_WHEEL_SPEED, "{d:?}: {s:?}");
+        slowest = slowest.min(s.left.abs().max(s.right.abs()));
+    }
+    slowest
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -563,19 +581,7 @@ mod tests {
     fn smooth_oa_never_stands_still() {
         // Every combination of five readings per sensor: some wheel always turns at ≥ 50 steps/s,
         // so a dead end, a corner or balanced pushes leave the teacher no standstill to settle in.
-        let levels = [0.0, 150.0, 175.0, 215.0, 255.0];
-        let mut slowest = f32::INFINITY;
-        for code in 0..levels.len().pow(8) {
-            let mut d = [0.0; 8];
-            let mut c = code;
-            for v in d.iter_mut() {
-                *v = levels[c % levels.len()];
-                c /= levels.len();
-            }
-            let s = smooth(d);
-            assert!(s.left.abs() <= 300.0 && s.right.abs() <= 300.0);
-            slowest = slowest.min(s.left.abs().max(s.right.abs()));
-        }
+        let slowest = slowest_command(&[0.0, 150.0, 175.0, 215.0, 255.0], smooth);
         assert!(slowest >= 50.0, "slowest command {slowest} steps/s");
     }
 

@@ -67,7 +67,7 @@ fn svg_is_well_formed(path: &Path) {
 fn writes_results_report_and_valid_plots() {
     let r = run();
     let plots = r.results["plots"].as_array().expect("plot list");
-    assert!(plots.len() >= 16, "every figure as PNG and SVG: {plots:?}");
+    assert!(plots.len() >= 18, "every figure as PNG and SVG: {plots:?}");
     for p in plots {
         let path = r.dir.join(p.as_str().unwrap());
         match path.extension().and_then(|e| e.to_str()) {
@@ -77,7 +77,9 @@ fn writes_results_report_and_valid_plots() {
         }
     }
     let report = std::fs::read_to_string(r.dir.join("report.md")).unwrap();
-    for heading in ["Fig. 5a", "Fig. 5b", "Fig. 7 protocol", "Ablation", "Fig. 8", "Table I", "Fig. 10b"] {
+    for heading in
+        ["Fig. 5a", "exploring OA recipe", "Fig. 5b", "Fig. 7 protocol", "Ablation", "Fig. 8", "Table I", "Fig. 10b"]
+    {
         assert!(report.contains(heading), "report.md lacks {heading}");
     }
     assert!(report.contains("4m 11s") && report.contains("9m 38s"), "the paper's Table I is quoted");
@@ -97,6 +99,19 @@ fn learned_oa_drives_4000_steps_in_the_unseen_room_without_collisions() {
         assert_eq!(f(m, &["steps"]), 4000.0);
         assert_eq!(f(m, &["collisions"]), 0.0, "{m}");
     }
+}
+
+#[test]
+fn exploring_oa_recipe_keeps_moving_in_the_unseen_room() {
+    let r = &run().results;
+    let runs = r["fig5a_exploring"].as_array().unwrap();
+    assert_eq!(runs.len(), r["fig5a"].as_array().unwrap().len(), "the same starts as Fig. 5a");
+    for m in runs {
+        assert_eq!(f(m, &["steps"]), 4000.0);
+        assert_eq!(f(m, &["stalled_steps"]), 0.0, "{m}");
+    }
+    let distance = |k: &str| r[k].as_array().unwrap().iter().map(|m| f(m, &["distance_m"])).sum::<f64>();
+    assert!(distance("fig5a_exploring") > 2.0 * distance("fig5a"), "explores more than the default module");
 }
 
 #[test]

@@ -32,7 +32,7 @@ use rayon::prelude::*;
 
 const DEMONSTRATION_STEPS: usize = 20_000;
 const RUN_STEPS: usize = 4000;
-const ARENAS: [&str; 4] = ["oa-train", "scenario2", "risky", "hierarchy"];
+const ARENAS: [&str; 5] = ["oa-test", "oa-train", "scenario2", "risky", "hierarchy"];
 
 /// One training recipe: name, bias fraction (bias 1.0), action noise while recording, `y_prev` noise.
 type Recipe = (&'static str, f32, ActionNoise, f32);
@@ -102,9 +102,7 @@ fn main() {
             std::process::exit(2);
         }
     };
-    let boards = Arena::from_toml_str(include_str!("oa-test-boards.toml")).expect("valid arena");
-    let mut arenas = vec![boards];
-    arenas.extend(ARENAS.iter().map(|n| builtin::arena(n).expect("built-in arena")));
+    let arenas: Vec<Arena> = ARENAS.iter().map(|n| builtin::arena(n).expect("built-in arena")).collect();
     let single: Sensors = ("single ray", DistanceSensorSpec::PAPER);
     let cone: Sensors = ("cone 7 × ±10°", DistanceSensorSpec::CONE);
     let rows: [Block; 6] = [

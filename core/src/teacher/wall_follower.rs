@@ -192,19 +192,7 @@ mod tests {
     fn never_stands_still() {
         // Every combination of five readings per sensor: some wheel always turns, so no dead end,
         // corner or balance of pushes is a standstill (the slowest command turns a wheel at ≈ 44).
-        let levels = [0.0, 180.0, 215.0, 235.0, 255.0];
-        let mut slowest = f32::INFINITY;
-        for code in 0..levels.len().pow(8) {
-            let mut d = [0.0; 8];
-            let mut c = code;
-            for v in d.iter_mut() {
-                *v = levels[c % levels.len()];
-                c /= levels.len();
-            }
-            let s = wall(d);
-            assert!(s.left.abs() <= 300.0 && s.right.abs() <= 300.0);
-            slowest = slowest.min(s.left.abs().max(s.right.abs()));
-        }
+        let slowest = super::super::slowest_command(&[0.0, 180.0, 215.0, 235.0, 255.0], wall);
         assert!(slowest >= 40.0, "slowest command {slowest} steps/s");
     }
 }

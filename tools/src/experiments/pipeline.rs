@@ -10,6 +10,7 @@ use crate::dyn_esn::{DynEsn, DynHierarchy, DynModuleController};
 use crate::error::ToolError;
 use crate::progress::Progress;
 
+use crate::record::{ActionNoise, OaTeacher, RecordOptions};
 use crate::scm::{train_scm, Construction, Fill, FirstLayer, ScmOptions, SpeedSource};
 use crate::train::{train_module, ReservoirOverrides, Scheme, TrainOptions, TrainReport};
 
@@ -53,6 +54,43 @@ pub fn record_demonstrations(sizes: &Sizes, seed: u64, progress: &Progress) -> R
     let gs = crate::record::record(ModuleKind::GoalSeeking, "gs-train", sizes.gs_rows, seed, progress)?;
     Ok(Demonstrations { oa, gs })
 }
+
+/// The exploring OA recipe of `docs/oa-teacher.md` (not the default): the [`WallFollower`]
+/// teacher recorded with [`ActionNoise::RECOVERY`] in `oa-train`, trained with a bias of
+/// [`EXPLORING_OA_BIAS`] on half the neurons and noise [`EXPLORING_OA_FEEDBACK_NOISE`] on `y_prev`.
+///
+/// [`WallFollower`]: modrc_core::teacher::WallFollower
+pub fn train_exploring_oa(
+    sizes: &Sizes,
+    scheme: Scheme,
+    seed: u64,
+    progress: &Progress,
+) -> Result<TrainedModule, ToolError> {
+    let options = RecordOptions {
+        oa_teacher: OaTeacher::WallFollower,
+        action_noise: ActionNoise::RECOVERY,
+        ..RecordOptions::default()
+    };
+    let kind = ModuleKind::ObstacleAvoidance;
+    let data = crate::record::record_with(kind, "oa-train", sizes.oa_rows, seed, &options, progress)?;
+    let over = ReservoirOverrides {
+        neurons: Some(sizes.oa_neurons),
+        bias: Some(EXPLORING_OA_BIAS),
+        bias_fraction: Some(0.5),
+        scheme,
+        seed,
+        ..ReservoirOverrides::default()
+    };
+    let fit = TrainOptions { noise_seed: seed, feedback_noise: EXPLORING_OA_FEEDBACK_NOISE, ..TrainOptions::default() };
+    let trained = train_module(kind, &data, &over, &fit, progress)?;
+    Ok(TrainedModule { esn: trained.esn, report: trained.report })
+}
+
+/// Bias weight on half the neurons of the exploring OA recipe.
+pub const EXPLORING_OA_BIAS: f32 = 1.0;
+
+/// Noise on the teacher-forced `y_prev` of the exploring OA recipe (normalised unit).
+pub const EXPLORING_OA_FEEDBACK_NOISE: f32 = 0.6;
 
 /// A trained module with its training figures.
 #[derive(Clone, Debug)]

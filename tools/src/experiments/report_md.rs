@@ -90,22 +90,7 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
     );
 
     md.heading(2, "Fig. 5a — learned OA in an unseen room (paper: same behaviour as the teacher, from any start)");
-    let rows: Vec<Vec<String>> = r
-        .fig5a
-        .iter()
-        .enumerate()
-        .map(|(i, m)| {
-            vec![
-                (i + 1).to_string(),
-                m.steps.to_string(),
-                m.collisions.to_string(),
-                format!("{:.2}", m.distance_m),
-                m.stalled_steps.to_string(),
-                m.spinning_steps.to_string(),
-            ]
-        })
-        .collect();
-    md.table(&["start", "steps", "collisions", "distance (m)", "stalled steps", "spinning steps"], &rows);
+    md.table(&FIG5A_COLUMNS, &fig5a_rows(&r.fig5a));
     let total: usize = r.fig5a.iter().map(|m| m.collisions).sum();
     md.paragraph(&if total == 0 {
         "As in the paper: 4000 samples in a room never seen in training without a collision, from every start.".into()
@@ -113,6 +98,27 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
         format!("**Differs from the paper**: {total} collisions in total over the starts.")
     });
     image(&mut md, r, "fig5a_oa", "Fig. 5a");
+
+    md.heading(3, "The same with the exploring OA recipe (not the default)");
+    md.paragraph(
+        "`WallFollower` as the teacher (memoryless, reacts late, follows walls on its left), recorded with action \
+         noise σ = 60 steps/s (the labels stay the teacher's), trained with a bias of 1.0 on half the neurons and \
+         noise 0.6 on `y_prev` (`docs/oa-teacher.md`). The rest of this report uses the default OA module above.",
+    );
+    md.table(&FIG5A_COLUMNS, &fig5a_rows(&r.fig5a_exploring));
+    let stalled = |runs: &[RunMetrics]| runs.iter().map(|m| m.stalled_steps).sum::<usize>();
+    let distance = |runs: &[RunMetrics]| runs.iter().map(|m| m.distance_m).sum::<f64>();
+    md.paragraph(&format!(
+        "Over the 4 starts: {} collisions, {} stalled steps and {:.1} m travelled, against {} collisions, {} stalled \
+         steps and {:.1} m for the default module.",
+        r.fig5a_exploring.iter().map(|m| m.collisions).sum::<usize>(),
+        stalled(&r.fig5a_exploring),
+        distance(&r.fig5a_exploring),
+        total,
+        stalled(&r.fig5a),
+        distance(&r.fig5a),
+    ));
+    image(&mut md, r, "fig5a_oa_exploring", "Fig. 5a, exploring recipe");
 
     md.heading(2, "Fig. 5b — learned GS, target at 1 → 2 → 3 → 4 (paper: consistent goal seeking over 4000 samples)");
     md.paragraph(&format!(
@@ -339,4 +345,23 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
     md.bullets(&["`results.json` — every number above, machine-readable".to_string()]);
     md.bullets(&r.plots.iter().map(|p| format!("`{p}`")).collect::<Vec<_>>());
     md.write(path)
+}
+
+const FIG5A_COLUMNS: [&str; 6] = ["start", "steps", "collisions", "distance (m)", "stalled steps", "spinning steps"];
+
+/// One Fig. 5a table row per start.
+fn fig5a_rows(runs: &[RunMetrics]) -> Vec<Vec<String>> {
+    runs.iter()
+        .enumerate()
+        .map(|(i, m)| {
+            vec![
+                (i + 1).to_string(),
+                m.steps.to_string(),
+                m.collisions.to_string(),
+                format!("{:.2}", m.distance_m),
+                m.stalled_steps.to_string(),
+                m.spinning_steps.to_string(),
+            ]
+        })
+        .collect()
 }

@@ -1,7 +1,8 @@
 //! `modrc reproduce`: the paper end to end from nothing, on built-in defaults.
 //!
 //! 1. record both demonstrations (§IV, Fig. 4) and train OA and GS at the paper's sizes;
-//! 2. Fig. 5a: the OA network for 4000 steps in the unseen `oa-test` room from several starts;
+//! 2. Fig. 5a: the OA network for 4000 steps in the unseen `oa-test` room from several starts,
+//!    and the same for an OA module trained by the exploring recipe (`train_exploring_oa`);
 //!    Fig. 5b: the GS network in `gs-test`, the target shown at 1 → 2 → 3 → 4;
 //! 3. the S&CM trained by the paper's Fig. 7 protocol as written, run in the red-period arena;
 //! 4. an ablation over the choices Fig. 7 leaves open, ≥ 20 seeds per variant; the best variant
@@ -19,16 +20,17 @@ use std::time::Instant;
 use modrc_sim::builtin;
 use serde::Serialize;
 
-use super::closed_loop::{vector_teachers, Agent, Perturbation, Stop};
+use super::closed_loop::{vector_teachers, Agent, Episode, Perturbation, Stop};
 use super::evaluate::{run_seeded, sweep, sweep_map, ReachSummary};
 use super::figures::{arena_scene, behaviour_trajectories, collision_points, fig9_series, trajectory};
 use super::metrics::RunMetrics;
 use super::pipeline::{
-    hierarchy_agent, module_agent, record_demonstrations, train_first_layer, train_scm_variant, vector_modules_agent,
-    ScmVariant, Sizes, TrainedScm,
+    hierarchy_agent, module_agent, record_demonstrations, train_exploring_oa, train_first_layer, train_scm_variant,
+    vector_modules_agent, ScmVariant, Sizes, TrainedScm,
 };
 use super::red_period::{red_period, PhaseMetrics};
 use super::stats::{SuccessRate, Summary};
+use crate::dyn_esn::DynEsn;
 use crate::error::ToolError;
 use crate::plot::{write_scene, write_time_series, Shade};
 use crate::progress::Progress;
@@ -210,6 +212,8 @@ pub struct Results {
     pub training: Vec<TrainingSummary>,
     /// Fig. 5a: the OA network in the unseen room, one run per start pose.
     pub fig5a: Vec<RunMetrics>,
+    /// Fig. 5a again with the exploring OA recipe (`train_exploring_oa`), for comparison.
+    pub fig5a_exploring: Vec<RunMetrics>,
     /// Fig. 5b: the GS network in the test room.
     pub fig5b: RunMetrics,
     /// The paper's Fig. 7 protocol in the red-period arena (seed 0).
@@ -486,24 +490,34 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
     // 2. Fig. 5.
     note("Fig. 5a/5b");
     let oa_test = arena("oa-test")?;
-    let oa_agent = module_agent(&oa.esn)?;
     let starts = Perturbation { position_m: 0.45, heading_rad: std::f64::consts::PI, sensor_noise: 0.0 };
-    let start_seeds: Vec<u64> = (0..4).collect();
-    let fig5a_runs: Vec<_> = start_seeds
-        .iter()
-        .map(|&s| {
-            let p = if s == 0 { Perturbation::NONE } else { starts };
-            run_seeded(&oa_test, &oa_agent, s, &p, Stop::steps(scale.fig5_steps))
-        })
-        .collect::<Result<_, _>>()?;
-    let fig5a: Vec<RunMetrics> = fig5a_runs.iter().map(|e| RunMetrics::of(e, "learned OA")).collect();
-    let mut scene = arena_scene(&oa_test, "Fig. 5a: learned OA network, unseen room, 4000 steps from 4 starts");
-    let shades = [Shade::Black, Shade::Gray, Shade::Blue, Shade::Green];
-    for (i, e) in fig5a_runs.iter().enumerate() {
-        scene.trajectories.push(trajectory(e, shades[i % 4], &format!("start {}", i + 1)));
-        scene.crosses.extend(collision_points(e));
-    }
-    ctx.scene(&scene, "fig5a_oa")?;
+    let fig5a_runs = |oa: &DynEsn| -> Result<Vec<Episode>, ToolError> {
+        let agent = module_agent(oa)?;
+        (0..4u64)
+            .map(|s| {
+                let p = if s == 0 { Perturbation::NONE } else { starts };
+                run_seeded(&oa_test, &agent, s, &p, Stop::steps(scale.fig5_steps))
+            })
+            .collect()
+    };
+    let fig5a_scene = |ctx: &mut Ctx<'_>, runs: &[Episode], title: &str, stem: &str| -> Result<(), ToolError> {
+        let mut scene = arena_scene(&oa_test, title);
+        let shades = [Shade::Black, Shade::Gray, Shade::Blue, Shade::Green];
+        for (i, e) in runs.iter().enumerate() {
+            scene.trajectories.push(trajectory(e, shades[i % 4], &format!("start {}", i + 1)));
+            scene.crosses.extend(collision_points(e));
+        }
+        ctx.scene(&scene, stem)
+    };
+    let runs = fig5a_runs(&oa.esn)?;
+    let fig5a: Vec<RunMetrics> = runs.iter().map(|e| RunMetrics::of(e, "learned OA")).collect();
+    fig5a_scene(&mut ctx, &runs, "Fig. 5a: learned OA network, unseen room, 4000 steps from 4 starts", "fig5a_oa")?;
+    note("Fig. 5a with the exploring OA recipe (wall follower, action and y_prev noise)");
+    let exploring = train_exploring_oa(&sizes, Scheme::NormalF32, options.seed, progress)?;
+    training.push(TrainingSummary::of("oa (exploring recipe)", sizes.oa_neurons as usize, &exploring.report));
+    let runs = fig5a_runs(&exploring.esn)?;
+    let fig5a_exploring: Vec<RunMetrics> = runs.iter().map(|e| RunMetrics::of(e, "learned OA, exploring")).collect();
+    fig5a_scene(&mut ctx, &runs, "Fig. 5a, exploring OA recipe (wall-follower teacher)", "fig5a_oa_exploring")?;
 
     let gs_test = arena("gs-test")?;
     let fig5b_run =
@@ -655,6 +669,7 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
         },
         training,
         fig5a,
+        fig5a_exploring,
         fig5b,
         paper_protocol,
         ablation_list: options.ablation,
