@@ -108,9 +108,9 @@ pub struct RecordArgs {
     /// Output CSV (default: oa.csv / gs.csv).
     #[arg(long, short)]
     pub out: Option<PathBuf>,
-    /// The OA teacher.
-    #[arg(long, value_enum, default_value_t = OaTeacherArg::Braitenberg)]
-    pub teacher: OaTeacherArg,
+    /// The OA teacher (default: braitenberg; `record oa` only).
+    #[arg(long, value_enum)]
+    pub teacher: Option<OaTeacherArg>,
     /// σ of the noise added to the executed wheel speeds, steps/s; the labels stay the teacher's
     /// (e.g. 60 with `--teacher wall-follower`; `docs/oa-teacher.md`).
     #[arg(long, default_value_t = 0.0)]
@@ -387,8 +387,11 @@ fn record(args: &RecordArgs, progress: &Progress) -> Result<(), ToolError> {
         Behaviour::Gs => "gs-train",
     };
     let arena = args.arena.as_deref().unwrap_or(default_arena);
+    if args.teacher.is_some() && args.behaviour == Behaviour::Gs {
+        return Err(ToolError::Options("--teacher chooses the OA teacher; `record gs` has only the red seeker".into()));
+    }
     let options = RecordOptions {
-        oa_teacher: args.teacher.into(),
+        oa_teacher: args.teacher.unwrap_or_default().into(),
         action_noise: ActionNoise { std_steps_s: args.action_noise, correlation_s: args.action_noise_time },
         ..RecordOptions::default()
     };

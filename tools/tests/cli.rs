@@ -272,6 +272,8 @@ fn every_error_path_is_specific_and_non_zero() {
     let e = fails(&["record", "oa", "--action-noise=-5", "--steps", "50", "--out", "neg.csv", "-q"], p);
     assert!(e.contains("action noise needs a finite σ ≥ 0"), "{e}");
     assert!(!f.file("neg.csv").exists(), "nothing written on a refused flag");
+    let e = fails(&["record", "gs", "--teacher", "smooth", "--steps", "50", "-q"], p);
+    assert!(e.contains("--teacher chooses the OA teacher"), "{e}");
     // Contradictory flags.
     let e =
         fails(&["train", "oa", "--data", "oa.csv", "--scheme", "uniform-q15", "--connection-fraction", "0.5", "-q"], p);
