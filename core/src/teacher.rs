@@ -24,6 +24,7 @@
 //!   wall on its left, so it runs along borders and through gaps. Recorded with action noise and
 //!   trained with noise on `y_prev`, its imitation explores most and almost never stalls, but
 //!   still brushes corners (`docs/oa-teacher.md`); it is not yet the default.
+//! * [`AnyAvoidance`] holds any one of the three OA teachers, for a choice made at run time.
 //! * [`RedSeeker`] (GS) reads only the 8 camera blocks. It rotates in place while no block is red
 //!   (towards the side where red was last seen), drives towards red keeping the red blocks centred,
 //!   and stops once at least [`RedSeekerParams::stop_blocks`] blocks are red — the target then
@@ -309,6 +310,41 @@ impl Controller for SmoothAvoidance {
     fn control(&mut self, observation: &Observation) -> Result<WheelSpeeds, ControlError> {
         check_finite(&observation.distances)?;
         Ok(self.speeds(&observation.distances))
+    }
+}
+
+/// One of the OA teachers, chosen at run time (e.g. by a command-line flag).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum AnyAvoidance {
+    /// [`BraitenbergAvoidance`] (the default).
+    Braitenberg(BraitenbergAvoidance),
+    /// [`SmoothAvoidance`].
+    Smooth(SmoothAvoidance),
+    /// [`WallFollower`].
+    WallFollower(WallFollower),
+}
+
+impl Default for AnyAvoidance {
+    fn default() -> Self {
+        Self::Braitenberg(BraitenbergAvoidance::default())
+    }
+}
+
+impl Controller for AnyAvoidance {
+    fn control(&mut self, observation: &Observation) -> Result<WheelSpeeds, ControlError> {
+        match self {
+            Self::Braitenberg(t) => t.control(observation),
+            Self::Smooth(t) => t.control(observation),
+            Self::WallFollower(t) => t.control(observation),
+        }
+    }
+
+    fn reset(&mut self) {
+        match self {
+            Self::Braitenberg(t) => t.reset(),
+            Self::Smooth(t) => t.reset(),
+            Self::WallFollower(t) => t.reset(),
+        }
     }
 }
 

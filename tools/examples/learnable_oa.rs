@@ -118,7 +118,7 @@ fn main() {
     println!("|---|---|---|---|---|---|---|");
     for (teacher_name, teacher, (sensor_name, sensors), recipes) in rows {
         let config = SimConfig { sensors, ..SimConfig::default() };
-        let make_teacher = move || teacher.controller();
+        let make_teacher = move || -> Box<dyn Controller> { Box::new(teacher.controller()) };
         row(teacher_name, sensor_name, "the teacher", &evaluate(&arenas, config, starts, &make_teacher));
         for &(recipe, bias_fraction, action_noise, feedback_noise) in recipes {
             let options = RecordOptions { oa_teacher: teacher, action_noise, sim: config };

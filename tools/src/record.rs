@@ -16,7 +16,7 @@ use std::path::Path;
 
 use modrc_core::normalise::MAX_WHEEL_SPEED;
 use modrc_core::rng::{mix64, SplitMix64};
-use modrc_core::teacher::{BraitenbergAvoidance, RedSeeker, SmoothAvoidance, WallFollower};
+use modrc_core::teacher::{AnyAvoidance, BraitenbergAvoidance, RedSeeker, SmoothAvoidance, WallFollower};
 use modrc_core::{Controller, ModuleKind, WheelSpeeds};
 use modrc_sim::trace::{EventKind, StepRecord};
 use modrc_sim::{builtin, Arena, SimConfig, Simulation};
@@ -78,12 +78,12 @@ pub enum OaTeacher {
 }
 
 impl OaTeacher {
-    /// A fresh teacher.
-    pub fn controller(self) -> Box<dyn Controller> {
+    /// A fresh teacher with default parameters.
+    pub fn controller(self) -> AnyAvoidance {
         match self {
-            Self::Braitenberg => Box::new(BraitenbergAvoidance::default()),
-            Self::Smooth => Box::new(SmoothAvoidance::default()),
-            Self::WallFollower => Box::new(WallFollower::default()),
+            Self::Braitenberg => AnyAvoidance::Braitenberg(BraitenbergAvoidance::default()),
+            Self::Smooth => AnyAvoidance::Smooth(SmoothAvoidance::default()),
+            Self::WallFollower => AnyAvoidance::WallFollower(WallFollower::default()),
         }
     }
 }
@@ -163,7 +163,7 @@ pub fn record_with(
     options.action_noise.validate()?;
     let arena = resolve_arena(arena)?;
     let mut teacher: Box<dyn Controller> = match kind {
-        ModuleKind::ObstacleAvoidance => options.oa_teacher.controller(),
+        ModuleKind::ObstacleAvoidance => Box::new(options.oa_teacher.controller()),
         ModuleKind::GoalSeeking => Box::new(RedSeeker::default()),
         ModuleKind::SwitchCombination => {
             return Err(ToolError::Options("the S&CM has no teacher; record oa and gs".into()));

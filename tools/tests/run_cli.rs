@@ -59,8 +59,22 @@ fn vector_method_stalls_in_the_risky_configuration() {
 }
 
 #[test]
+fn over_the_wall_follower_the_vector_method_reaches_the_pocket() {
+    // docs/oa-teacher.md: a teacher that slips through the pocket's gap takes the vector method with it.
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().to_str().unwrap();
+    let args = ["-q", "run", "--arena", "risky", "--controller", "vector-teachers", "--teacher", "wall-follower"];
+    let o = modrc(&[&args[..], &["--steps", "1500", "--out", out]].concat());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let m: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("metrics.json")).unwrap()).unwrap();
+    assert!(m["catches"].as_u64().unwrap() >= 1, "{m}");
+}
+
+#[test]
 fn run_rejects_bad_input_with_specific_errors() {
-    let cases: [(&[&str], &str); 4] = [
+    let cases: [(&[&str], &str); 5] = [
+        (&["run", "--controller", "teacher-gs", "--teacher", "smooth"], "--teacher goes with"),
         (&["run", "--arena", "nowhere"], "nowhere"),
         (&["run", "--controller", "module"], "--blob"),
         (

@@ -8,13 +8,14 @@
 //! module the S&CM's output followed. A run is a pure function of (arena, configuration, seed,
 //! agent).
 
-use modrc_core::teacher::{BraitenbergAvoidance, RedSeeker};
+use modrc_core::teacher::{AnyAvoidance, RedSeeker};
 use modrc_core::vector_method::VectorMethod;
 use modrc_core::{ControlError, Controller, Observation, WheelSpeeds};
 use modrc_sim::geometry::Vec2;
 use modrc_sim::{Arena, Pose, SimConfig, Simulation, Trace};
 
 use crate::dyn_esn::{DynHierarchy, DynModuleController};
+use crate::record::OaTeacher;
 
 /// Which first-layer behaviour the S&CM's output was closer to at a step (Fig. 8's black/gray).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
@@ -39,8 +40,8 @@ pub struct HierarchyProbe {
 /// A controller of the paper, ready to drive the robot.
 #[derive(Clone, Debug)]
 pub enum Agent {
-    /// The OA teacher (Braitenberg).
-    TeacherOa(BraitenbergAvoidance),
+    /// An OA teacher.
+    TeacherOa(AnyAvoidance),
     /// The GS teacher (red seeker).
     TeacherGs(RedSeeker),
     /// One learned module alone (Fig. 5).
@@ -53,7 +54,7 @@ pub enum Agent {
         probe: Vec<usize>,
     },
     /// The vector method over the two teachers.
-    VectorTeachers(VectorMethod<BraitenbergAvoidance, RedSeeker>),
+    VectorTeachers(VectorMethod<AnyAvoidance, RedSeeker>),
     /// The vector method over the two learned modules.
     VectorModules(Box<VectorMethod<DynModuleController, DynModuleController>>),
 }
@@ -213,9 +214,9 @@ pub fn run_episode(
     Ok(Episode { trace, probes, control_step_s: config.robot.control_step, catch_distance_m: sim.catch_distance() })
 }
 
-/// The OA teacher with default parameters.
-pub fn teacher_oa() -> Agent {
-    Agent::TeacherOa(BraitenbergAvoidance::default())
+/// The OA teacher `teacher` with default parameters.
+pub fn teacher_oa(teacher: OaTeacher) -> Agent {
+    Agent::TeacherOa(teacher.controller())
 }
 
 /// The GS teacher with default parameters.
@@ -223,9 +224,9 @@ pub fn teacher_gs() -> Agent {
     Agent::TeacherGs(RedSeeker::default())
 }
 
-/// The vector method over the two teachers.
-pub fn vector_teachers() -> Agent {
-    Agent::VectorTeachers(VectorMethod::new(BraitenbergAvoidance::default(), RedSeeker::default()))
+/// The vector method over the OA teacher `teacher` and the GS teacher.
+pub fn vector_teachers(teacher: OaTeacher) -> Agent {
+    Agent::VectorTeachers(VectorMethod::new(teacher.controller(), RedSeeker::default()))
 }
 
 #[cfg(test)]

@@ -12,14 +12,16 @@ use super::metrics::{trace_csv, RunMetrics};
 use super::pipeline::{hierarchy_agent, module_agent, vector_modules_agent};
 use super::reproduce::{reproduce, Ablation, ReproduceOptions};
 use crate::cli::load_blob;
+use crate::cli::OaTeacherArg;
 use crate::error::ToolError;
 use crate::plot::Shade;
 use crate::progress::Progress;
+use crate::record::OaTeacher;
 
 /// Which controller drives the robot in `modrc run`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum ControllerChoice {
-    /// The OA teacher (Braitenberg).
+    /// The OA teacher (`--teacher`).
     TeacherOa,
     /// The GS teacher (red seeker).
     TeacherGs,
@@ -27,7 +29,7 @@ pub enum ControllerChoice {
     Module,
     /// The learned hierarchy (`--oa-blob`, `--gs-blob`, `--scm-blob`).
     Hierarchy,
-    /// The vector method over the teachers.
+    /// The vector method over the teachers (the OA one chosen by `--teacher`).
     VectorTeachers,
     /// The vector method over the learned modules (`--oa-blob`, `--gs-blob`).
     VectorModules,
@@ -42,6 +44,9 @@ pub struct RunArgs {
     /// The controller.
     #[arg(long, value_enum, default_value_t = ControllerChoice::TeacherOa)]
     pub controller: ControllerChoice,
+    /// The OA teacher of `teacher-oa` and `vector-teachers` (default: braitenberg).
+    #[arg(long, value_enum)]
+    pub teacher: Option<OaTeacherArg>,
     /// A learned OA or GS module (with `--controller module`).
     #[arg(long)]
     pub blob: Option<PathBuf>,
@@ -104,10 +109,15 @@ fn need(path: &Option<PathBuf>, flag: &str, controller: &str) -> Result<PathBuf,
 /// Runs `modrc run`.
 pub fn run_command(args: &RunArgs, progress: &Progress) -> Result<(), ToolError> {
     let arena = crate::record::resolve_arena(&args.arena)?;
+    let oa_teacher = OaTeacher::from(args.teacher.unwrap_or_default());
+    let takes_teacher = matches!(args.controller, ControllerChoice::TeacherOa | ControllerChoice::VectorTeachers);
+    if args.teacher.is_some() && !takes_teacher {
+        return Err(ToolError::Options("--teacher goes with --controller teacher-oa or vector-teachers".into()));
+    }
     let agent = match args.controller {
-        ControllerChoice::TeacherOa => teacher_oa(),
+        ControllerChoice::TeacherOa => teacher_oa(oa_teacher),
         ControllerChoice::TeacherGs => teacher_gs(),
-        ControllerChoice::VectorTeachers => vector_teachers(),
+        ControllerChoice::VectorTeachers => vector_teachers(oa_teacher),
         ControllerChoice::Module => {
             let esn = load_blob(&need(&args.blob, "--blob", "module")?, None)?;
             if esn.kind() == ModuleKind::SwitchCombination {

@@ -34,6 +34,7 @@ use crate::dyn_esn::DynEsn;
 use crate::error::ToolError;
 use crate::plot::{write_scene, write_time_series, Shade};
 use crate::progress::Progress;
+use crate::record::OaTeacher;
 use crate::report::{minutes_seconds, write_json};
 use crate::train::{Scheme, TrainReport};
 
@@ -614,7 +615,7 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
     note("Table I");
     let stop = Stop { max_steps: scale.reach_limit_steps, after_catches: Some(1) };
     let limit_s = scale.reach_limit_steps as f64 * 0.064;
-    let vector = vector_teachers();
+    let vector = vector_teachers(OaTeacher::default());
     let vector_mod = vector_modules_agent(&oa.esn, &gs.esn)?;
     let s1 = arena("scenario1")?;
     let s2 = arena("scenario2")?;
