@@ -7,7 +7,8 @@
 //! 1.0 on half its neurons over several reservoir seeds, and drives every module — and the teacher
 //! itself — for 4000 steps from several perturbed starts in five arenas. The wall follower gets a
 //! third recipe on single rays: recorded with action noise (`ActionNoise::RECOVERY`) and trained
-//! with noise 0.6 on `y_prev`, plus the bias. It prints, per row, the runs, the collisions, the
+//! with noise 0.6 on `y_prev`, plus the bias; and a fourth, that plus two rounds of DAgger in
+//! `oa-train` (`modrc_tools::dagger`, half the steps driven by the teacher). It prints, per row, the runs, the collisions, the
 //! runs with a stall (< 1 cm and < 0.1 rad in 10 s) and the 10 cm cells visited per run (how much
 //! of the arena it explores). `docs/oa-teacher.md` discusses the numbers.
 //!
@@ -22,11 +23,12 @@ use modrc_core::{Controller, ModuleKind};
 use modrc_sim::metrics::{collision_count, motion_summary};
 use modrc_sim::sensors::DistanceSensorSpec;
 use modrc_sim::{builtin, Arena, SimConfig, Simulation};
+use modrc_tools::dagger::{train_with_dagger, DaggerOptions};
 use modrc_tools::experiments::closed_loop::{perturbed_start, Perturbation};
 use modrc_tools::experiments::reproduce::PERTURBATION;
 use modrc_tools::progress::Progress;
 use modrc_tools::record::{record_with, ActionNoise, OaTeacher, RecordOptions};
-use modrc_tools::train::{train_module, ReservoirOverrides, TrainOptions};
+use modrc_tools::train::{ReservoirOverrides, TrainOptions};
 use modrc_tools::DynModuleController;
 use rayon::prelude::*;
 
@@ -34,8 +36,9 @@ const DEMONSTRATION_STEPS: usize = 20_000;
 const RUN_STEPS: usize = 4000;
 const ARENAS: [&str; 5] = ["oa-test", "oa-train", "scenario2", "risky", "hierarchy"];
 
-/// One training recipe: name, bias fraction (bias 1.0), action noise while recording, `y_prev` noise.
-type Recipe = (&'static str, f32, ActionNoise, f32);
+/// One training recipe: name, bias fraction (bias 1.0), action noise while recording, `y_prev`
+/// noise, DAgger rounds.
+type Recipe = (&'static str, f32, ActionNoise, f32, usize);
 
 /// A sensor model with its name.
 type Sensors = (&'static str, DistanceSensorSpec);
@@ -43,9 +46,10 @@ type Sensors = (&'static str, DistanceSensorSpec);
 /// One block of rows: teacher name, teacher, sensors, recipes.
 type Block = (&'static str, OaTeacher, Sensors, &'static [Recipe]);
 
-const PAPER: Recipe = ("paper: no bias", 0.0, ActionNoise::NONE, 0.0);
-const BIAS: Recipe = ("bias 1.0 on half", 0.5, ActionNoise::NONE, 0.0);
-const RECOVERY: Recipe = ("bias, action noise 60, y_prev noise 0.6", 0.5, ActionNoise::RECOVERY, 0.6);
+const PAPER: Recipe = ("paper: no bias", 0.0, ActionNoise::NONE, 0.0, 0);
+const BIAS: Recipe = ("bias 1.0 on half", 0.5, ActionNoise::NONE, 0.0, 0);
+const RECOVERY: Recipe = ("bias, action noise 60, y_prev noise 0.6", 0.5, ActionNoise::RECOVERY, 0.6, 0);
+const DAGGER: Recipe = ("the same + 2 DAgger rounds", 0.5, ActionNoise::RECOVERY, 0.6, 2);
 
 /// Collisions, stall and 10 cm cells visited of one run.
 #[derive(Clone, Copy)]
@@ -110,7 +114,7 @@ fn main() {
         ("BraitenbergAvoidance (memory)", OaTeacher::Braitenberg, cone, &[PAPER, BIAS]),
         ("SmoothAvoidance", OaTeacher::Smooth, single, &[PAPER, BIAS]),
         ("SmoothAvoidance", OaTeacher::Smooth, cone, &[PAPER, BIAS]),
-        ("WallFollower", OaTeacher::WallFollower, single, &[PAPER, BIAS, RECOVERY]),
+        ("WallFollower", OaTeacher::WallFollower, single, &[PAPER, BIAS, RECOVERY, DAGGER]),
         ("WallFollower", OaTeacher::WallFollower, cone, &[PAPER, BIAS]),
     ];
 
@@ -120,7 +124,7 @@ fn main() {
         let config = SimConfig { sensors, ..SimConfig::default() };
         let make_teacher = move || -> Box<dyn Controller> { Box::new(teacher.controller()) };
         row(teacher_name, sensor_name, "the teacher", &evaluate(&arenas, config, starts, &make_teacher));
-        for &(recipe, bias_fraction, action_noise, feedback_noise) in recipes {
+        for &(recipe, bias_fraction, action_noise, feedback_noise, rounds) in recipes {
             let options = RecordOptions { oa_teacher: teacher, action_noise, sim: config };
             let data = record_with(
                 ModuleKind::ObstacleAvoidance,
@@ -140,9 +144,17 @@ fn main() {
                         ..ReservoirOverrides::default()
                     };
                     let options = TrainOptions { noise_seed: seed, feedback_noise, ..TrainOptions::default() };
-                    let trained =
-                        train_module(ModuleKind::ObstacleAvoidance, &data, &reservoir, &options, &Progress::hidden())
-                            .expect("trainable demonstration");
+                    let dagger = DaggerOptions {
+                        iterations: rounds,
+                        steps: DEMONSTRATION_STEPS,
+                        arena: "oa-train".into(),
+                        teacher,
+                        teacher_share: 0.5,
+                        sim: config,
+                        seed: 1,
+                    };
+                    let (trained, _) = train_with_dagger(&data, &reservoir, &options, &dagger, &Progress::hidden())
+                        .expect("trainable demonstration");
                     let module = DynModuleController::new(trained.esn).expect("an OA module");
                     evaluate(&arenas, config, starts, &move || -> Box<dyn Controller> { Box::new(module.clone()) })
                 })

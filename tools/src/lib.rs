@@ -6,6 +6,7 @@
 //! | paper | module |
 //! |---|---|
 //! | §IV datasets: record a teacher in its arena (Fig. 4) | [`record`], [`dataset`] |
+//! | ours: the learner drives, the teacher labels (DAgger, OA) | [`dagger`] |
 //! | §II spectral radius 0.9, with a real eigensolver | [`spectral`] |
 //! | eq. (3)–(5): drive, washout, ridge readout on `[u; x; y_prev; 1]` | [`train`] |
 //! | Fig. 7: the S&CM's concatenated dataset, the degenerate fit | [`scm`] |
@@ -21,6 +22,7 @@
 //!   naming what was wrong (file, line and column of a dataset, module of a blob, flag).
 pub mod atomic;
 pub mod cli;
+pub mod dagger;
 pub mod dataset;
 pub mod dyn_esn;
 pub mod error;

@@ -10,6 +10,7 @@ use crate::dyn_esn::{DynEsn, DynHierarchy, DynModuleController};
 use crate::error::ToolError;
 use crate::progress::Progress;
 
+use crate::dagger::{train_with_dagger, DaggerOptions};
 use crate::record::{ActionNoise, OaTeacher, RecordOptions};
 use crate::scm::{train_scm, Construction, Fill, FirstLayer, ScmOptions, SpeedSource};
 use crate::train::{train_module, ReservoirOverrides, Scheme, TrainOptions, TrainReport};
@@ -57,7 +58,9 @@ pub fn record_demonstrations(sizes: &Sizes, seed: u64, progress: &Progress) -> R
 
 /// The exploring OA recipe of `docs/oa-teacher.md` (not the default): the [`WallFollower`]
 /// teacher recorded with [`ActionNoise::RECOVERY`] in `oa-train`, trained with a bias of
-/// [`EXPLORING_OA_BIAS`] on half the neurons and noise [`EXPLORING_OA_FEEDBACK_NOISE`] on `y_prev`.
+/// [`EXPLORING_OA_BIAS`] on half the neurons and noise [`EXPLORING_OA_FEEDBACK_NOISE`] on `y_prev`,
+/// then [`EXPLORING_OA_DAGGER_ROUNDS`] rounds of DAgger in `oa-train` ([`crate::dagger`]), each
+/// as long as the demonstration, half of the steps driven by the teacher.
 ///
 /// [`WallFollower`]: modrc_core::teacher::WallFollower
 pub fn train_exploring_oa(
@@ -66,11 +69,9 @@ pub fn train_exploring_oa(
     seed: u64,
     progress: &Progress,
 ) -> Result<TrainedModule, ToolError> {
-    let options = RecordOptions {
-        oa_teacher: OaTeacher::WallFollower,
-        action_noise: ActionNoise::RECOVERY,
-        ..RecordOptions::default()
-    };
+    let teacher = OaTeacher::WallFollower;
+    let options =
+        RecordOptions { oa_teacher: teacher, action_noise: ActionNoise::RECOVERY, ..RecordOptions::default() };
     let kind = ModuleKind::ObstacleAvoidance;
     let data = crate::record::record_with(kind, "oa-train", sizes.oa_rows, seed, &options, progress)?;
     let over = ReservoirOverrides {
@@ -82,9 +83,21 @@ pub fn train_exploring_oa(
         ..ReservoirOverrides::default()
     };
     let fit = TrainOptions { noise_seed: seed, feedback_noise: EXPLORING_OA_FEEDBACK_NOISE, ..TrainOptions::default() };
-    let trained = train_module(kind, &data, &over, &fit, progress)?;
+    let dagger = DaggerOptions {
+        iterations: EXPLORING_OA_DAGGER_ROUNDS,
+        steps: sizes.oa_rows,
+        arena: "oa-train".into(),
+        teacher,
+        teacher_share: 0.5,
+        sim: options.sim,
+        seed,
+    };
+    let (trained, _) = train_with_dagger(&data, &over, &fit, &dagger, progress)?;
     Ok(TrainedModule { esn: trained.esn, report: trained.report })
 }
+
+/// DAgger rounds of the exploring OA recipe.
+pub const EXPLORING_OA_DAGGER_ROUNDS: usize = 2;
 
 /// Bias weight on half the neurons of the exploring OA recipe.
 pub const EXPLORING_OA_BIAS: f32 = 1.0;

@@ -103,7 +103,9 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
     md.paragraph(
         "`WallFollower` as the teacher (memoryless, reacts late, follows walls on its left), recorded with action \
          noise σ = 60 steps/s (the labels stay the teacher's), trained with a bias of 1.0 on half the neurons and \
-         noise 0.6 on `y_prev` (`docs/oa-teacher.md`). The rest of this report uses the default OA module above.",
+         noise 0.6 on `y_prev`, then two rounds of DAgger in the training arena (the module drives, half \
+         the steps the teacher does, the teacher labels; `docs/oa-teacher.md`). The rest of this report uses \
+         the default OA module above.",
     );
     md.table(&FIG5A_COLUMNS, &fig5a_rows(&r.fig5a_exploring));
     let stalled = |runs: &[RunMetrics]| runs.iter().map(|m| m.stalled_steps).sum::<usize>();

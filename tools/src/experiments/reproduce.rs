@@ -513,7 +513,7 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
     let runs = fig5a_runs(&oa.esn)?;
     let fig5a: Vec<RunMetrics> = runs.iter().map(|e| RunMetrics::of(e, "learned OA")).collect();
     fig5a_scene(&mut ctx, &runs, "Fig. 5a: learned OA network, unseen room, 4000 steps from 4 starts", "fig5a_oa")?;
-    note("Fig. 5a with the exploring OA recipe (wall follower, action and y_prev noise)");
+    note("Fig. 5a with the exploring OA recipe (wall follower, action and y_prev noise, DAgger)");
     let exploring = train_exploring_oa(&sizes, Scheme::NormalF32, options.seed, progress)?;
     training.push(TrainingSummary::of("oa (exploring recipe)", sizes.oa_neurons as usize, &exploring.report));
     let runs = fig5a_runs(&exploring.esn)?;

@@ -1,0 +1,121 @@
+//! Dataset aggregation (DAgger) for the OA module: the learner drives, the teacher labels.
+//!
+//! A module trained on the teacher's own demonstration meets, in closed loop, readings the teacher
+//! never produced: its small errors carry it closer to walls than the teacher ever goes, and there
+//! its output is a guess. [`train_with_dagger`] fixes that where it arises. It drives the robot
+//! in the training arena with a mixture — each step the teacher's command with probability
+//! [`DaggerOptions::teacher_share`], else the trained module's — labels every reading with the
+//! teacher's command for it, appends those rows to the demonstration and retrains, `iterations`
+//! times (Ross et al.'s DAgger with a fixed β). Labels that depend on the readings alone need a
+//! memoryless teacher (`OaTeacher::WallFollower`, `OaTeacher::Smooth`).
+
+use modrc_core::rng::{mix64, SplitMix64};
+use modrc_core::{Controller, ModuleKind};
+use modrc_sim::{SimConfig, Simulation};
+
+use crate::dataset::Dataset;
+use crate::dyn_esn::DynModuleController;
+use crate::error::ToolError;
+use crate::progress::Progress;
+use crate::record::{resolve_arena, sample_of, OaTeacher};
+use crate::train::{train_module, ReservoirOverrides, TrainOptions, Trained};
+
+/// How the learner's own runs are collected.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DaggerOptions {
+    /// Rounds of drive, label, retrain (0 = plain training).
+    pub iterations: usize,
+    /// Control steps the learner drives per round.
+    pub steps: usize,
+    /// Arena of the learner's runs (a built-in name or a TOML file): the training arena.
+    pub arena: String,
+    /// The teacher that labels them.
+    pub teacher: OaTeacher,
+    /// Probability that a step executes the teacher's command instead of the module's (β).
+    pub teacher_share: f64,
+    /// The simulator's robot and sensor models.
+    pub sim: SimConfig,
+    /// Seed of round 0's simulation; round `i` uses `seed + 1 + i`.
+    pub seed: u64,
+}
+
+/// Trains the OA module on `data`, then runs [`DaggerOptions::iterations`] rounds of aggregation.
+/// Returns the last module and the aggregated dataset.
+pub fn train_with_dagger(
+    data: &Dataset,
+    reservoir: &ReservoirOverrides,
+    options: &TrainOptions,
+    dagger: &DaggerOptions,
+    progress: &Progress,
+) -> Result<(Trained, Dataset), ToolError> {
+    let kind = ModuleKind::ObstacleAvoidance;
+    if !(0.0..=1.0).contains(&dagger.teacher_share) {
+        return Err(ToolError::Options(format!(
+            "DAgger's teacher share must lie in 0..1, not {}",
+            dagger.teacher_share
+        )));
+    }
+    let arena = resolve_arena(&dagger.arena)?;
+    let mut coin = SplitMix64::new(mix64(dagger.seed ^ 0xDA66_E500));
+    let mut aggregated = data.clone();
+    let mut trained = train_module(kind, &aggregated, reservoir, options, progress)?;
+    for round in 0..dagger.iterations {
+        let mut learner = DynModuleController::new(trained.esn.clone())?;
+        let mut teacher = dagger.teacher.controller();
+        let mut sim = Simulation::with_config(&arena, dagger.seed.wrapping_add(1 + round as u64), dagger.sim);
+        aggregated.samples.reserve(dagger.steps);
+        for k in 0..dagger.steps {
+            let observation = sim.observe();
+            let fail = |who: &str, e: modrc_core::ControlError| {
+                ToolError::Simulation(format!("DAgger round {round}, step {k}: the {who} failed: {e}"))
+            };
+            let label = teacher.control(&observation).map_err(|e| fail("teacher", e))?;
+            let own = learner.control(&observation).map_err(|e| fail("learned module", e))?;
+            let executed = if f64::from(coin.next_unit()) < dagger.teacher_share { label } else { own };
+            let mut sample = sample_of(&sim.step(executed));
+            (sample.left_steps_s, sample.right_steps_s) = (label.left, label.right);
+            aggregated.samples.push(sample);
+        }
+        trained = train_module(kind, &aggregated, reservoir, options, progress)?;
+    }
+    Ok((trained, aggregated))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::record::{record_with, RecordOptions};
+
+    #[test]
+    fn aggregates_the_learners_runs_labelled_by_the_teacher() {
+        let p = Progress::hidden();
+        let options = RecordOptions { oa_teacher: OaTeacher::WallFollower, ..RecordOptions::default() };
+        let data = record_with(ModuleKind::ObstacleAvoidance, "oa-train", 1500, 2, &options, &p).unwrap();
+        let reservoir = ReservoirOverrides { neurons: Some(40), seed: 3, ..ReservoirOverrides::default() };
+        let dagger = DaggerOptions {
+            iterations: 2,
+            steps: 500,
+            arena: "oa-train".into(),
+            teacher: OaTeacher::WallFollower,
+            teacher_share: 0.5,
+            sim: SimConfig::default(),
+            seed: 9,
+        };
+        let fit = TrainOptions::default();
+        let (trained, aggregated) = train_with_dagger(&data, &reservoir, &fit, &dagger, &p).unwrap();
+        assert_eq!(aggregated.samples.len(), 1500 + 2 * 500);
+        assert_eq!(aggregated.samples[..1500], data.samples[..], "the demonstration comes first, unchanged");
+        let mut teacher = OaTeacher::WallFollower.controller();
+        for s in &aggregated.samples[1500..] {
+            let label = teacher.control(&modrc_core::Observation { distances: s.distances, camera: s.camera }).unwrap();
+            assert_eq!((label.left, label.right), (s.left_steps_s, s.right_steps_s));
+        }
+        let (again, _) = train_with_dagger(&data, &reservoir, &fit, &dagger, &p).unwrap();
+        assert_eq!(trained.esn.to_blob(), again.esn.to_blob(), "seeded: the same bits");
+        let plain = train_module(ModuleKind::ObstacleAvoidance, &data, &reservoir, &fit, &p).unwrap();
+        assert_ne!(plain.esn.to_blob(), trained.esn.to_blob(), "the rounds change the module");
+        let bad = DaggerOptions { teacher_share: 1.5, ..dagger };
+        let err = train_with_dagger(&data, &reservoir, &fit, &bad, &p).unwrap_err();
+        assert!(err.to_string().contains("teacher share"), "{err}");
+    }
+}
