@@ -9,6 +9,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use modrc_core::ModuleKind;
 
 use crate::atomic::{read_bytes, write_bytes};
+use crate::dagger::{train_with_dagger, DaggerOptions};
 use crate::dataset::Dataset;
 use crate::dyn_esn::DynEsn;
 use crate::error::ToolError;
@@ -233,6 +234,29 @@ pub struct ModuleArgs {
     /// Readout fit.
     #[command(flatten)]
     pub fit: FitArgs,
+    /// DAgger.
+    #[command(flatten)]
+    pub dagger: DaggerArgs,
+}
+
+/// DAgger rounds after the first fit (`train oa` only; `modrc_tools::dagger`).
+#[derive(Debug, Args, Clone)]
+pub struct DaggerArgs {
+    /// Rounds of: the module drives, the teacher labels what it meets, retrain (0 = none).
+    #[arg(long, default_value_t = 0)]
+    pub dagger: usize,
+    /// The teacher that labels the module's runs; must be the one that recorded `--data`.
+    #[arg(long, value_enum)]
+    pub teacher: Option<OaTeacherArg>,
+    /// Arena of the module's runs (default: oa-train, the training arena).
+    #[arg(long, default_value = "oa-train")]
+    pub dagger_arena: String,
+    /// Control steps per round (default: as many as the dataset has).
+    #[arg(long)]
+    pub dagger_steps: Option<usize>,
+    /// Probability that a step executes the teacher's command instead of the module's (β).
+    #[arg(long, default_value_t = 0.5)]
+    pub dagger_share: f64,
 }
 
 /// `modrc train scm`.
@@ -413,7 +437,31 @@ fn record(args: &RecordArgs, progress: &Progress) -> Result<(), ToolError> {
 fn train_single(kind: ModuleKind, args: &ModuleArgs, progress: &Progress) -> Result<(), ToolError> {
     let data = Dataset::read_csv(&args.data)?;
     let options = args.fit.options(args.reservoir.seed);
-    let trained = train_module(kind, &data, &args.reservoir.overrides(), &options, progress)?;
+    if args.dagger.dagger == 0 && args.dagger.teacher.is_some() {
+        return Err(ToolError::Options("--teacher goes with --dagger N (the teacher labels the DAgger rounds)".into()));
+    }
+    let trained = if args.dagger.dagger == 0 {
+        train_module(kind, &data, &args.reservoir.overrides(), &options, progress)?
+    } else {
+        if kind != ModuleKind::ObstacleAvoidance {
+            return Err(ToolError::Options(
+                "--dagger is for `train oa`: the GS teacher remembers where red was".into(),
+            ));
+        }
+        let Some(teacher) = args.dagger.teacher else {
+            return Err(ToolError::Options("--dagger needs --teacher, the teacher that recorded --data".into()));
+        };
+        let dagger = DaggerOptions {
+            iterations: args.dagger.dagger,
+            steps: args.dagger.dagger_steps.unwrap_or(data.len()),
+            arena: args.dagger.dagger_arena.clone(),
+            teacher: teacher.into(),
+            teacher_share: args.dagger.dagger_share,
+            sim: modrc_sim::SimConfig::default(),
+            seed: args.reservoir.seed,
+        };
+        train_with_dagger(&data, &args.reservoir.overrides(), &options, &dagger, progress)?.0
+    };
     let out = default_path(&args.out, &format!("{kind}.blob"));
     write_bytes(&out, &trained.esn.to_blob())?;
     summarise(kind, &trained.report, &out, progress);

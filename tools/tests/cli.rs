@@ -262,7 +262,7 @@ fn every_error_path_is_specific_and_non_zero() {
             "--action-noise",
             "60",
             "--steps",
-            "50",
+            "400",
             "--out",
             "w.csv",
             "-q",
@@ -272,6 +272,20 @@ fn every_error_path_is_specific_and_non_zero() {
     let e = fails(&["record", "oa", "--action-noise=-5", "--steps", "50", "--out", "neg.csv", "-q"], p);
     assert!(e.contains("action noise needs a finite σ ≥ 0"), "{e}");
     assert!(!f.file("neg.csv").exists(), "nothing written on a refused flag");
+    // DAgger rounds after the fit: OA only, and only with the teacher named.
+    let dagger = ["--dagger", "1", "--dagger-steps", "100", "--neurons", "30"];
+    ok(
+        &[&["train", "oa", "--data", "w.csv", "--teacher", "wall-follower", "-o", "w.blob", "-q"], &dagger[..]]
+            .concat(),
+        p,
+    );
+    assert!(f.file("w.blob").exists());
+    let e = fails(&[&["train", "oa", "--data", "w.csv", "-q"], &dagger[..]].concat(), p);
+    assert!(e.contains("--dagger needs --teacher"), "{e}");
+    let e = fails(&[&["train", "gs", "--data", "w.csv", "--teacher", "smooth", "-q"], &dagger[..]].concat(), p);
+    assert!(e.contains("--dagger is for `train oa`"), "{e}");
+    let e = fails(&["train", "oa", "--data", "w.csv", "--teacher", "smooth", "-q"], p);
+    assert!(e.contains("--teacher goes with --dagger"), "{e}");
     let e = fails(&["record", "gs", "--teacher", "smooth", "--steps", "50", "-q"], p);
     assert!(e.contains("--teacher chooses the OA teacher"), "{e}");
     // Contradictory flags.
