@@ -277,6 +277,14 @@ fn logistic(x: f32) -> f32 {
     1.0 / (1.0 + libm::expf(-x))
 }
 
+/// Wheel speeds for `forward` and `turn` (counter-clockwise positive), each wheel limited softly
+/// to `max · tanh(v / max)`.
+fn soft_limited(forward: f32, turn: f32, max: f32) -> WheelSpeeds {
+    let limit = max.max(f32::MIN_POSITIVE);
+    let soft = |v: f32| limit * libm::tanhf(v / limit);
+    WheelSpeeds::new(soft(forward - turn), soft(forward + turn))
+}
+
 /// A learnable OA teacher: a smooth, memoryless Braitenberg vehicle on the 8 long-range sensors.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct SmoothAvoidance {
@@ -300,9 +308,7 @@ impl SmoothAvoidance {
         let side_turn = q.turn_diagonal * (p[FRONT_RIGHT] - p[FRONT_LEFT]) + q.turn_side * (p[RIGHT] - p[LEFT]);
         let slow = logistic((q.escape_speed - forward) / q.escape_width.max(f32::MIN_POSITIVE));
         let turn = side_turn - q.turn_front * p[FRONT] - q.escape_turn * slow;
-        let limit = q.max_speed.max(f32::MIN_POSITIVE);
-        let soft = |v: f32| limit * libm::tanhf(v / limit);
-        WheelSpeeds::new(soft(forward - turn), soft(forward + turn))
+        soft_limited(forward, turn, q.max_speed)
     }
 }
 

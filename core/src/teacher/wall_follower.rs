@@ -5,7 +5,7 @@
 //! orbiting the middle of a room. In front of a wall, in a corner or when nearly stopped it turns
 //! clockwise, which keeps the wall on its left and gives the same readings the same command.
 
-use super::{logistic, FRONT, FRONT_LEFT, FRONT_RIGHT, LEFT, REAR, REAR_LEFT, REAR_RIGHT, RIGHT};
+use super::{logistic, soft_limited, FRONT, FRONT_LEFT, FRONT_RIGHT, LEFT, REAR, REAR_LEFT, REAR_RIGHT, RIGHT};
 use crate::controller::{ControlError, Controller, Observation, WheelSpeeds};
 use crate::normalise::{check_finite, MAX_WHEEL_SPEED};
 
@@ -112,9 +112,7 @@ impl WallFollower {
         let follow = q.follow_gain * gate * (q.follow_set - raw[LEFT]) / 255.0;
         let slow = logistic((q.escape_speed - forward.abs()) / q.escape_width.max(f32::MIN_POSITIVE));
         let turn = side_turn + follow - q.turn_front * p[FRONT] - q.escape_turn * slow;
-        let limit = q.max_speed.max(f32::MIN_POSITIVE);
-        let soft = |v: f32| limit * libm::tanhf(v / limit);
-        WheelSpeeds::new(soft(forward - turn), soft(forward + turn))
+        soft_limited(forward, turn, q.max_speed)
     }
 }
 
