@@ -23,8 +23,9 @@ use modrc_core::{Controller, ModuleKind};
 use modrc_sim::metrics::{collision_count, motion_summary};
 use modrc_sim::sensors::DistanceSensorSpec;
 use modrc_sim::{builtin, Arena, SimConfig, Simulation};
-use modrc_tools::dagger::{train_with_dagger, DaggerOptions};
+use modrc_tools::dagger::{train_with_dagger, DaggerOptions, TEACHER_SHARE};
 use modrc_tools::experiments::closed_loop::{perturbed_start, Perturbation};
+use modrc_tools::experiments::pipeline::{EXPLORING_OA_DAGGER_ROUNDS, EXPLORING_OA_FEEDBACK_NOISE};
 use modrc_tools::experiments::reproduce::PERTURBATION;
 use modrc_tools::progress::Progress;
 use modrc_tools::record::{record_with, ActionNoise, OaTeacher, RecordOptions};
@@ -48,8 +49,11 @@ type Block = (&'static str, OaTeacher, Sensors, &'static [Recipe]);
 
 const PAPER: Recipe = ("paper: no bias", 0.0, ActionNoise::NONE, 0.0, 0);
 const BIAS: Recipe = ("bias 1.0 on half", 0.5, ActionNoise::NONE, 0.0, 0);
-const RECOVERY: Recipe = ("bias, action noise 60, y_prev noise 0.6", 0.5, ActionNoise::RECOVERY, 0.6, 0);
-const DAGGER: Recipe = ("the same + 2 DAgger rounds", 0.5, ActionNoise::RECOVERY, 0.6, 2);
+/// The exploring recipe of `reproduce` (`train_exploring_oa`), without and with its DAgger rounds.
+const RECOVERY: Recipe =
+    ("bias, action noise 60, y_prev noise 0.6", 0.5, ActionNoise::RECOVERY, EXPLORING_OA_FEEDBACK_NOISE, 0);
+const DAGGER: Recipe =
+    ("the same + 2 DAgger rounds", 0.5, ActionNoise::RECOVERY, EXPLORING_OA_FEEDBACK_NOISE, EXPLORING_OA_DAGGER_ROUNDS);
 
 /// Collisions, stall and 10 cm cells visited of one run.
 #[derive(Clone, Copy)]
@@ -149,7 +153,7 @@ fn main() {
                         steps: DEMONSTRATION_STEPS,
                         arena: "oa-train".into(),
                         teacher,
-                        teacher_share: 0.5,
+                        teacher_share: TEACHER_SHARE,
                         sim: config,
                         seed: 1,
                     };

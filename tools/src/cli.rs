@@ -9,7 +9,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use modrc_core::ModuleKind;
 
 use crate::atomic::{read_bytes, write_bytes};
-use crate::dagger::{train_with_dagger, DaggerOptions};
+use crate::dagger::{train_with_dagger, DaggerOptions, TEACHER_SHARE};
 use crate::dataset::Dataset;
 use crate::dyn_esn::DynEsn;
 use crate::error::ToolError;
@@ -70,28 +70,6 @@ impl Behaviour {
     }
 }
 
-/// The OA teacher of `modrc record oa` (`docs/oa-teacher.md`).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, ValueEnum)]
-pub enum OaTeacherArg {
-    /// BraitenbergAvoidance: remembers its turn direction (the default).
-    #[default]
-    Braitenberg,
-    /// SmoothAvoidance: memoryless, reacts early.
-    Smooth,
-    /// WallFollower: memoryless, reacts late, follows walls on its left.
-    WallFollower,
-}
-
-impl From<OaTeacherArg> for OaTeacher {
-    fn from(arg: OaTeacherArg) -> Self {
-        match arg {
-            OaTeacherArg::Braitenberg => Self::Braitenberg,
-            OaTeacherArg::Smooth => Self::Smooth,
-            OaTeacherArg::WallFollower => Self::WallFollower,
-        }
-    }
-}
-
 /// `modrc record`.
 #[derive(Debug, Args)]
 pub struct RecordArgs {
@@ -111,7 +89,7 @@ pub struct RecordArgs {
     pub out: Option<PathBuf>,
     /// The OA teacher (default: braitenberg; `record oa` only).
     #[arg(long, value_enum)]
-    pub teacher: Option<OaTeacherArg>,
+    pub teacher: Option<OaTeacher>,
     /// σ of the noise added to the executed wheel speeds, steps/s; the labels stay the teacher's
     /// (e.g. 60 with `--teacher wall-follower`; `docs/oa-teacher.md`).
     #[arg(long, default_value_t = 0.0)]
@@ -247,7 +225,7 @@ pub struct DaggerArgs {
     pub dagger: usize,
     /// The teacher that labels the module's runs; must be the one that recorded `--data`.
     #[arg(long, value_enum)]
-    pub teacher: Option<OaTeacherArg>,
+    pub teacher: Option<OaTeacher>,
     /// Arena of the module's runs (default: oa-train, the training arena).
     #[arg(long, default_value = "oa-train")]
     pub dagger_arena: String,
@@ -255,7 +233,7 @@ pub struct DaggerArgs {
     #[arg(long)]
     pub dagger_steps: Option<usize>,
     /// Probability that a step executes the teacher's command instead of the module's (β).
-    #[arg(long, default_value_t = 0.5)]
+    #[arg(long, default_value_t = TEACHER_SHARE)]
     pub dagger_share: f64,
 }
 
@@ -415,7 +393,7 @@ fn record(args: &RecordArgs, progress: &Progress) -> Result<(), ToolError> {
         return Err(ToolError::Options("--teacher chooses the OA teacher; `record gs` has only the red seeker".into()));
     }
     let options = RecordOptions {
-        oa_teacher: args.teacher.unwrap_or_default().into(),
+        oa_teacher: args.teacher.unwrap_or_default(),
         action_noise: ActionNoise { std_steps_s: args.action_noise, correlation_s: args.action_noise_time },
         ..RecordOptions::default()
     };
@@ -435,32 +413,37 @@ fn record(args: &RecordArgs, progress: &Progress) -> Result<(), ToolError> {
 }
 
 fn train_single(kind: ModuleKind, args: &ModuleArgs, progress: &Progress) -> Result<(), ToolError> {
+    // The DAgger flags are checked before any file is read.
+    let teacher = match (args.dagger.dagger, args.dagger.teacher) {
+        (0, None) => None,
+        (0, Some(_)) => {
+            return Err(ToolError::Options(
+                "--teacher goes with --dagger N (the teacher labels the DAgger rounds)".into(),
+            ))
+        }
+        _ if kind != ModuleKind::ObstacleAvoidance => {
+            return Err(ToolError::Options("--dagger is for `train oa`: the GS teacher remembers where red was".into()))
+        }
+        (_, None) => {
+            return Err(ToolError::Options("--dagger needs --teacher, the teacher that recorded --data".into()))
+        }
+        (_, Some(teacher)) => Some(teacher),
+    };
     let data = Dataset::read_csv(&args.data)?;
     let options = args.fit.options(args.reservoir.seed);
-    if args.dagger.dagger == 0 && args.dagger.teacher.is_some() {
-        return Err(ToolError::Options("--teacher goes with --dagger N (the teacher labels the DAgger rounds)".into()));
-    }
-    let trained = if args.dagger.dagger == 0 {
-        train_module(kind, &data, &args.reservoir.overrides(), &options, progress)?
-    } else {
-        if kind != ModuleKind::ObstacleAvoidance {
-            return Err(ToolError::Options(
-                "--dagger is for `train oa`: the GS teacher remembers where red was".into(),
-            ));
-        }
-        let Some(teacher) = args.dagger.teacher else {
-            return Err(ToolError::Options("--dagger needs --teacher, the teacher that recorded --data".into()));
-        };
+    let trained = if let Some(teacher) = teacher {
         let dagger = DaggerOptions {
             iterations: args.dagger.dagger,
             steps: args.dagger.dagger_steps.unwrap_or(data.len()),
             arena: args.dagger.dagger_arena.clone(),
-            teacher: teacher.into(),
+            teacher,
             teacher_share: args.dagger.dagger_share,
             sim: modrc_sim::SimConfig::default(),
             seed: args.reservoir.seed,
         };
         train_with_dagger(&data, &args.reservoir.overrides(), &options, &dagger, progress)?.0
+    } else {
+        train_module(kind, &data, &args.reservoir.overrides(), &options, progress)?
     };
     let out = default_path(&args.out, &format!("{kind}.blob"));
     write_bytes(&out, &trained.esn.to_blob())?;

@@ -35,9 +35,14 @@ pub struct DaggerOptions {
     pub teacher_share: f64,
     /// The simulator's robot and sensor models.
     pub sim: SimConfig,
-    /// Seed of round 0's simulation; round `i` uses `seed + 1 + i`.
+    /// Seed of the learner's runs: round `i` simulates with `seed + 1 + i`, and the choice of who
+    /// drives each step is drawn from it too.
     pub seed: u64,
 }
+
+/// The β that `train oa --dagger` and the exploring OA recipe use: half the steps the teacher drives
+/// (with β = 0 the 100-neuron module stalled more; see `docs/oa-teacher.md`).
+pub const TEACHER_SHARE: f64 = 0.5;
 
 /// Trains the OA module on `data`, then runs [`DaggerOptions::iterations`] rounds of aggregation.
 /// Returns the last module and the aggregated dataset.
@@ -97,7 +102,7 @@ mod tests {
             steps: 500,
             arena: "oa-train".into(),
             teacher: OaTeacher::WallFollower,
-            teacher_share: 0.5,
+            teacher_share: TEACHER_SHARE,
             sim: SimConfig::default(),
             seed: 9,
         };

@@ -65,15 +65,16 @@ pub fn sample_of(record: &StepRecord) -> Sample {
     }
 }
 
-/// Which controller demonstrates obstacle avoidance (`docs/oa-teacher.md` compares them).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+/// Which controller demonstrates obstacle avoidance (`docs/oa-teacher.md` compares them); also
+/// the `--teacher` value of `record`, `train` and `run`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
 pub enum OaTeacher {
-    /// [`BraitenbergAvoidance`]: remembers its turn direction (the default).
+    /// `BraitenbergAvoidance`: remembers its turn direction (the default).
     #[default]
     Braitenberg,
-    /// [`SmoothAvoidance`]: memoryless and smooth, reacts early.
+    /// `SmoothAvoidance`: memoryless and smooth, reacts early.
     Smooth,
-    /// [`WallFollower`]: memoryless, reacts late and follows walls on its left.
+    /// `WallFollower`: memoryless, reacts late and follows walls on its left.
     WallFollower,
 }
 

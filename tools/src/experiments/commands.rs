@@ -12,7 +12,6 @@ use super::metrics::{trace_csv, RunMetrics};
 use super::pipeline::{hierarchy_agent, module_agent, vector_modules_agent};
 use super::reproduce::{reproduce, Ablation, ReproduceOptions};
 use crate::cli::load_blob;
-use crate::cli::OaTeacherArg;
 use crate::error::ToolError;
 use crate::plot::Shade;
 use crate::progress::Progress;
@@ -46,7 +45,7 @@ pub struct RunArgs {
     pub controller: ControllerChoice,
     /// The OA teacher of `teacher-oa` and `vector-teachers` (default: braitenberg).
     #[arg(long, value_enum)]
-    pub teacher: Option<OaTeacherArg>,
+    pub teacher: Option<OaTeacher>,
     /// A learned OA or GS module (with `--controller module`).
     #[arg(long)]
     pub blob: Option<PathBuf>,
@@ -109,7 +108,7 @@ fn need(path: &Option<PathBuf>, flag: &str, controller: &str) -> Result<PathBuf,
 /// Runs `modrc run`.
 pub fn run_command(args: &RunArgs, progress: &Progress) -> Result<(), ToolError> {
     let arena = crate::record::resolve_arena(&args.arena)?;
-    let oa_teacher = OaTeacher::from(args.teacher.unwrap_or_default());
+    let oa_teacher = args.teacher.unwrap_or_default();
     let takes_teacher = matches!(args.controller, ControllerChoice::TeacherOa | ControllerChoice::VectorTeachers);
     if args.teacher.is_some() && !takes_teacher {
         return Err(ToolError::Options("--teacher goes with --controller teacher-oa or vector-teachers".into()));

@@ -10,7 +10,7 @@ use crate::dyn_esn::{DynEsn, DynHierarchy, DynModuleController};
 use crate::error::ToolError;
 use crate::progress::Progress;
 
-use crate::dagger::{train_with_dagger, DaggerOptions};
+use crate::dagger::{train_with_dagger, DaggerOptions, TEACHER_SHARE};
 use crate::record::{ActionNoise, OaTeacher, RecordOptions};
 use crate::scm::{train_scm, Construction, Fill, FirstLayer, ScmOptions, SpeedSource};
 use crate::train::{train_module, ReservoirOverrides, Scheme, TrainOptions, TrainReport};
@@ -88,7 +88,7 @@ pub fn train_exploring_oa(
         steps: sizes.oa_rows,
         arena: "oa-train".into(),
         teacher,
-        teacher_share: 0.5,
+        teacher_share: TEACHER_SHARE,
         sim: options.sim,
         seed,
     };
