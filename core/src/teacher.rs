@@ -1,4 +1,4 @@
-//! §IV teacher controllers: Braitenberg obstacle avoidance and red-target goal seeking.
+//! §IV teacher controllers: obstacle avoidance, red-target goal seeking, and a switch between them.
 //!
 //! The teachers generate the demonstrations the networks imitate, so each is a deliberately simple
 //! function of one sense, with at most one bit of memory:
@@ -29,6 +29,10 @@
 //!   (towards the side where red was last seen), drives towards red keeping the red blocks centred,
 //!   and stops once at least [`RedSeekerParams::stop_blocks`] blocks are red — the target then
 //!   fills that much of the view, which is how it judges distance from the camera alone.
+//! * [`RedSwitch`] is the S&CM's own teacher, for demonstrating the switch rather than building
+//!   it from the two primitive demonstrations (Fig. 7): goal seeking while red is in view and
+//!   nothing is close ahead, avoidance otherwise, with a share of the search turn while no red
+//!   is in view.
 //!
 //! All return speeds limited to ±[`MAX_WHEEL_SPEED`], never panic, and reject non-finite input
 //! with [`ControlError`] without changing their memory.
@@ -36,7 +40,9 @@
 use crate::controller::{ControlError, Controller, Observation, WheelSpeeds, CAMERA_BLOCKS};
 use crate::normalise::{check_finite, MAX_WHEEL_SPEED};
 
+mod red_switch;
 mod wall_follower;
+pub use red_switch::{RedSwitch, RedSwitchParams};
 pub use wall_follower::{WallFollower, WallFollowerParams};
 
 /// Index of the forward distance sensor; the others follow counter-clockwise every 45°.

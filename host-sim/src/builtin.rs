@@ -13,12 +13,13 @@
 //! | `scenario1` | Fig. 10a, Table I | rectangle, camera facing the top border, red object at 1 in view |
 //! | `scenario2` | Fig. 10a, Table I | as scenario 1 with obstacle A hiding the object |
 //! | `risky` | Fig. 10b | red object in a corner pocket among obstacles |
+//! | `scm-train` | — (ours) | the OA room with red periods, for demonstrating the S&CM's switch |
 
 use std::fmt;
 
 use crate::arena::{Arena, ArenaError};
 
-const SOURCES: [(&str, &str); 8] = [
+const SOURCES: [(&str, &str); 9] = [
     ("oa-train", include_str!("../arenas/oa-train.toml")),
     ("gs-train", include_str!("../arenas/gs-train.toml")),
     ("oa-test", include_str!("../arenas/oa-test.toml")),
@@ -27,6 +28,7 @@ const SOURCES: [(&str, &str); 8] = [
     ("scenario1", include_str!("../arenas/scenario1.toml")),
     ("scenario2", include_str!("../arenas/scenario2.toml")),
     ("risky", include_str!("../arenas/risky.toml")),
+    ("scm-train", include_str!("../arenas/scm-train.toml")),
 ];
 
 /// The names of the built-in arenas.
@@ -78,7 +80,7 @@ mod tests {
             assert_eq!(a.name, n);
             assert!(!a.description.is_empty());
         }
-        assert_eq!(names().count(), 8);
+        assert_eq!(names().count(), 9);
     }
 
     #[test]

@@ -7,7 +7,7 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use modrc_core::ReservoirDef;
 use modrc_tools::progress::Progress;
-use modrc_tools::scm::{train_scm, ScmOptions};
+use modrc_tools::scm::{train_scm, ScmData, ScmOptions};
 use modrc_tools::synthetic;
 use modrc_tools::train::{ReservoirOverrides, TrainOptions};
 
@@ -20,8 +20,15 @@ fn train_scm_paper_size(c: &mut Criterion) {
     group.sample_size(10);
     group.bench_function("scm_1200_neurons_20k_samples", |b| {
         b.iter(|| {
-            train_scm(&oa, &gs, &reservoir, &options, &ScmOptions::default(), None, &Progress::hidden())
-                .map(|t| t.trained.report.nrmse_free_run)
+            train_scm(
+                ScmData::Primitives { oa: &oa, gs: &gs },
+                &reservoir,
+                &options,
+                &ScmOptions::default(),
+                None,
+                &Progress::hidden(),
+            )
+            .map(|t| t.trained.report.nrmse_free_run)
         })
     });
     group.bench_function("spectral_radius_1200", |b| {

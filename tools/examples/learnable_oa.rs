@@ -129,7 +129,7 @@ fn main() {
         let make_teacher = move || -> Box<dyn Controller> { Box::new(teacher.controller()) };
         row(teacher_name, sensor_name, "the teacher", &evaluate(&arenas, config, starts, &make_teacher));
         for &(recipe, bias_fraction, action_noise, feedback_noise, rounds) in recipes {
-            let options = RecordOptions { oa_teacher: teacher, action_noise, sim: config };
+            let options = RecordOptions { oa_teacher: teacher, action_noise, sim: config, ..RecordOptions::default() };
             let data = record_with(
                 ModuleKind::ObstacleAvoidance,
                 "oa-train",

@@ -16,7 +16,7 @@ use crate::error::ToolError;
 use crate::predict::{predict, write_prediction, Feedback, FirstLayerModules};
 use crate::progress::Progress;
 use crate::record::{ActionNoise, OaTeacher, RecordOptions};
-use crate::scm::{train_scm, Construction, Fill, FirstLayer, ScmOptions, SpeedSource};
+use crate::scm::{train_scm, Construction, Fill, FirstLayer, ScmData, ScmOptions, SpeedSource};
 use crate::train::{log_grid, split_point, train_module, ReservoirOverrides, Scheme, TrainOptions, TrainReport};
 
 /// Learning robot behaviours by demonstration with modular reservoir networks.
@@ -58,6 +58,9 @@ pub enum Behaviour {
     Oa,
     /// Goal seeking (red-seeking teacher, `gs-train` arena).
     Gs,
+    /// The S&CM's switch (`RedSwitch` over the OA teacher and the red seeker, `scm-train` arena),
+    /// for `train scm --construction demonstrated`.
+    Scm,
 }
 
 impl Behaviour {
@@ -66,6 +69,7 @@ impl Behaviour {
         match self {
             Self::Oa => ModuleKind::ObstacleAvoidance,
             Self::Gs => ModuleKind::GoalSeeking,
+            Self::Scm => ModuleKind::SwitchCombination,
         }
     }
 }
@@ -78,16 +82,16 @@ pub struct RecordArgs {
     /// Control steps (64 ms each) to record.
     #[arg(long, default_value_t = 20_000)]
     pub steps: usize,
-    /// Built-in arena name or TOML arena file (default: oa-train / gs-train).
+    /// Built-in arena name or TOML arena file (default: oa-train / gs-train / scm-train).
     #[arg(long)]
     pub arena: Option<String>,
     /// Seed of the run (sensor noise, random object moves).
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Output CSV (default: oa.csv / gs.csv).
+    /// Output CSV (default: oa.csv / gs.csv / scm.csv).
     #[arg(long, short)]
     pub out: Option<PathBuf>,
-    /// The OA teacher (default: braitenberg; `record oa` only).
+    /// The OA teacher (default: braitenberg; `record oa` and `record scm`).
     #[arg(long, value_enum)]
     pub teacher: Option<OaTeacher>,
     /// σ of the noise added to the executed wheel speeds, steps/s; the labels stay the teacher's
@@ -106,7 +110,8 @@ pub enum TrainCommand {
     Oa(ModuleArgs),
     /// Goal seeking on a recorded GS dataset (§IV-B).
     Gs(ModuleArgs),
-    /// The switch-and-combination module on the Fig. 7 construction of both datasets (§V).
+    /// The switch-and-combination module on the Fig. 7 construction of both datasets (§V), or on a
+    /// demonstration of the switch (`--construction demonstrated --demo scm.csv`).
     Scm(ScmArgs),
 }
 
@@ -240,15 +245,19 @@ pub struct DaggerArgs {
 /// `modrc train scm`.
 #[derive(Debug, Args)]
 pub struct ScmArgs {
-    /// The OA demonstration dataset.
+    /// The OA demonstration dataset (fig7 and red-gated constructions).
     #[arg(long)]
-    pub oa_data: PathBuf,
-    /// The GS demonstration dataset.
+    pub oa_data: Option<PathBuf>,
+    /// The GS demonstration dataset (fig7 and red-gated constructions).
     #[arg(long)]
-    pub gs_data: PathBuf,
-    /// The absent module's two speed inputs: a number (paper: 1) or `module` (its own outputs).
-    #[arg(long, default_value = "1")]
-    pub fill: Fill,
+    pub gs_data: Option<PathBuf>,
+    /// The switch demonstration from `record scm` (demonstrated construction).
+    #[arg(long)]
+    pub demo: Option<PathBuf>,
+    /// The absent module's two speed inputs: a number (default and paper: 1) or `module` (its own
+    /// outputs); fig7 and red-gated constructions.
+    #[arg(long)]
+    pub fill: Option<Fill>,
     /// Where the present module's speed inputs come from.
     #[arg(long, value_enum, default_value_t = SpeedSource::Teachers)]
     pub speed_source: SpeedSource,
@@ -387,10 +396,14 @@ fn record(args: &RecordArgs, progress: &Progress) -> Result<(), ToolError> {
     let default_arena = match args.behaviour {
         Behaviour::Oa => "oa-train",
         Behaviour::Gs => "gs-train",
+        Behaviour::Scm => "scm-train",
     };
     let arena = args.arena.as_deref().unwrap_or(default_arena);
     if args.teacher.is_some() && args.behaviour == Behaviour::Gs {
-        return Err(ToolError::Options("--teacher chooses the OA teacher; `record gs` has only the red seeker".into()));
+        return Err(ToolError::Options(
+            "--teacher chooses the OA teacher (of `record oa` and `record scm`); `record gs` has only the red seeker"
+                .into(),
+        ));
     }
     let options = RecordOptions {
         oa_teacher: args.teacher.unwrap_or_default(),
@@ -452,17 +465,48 @@ fn train_single(kind: ModuleKind, args: &ModuleArgs, progress: &Progress) -> Res
 }
 
 fn train_switch(args: &ScmArgs, progress: &Progress) -> Result<(), ToolError> {
-    let uses_modules = args.speed_source == SpeedSource::Modules || args.fill == Fill::Module;
+    // Every flag is checked against the construction before any file is read.
+    let fill = args.fill.unwrap_or(Fill::Constant(1.0));
+    let demonstrated = args.construction == Construction::Demonstrated;
+    if demonstrated {
+        if args.oa_data.is_some() || args.gs_data.is_some() || args.fill.is_some() {
+            return Err(ToolError::Options(
+                "--construction demonstrated trains on --demo alone; --oa-data, --gs-data and --fill belong to \
+                 fig7 and red-gated"
+                    .into(),
+            ));
+        }
+        if args.speed_source != SpeedSource::Modules {
+            return Err(ToolError::Options(
+                "--construction demonstrated takes its speed inputs from the first layer: add --speed-source modules"
+                    .into(),
+            ));
+        }
+    } else if args.demo.is_some() {
+        return Err(ToolError::Options("--demo is the switch demonstration of --construction demonstrated".into()));
+    }
+    let uses_modules = args.speed_source == SpeedSource::Modules || fill == Fill::Module;
     if !uses_modules && (args.oa_blob.is_some() || args.gs_blob.is_some()) {
         return Err(ToolError::Options(
             "--oa-blob/--gs-blob are only used with --speed-source modules or --fill module".into(),
         ));
     }
-    if args.fill == Fill::Module && args.speed_source != SpeedSource::Modules {
+    if fill == Fill::Module && args.speed_source != SpeedSource::Modules {
         return Err(ToolError::Options("--fill module needs --speed-source modules".into()));
     }
-    let oa = Dataset::read_csv(&args.oa_data)?;
-    let gs = Dataset::read_csv(&args.gs_data)?;
+    let required = |path: &Option<PathBuf>, flag: &str| {
+        path.clone()
+            .ok_or_else(|| ToolError::Options(format!("--construction {} needs {flag}", args.construction.name())))
+    };
+    let (demo, primitives);
+    let data = if demonstrated {
+        demo = Dataset::read_csv(&required(&args.demo, "--demo")?)?;
+        ScmData::Switch(&demo)
+    } else {
+        let (oa, gs) = (required(&args.oa_data, "--oa-data")?, required(&args.gs_data, "--gs-data")?);
+        primitives = (Dataset::read_csv(&oa)?, Dataset::read_csv(&gs)?);
+        ScmData::Primitives { oa: &primitives.0, gs: &primitives.1 }
+    };
     let modules = if uses_modules {
         let (Some(oa_path), Some(gs_path)) = (&args.oa_blob, &args.gs_blob) else {
             return Err(ToolError::Options("--speed-source modules needs --oa-blob and --gs-blob".into()));
@@ -475,9 +519,9 @@ fn train_switch(args: &ScmArgs, progress: &Progress) -> Result<(), ToolError> {
         None
     };
     let layer = modules.as_ref().map(|(oa, gs)| FirstLayer { oa, gs });
-    let scm = ScmOptions { fill: args.fill, speed_source: args.speed_source, construction: args.construction };
+    let scm = ScmOptions { fill, speed_source: args.speed_source, construction: args.construction };
     let options = args.fit.options(args.reservoir.seed);
-    let trained = train_scm(&oa, &gs, &args.reservoir.overrides(), &options, &scm, layer, progress)?;
+    let trained = train_scm(data, &args.reservoir.overrides(), &options, &scm, layer, progress)?;
     let out = default_path(&args.out, "scm.blob");
     write_bytes(&out, &trained.trained.esn.to_blob())?;
     summarise(ModuleKind::SwitchCombination, &trained.trained.report, &out, progress);

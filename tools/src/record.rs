@@ -1,10 +1,11 @@
 //! Recording a teacher's demonstration in the simulator (`modrc record`, §IV, Fig. 4).
 //!
 //! The teacher (an [`OaTeacher`] for OA, [`BraitenbergAvoidance`] by default; [`RedSeeker`] for
-//! GS) drives the robot in its training arena (`oa-train`: a cube moved at random moments;
-//! `gs-train`: the red object moved on each catch) or in any built-in or TOML arena; every control
-//! step becomes one dataset row: the senses at the start of the step, the speeds the teacher
-//! chose, and what the supervisor did.
+//! GS; for the S&CM, [`RedSwitch`] over both) drives the robot in its training arena (`oa-train`:
+//! a cube moved at random moments; `gs-train`: the red object moved on each catch; `scm-train`:
+//! the OA room with red periods) or in any built-in or TOML arena; every control step becomes one
+//! dataset row: the senses at the start of the step, the speeds the teacher chose, and what the
+//! supervisor did.
 //!
 //! With [`ActionNoise`] the robot executes the teacher's command plus seeded, time-correlated
 //! noise while the row keeps the teacher's own command as the label (DART-style noise
@@ -16,7 +17,9 @@ use std::path::Path;
 
 use modrc_core::normalise::MAX_WHEEL_SPEED;
 use modrc_core::rng::{mix64, SplitMix64};
-use modrc_core::teacher::{AnyAvoidance, BraitenbergAvoidance, RedSeeker, SmoothAvoidance, WallFollower};
+use modrc_core::teacher::{
+    AnyAvoidance, BraitenbergAvoidance, RedSeeker, RedSwitch, RedSwitchParams, SmoothAvoidance, WallFollower,
+};
 use modrc_core::{Controller, ModuleKind, WheelSpeeds};
 use modrc_sim::trace::{EventKind, StepRecord};
 use modrc_sim::{builtin, Arena, SimConfig, Simulation};
@@ -126,8 +129,10 @@ impl ActionNoise {
 /// Everything that shapes a recording besides arena, length and seed.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RecordOptions {
-    /// The OA teacher (ignored for GS).
+    /// The OA teacher (for OA, and the avoidance half of the S&CM's switch teacher).
     pub oa_teacher: OaTeacher,
+    /// The S&CM's switch teacher (S&CM only).
+    pub switch: RedSwitchParams,
     /// Noise on the executed speeds.
     pub action_noise: ActionNoise,
     /// The simulator's robot and sensor models.
@@ -137,7 +142,12 @@ pub struct RecordOptions {
 impl Default for RecordOptions {
     /// The default teacher without action noise.
     fn default() -> Self {
-        Self { oa_teacher: OaTeacher::default(), action_noise: ActionNoise::NONE, sim: SimConfig::default() }
+        Self {
+            oa_teacher: OaTeacher::default(),
+            switch: RedSwitchParams::DEFAULT,
+            action_noise: ActionNoise::NONE,
+            sim: SimConfig::default(),
+        }
     }
 }
 
@@ -167,7 +177,7 @@ pub fn record_with(
         ModuleKind::ObstacleAvoidance => Box::new(options.oa_teacher.controller()),
         ModuleKind::GoalSeeking => Box::new(RedSeeker::default()),
         ModuleKind::SwitchCombination => {
-            return Err(ToolError::Options("the S&CM has no teacher; record oa and gs".into()));
+            Box::new(RedSwitch::new(options.oa_teacher.controller(), RedSeeker::default(), options.switch))
         }
     };
     let mut sim = Simulation::with_config(&arena, seed, options.sim);
@@ -241,6 +251,21 @@ mod tests {
             let label = teacher.control(&obs).unwrap();
             assert_eq!((label.left, label.right), (s.left_steps_s, s.right_steps_s));
         }
+    }
+
+    #[test]
+    fn the_switch_demonstration_is_labelled_by_the_switch_teacher() {
+        let p = Progress::hidden();
+        let options = RecordOptions { oa_teacher: OaTeacher::WallFollower, ..RecordOptions::default() };
+        let demo = record_with(ModuleKind::SwitchCombination, "scm-train", 2500, 2, &options, &p).unwrap();
+        let mut teacher = RedSwitch::new(WallFollower::default(), RedSeeker::default(), RedSwitchParams::DEFAULT);
+        for s in &demo.samples {
+            let obs = modrc_core::Observation { distances: s.distances, camera: s.camera };
+            let label = teacher.control(&obs).unwrap();
+            assert_eq!((label.left, label.right), (s.left_steps_s, s.right_steps_s));
+        }
+        assert!(demo.samples[..1500].iter().all(|s| s.camera == [0.0; 8]), "no red before the first red period");
+        assert!(demo.samples[1500..].iter().any(|s| s.camera.iter().any(|&c| c > 0.5)), "then red in view");
     }
 
     #[test]

@@ -26,6 +26,13 @@
 //! Each part is its own training sequence: the reservoir starts from rest at the start of each
 //! part and both parts have their washout and their held-out tail.
 //!
+//! [`Construction::Demonstrated`] (ours, not the paper's) trains on a demonstration of the switch
+//! itself instead ([`ScmData::Switch`], recorded by `modrc record scm`: the
+//! [`RedSwitch`](modrc_core::teacher::RedSwitch) teacher in `scm-train`). Each row holds the same
+//! 20 inputs, with the first layer's own outputs on that row's senses as the speed inputs, and the
+//! switch teacher's command as target. Rows then show red and obstacles together, and the speed
+//! inputs are what the first layer really says in those states.
+//!
 //! **The trap.** With the teachers' speeds as inputs the targets are among the inputs: in the OA
 //! part the target *is* the OA speed input, in the GS part it *is* the GS speed input, so the
 //! fixed sum `y = y_OA + y_GS − fill` fits both parts exactly without the reservoir. A near-zero
@@ -113,6 +120,40 @@ pub enum Construction {
     /// view: "no red" means "follow OA" (the shipped hierarchy's, with `--fill 0 --speed-source
     /// modules --feedback-noise 0.1`).
     RedGated,
+    /// A demonstration of the switch itself (`record scm`), with the modules' outputs as speed
+    /// inputs (needs `--speed-source modules`).
+    Demonstrated,
+}
+
+impl Construction {
+    /// The name used on the command line and in the options record.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Fig7 => "fig7",
+            Self::RedGated => "red-gated",
+            Self::Demonstrated => "demonstrated",
+        }
+    }
+}
+
+impl serde::Serialize for Construction {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.serialize_str(self.name())
+    }
+}
+
+/// What the S&CM is trained on.
+#[derive(Clone, Copy, Debug)]
+pub enum ScmData<'a> {
+    /// The OA and GS demonstrations ([`Construction::Fig7`], [`Construction::RedGated`]).
+    Primitives {
+        /// The OA teacher's demonstration.
+        oa: &'a Dataset,
+        /// The GS teacher's demonstration.
+        gs: &'a Dataset,
+    },
+    /// A demonstration of the switch itself ([`Construction::Demonstrated`]).
+    Switch(&'a Dataset),
 }
 
 /// The Fig. 7 choices.
@@ -153,6 +194,21 @@ fn run_module(module: &DynEsn, rows: &[[f32; 8]]) -> Result<Vec<[f32; OUTPUTS]>,
         .collect()
 }
 
+/// Both first-layer modules are what their places need: OA and GS, 8 inputs, 2 outputs.
+fn check_layer(layer: FirstLayer<'_>) -> Result<(), ToolError> {
+    for (esn, kind) in [(layer.oa, ModuleKind::ObstacleAvoidance), (layer.gs, ModuleKind::GoalSeeking)] {
+        if esn.kind() != kind || esn.inputs() != 8 || esn.outputs() != OUTPUTS {
+            return Err(ToolError::Options(format!(
+                "the {kind} first-layer module is a {} module with {} inputs and {} outputs",
+                esn.kind(),
+                esn.inputs(),
+                esn.outputs()
+            )));
+        }
+    }
+    Ok(())
+}
+
 /// The two Fig. 7 parts as training sequences `[OA part, GS part]`.
 pub fn build_fig7(
     oa: &Dataset,
@@ -175,16 +231,7 @@ pub fn build_fig7(
             return Err(ToolError::Options("--speed-source modules needs --oa-blob and --gs-blob".into()));
         }
         (true, Some(m)) => {
-            for (esn, kind) in [(m.oa, ModuleKind::ObstacleAvoidance), (m.gs, ModuleKind::GoalSeeking)] {
-                if esn.kind() != kind || esn.inputs() != 8 || esn.outputs() != OUTPUTS {
-                    return Err(ToolError::Options(format!(
-                        "the {kind} first-layer module is a {} module with {} inputs and {} outputs",
-                        esn.kind(),
-                        esn.inputs(),
-                        esn.outputs()
-                    )));
-                }
-            }
+            check_layer(m)?;
             Some(m)
         }
         (false, _) => None,
@@ -241,11 +288,9 @@ pub struct ScmTrained {
     pub degenerate: Option<String>,
 }
 
-/// Trains the S&CM on `scm.construction` of `oa` and `gs`.
-#[allow(clippy::too_many_arguments)]
+/// Trains the S&CM on `scm.construction` of `data`.
 pub fn train_scm(
-    oa: &Dataset,
-    gs: &Dataset,
+    data: ScmData<'_>,
     reservoir: &ReservoirOverrides,
     options: &TrainOptions,
     scm: &ScmOptions,
@@ -253,8 +298,39 @@ pub fn train_scm(
     progress: &Progress,
 ) -> Result<ScmTrained, ToolError> {
     let def = reservoir.definition(ModuleKind::SwitchCombination)?;
-    let (sequences, text) = match scm.construction {
-        Construction::Fig7 => {
+    let (sequences, text) = match (scm.construction, data) {
+        (Construction::Demonstrated, ScmData::Switch(demo)) => {
+            let layer = match (scm.speed_source, modules) {
+                (SpeedSource::Modules, Some(layer)) => layer,
+                (SpeedSource::Modules, None) => {
+                    return Err(ToolError::Options("--speed-source modules needs --oa-blob and --gs-blob".into()))
+                }
+                (SpeedSource::Teachers, _) => {
+                    return Err(ToolError::Options(
+                        "the demonstrated construction takes its speed inputs from the first layer: \
+                         use --speed-source modules with --oa-blob and --gs-blob"
+                            .into(),
+                    ))
+                }
+            };
+            let sequence = demonstrated_sequence(demo, layer)?;
+            let text = format!("module=scm speed_source=modules construction=demonstrated rows={}", sequence.len());
+            (vec![sequence], text)
+        }
+        (Construction::Demonstrated, ScmData::Primitives { .. }) => {
+            return Err(ToolError::Options(
+                "the demonstrated construction trains on a demonstration of the switch (`record scm`), \
+                 not on the OA and GS demonstrations"
+                    .into(),
+            ))
+        }
+        (Construction::Fig7 | Construction::RedGated, ScmData::Switch(_)) => {
+            return Err(ToolError::Options(format!(
+                "the {} construction needs the OA and GS demonstrations, not a switch demonstration",
+                scm.construction.name()
+            )))
+        }
+        (Construction::Fig7, ScmData::Primitives { oa, gs }) => {
             let text = format!(
                 "module=scm fill={} speed_source={} oa_rows={} gs_rows={} alignment=index-tiled parts=reset-each",
                 scm.fill,
@@ -262,9 +338,9 @@ pub fn train_scm(
                 oa.len(),
                 gs.len()
             );
-            (build_fig7(oa, gs, scm, modules)?, text)
+            (Vec::from(build_fig7(oa, gs, scm, modules)?), text)
         }
-        Construction::RedGated => {
+        (Construction::RedGated, ScmData::Primitives { oa, gs }) => {
             let sequences = red_gated_sequences(oa, gs, scm, modules)?;
             let text = format!(
                 "module=scm fill={} speed_source={} construction=red-gated oa_rows={} gs_rows_with_red={}",
@@ -273,7 +349,7 @@ pub fn train_scm(
                 sequences[0].len(),
                 sequences[1].len()
             );
-            (sequences, text)
+            (Vec::from(sequences), text)
         }
     };
     let speed_channels: Vec<usize> = (SPEED_INPUTS..SCM_INPUTS).collect();
@@ -314,6 +390,33 @@ pub fn train_scm(
     );
     trained.esn = trained.esn.with_options(options_text);
     Ok(ScmTrained { trained, speed_inputs_nrmse, degenerate })
+}
+
+/// The demonstrated-switch construction: every row of `demo` with Fig. 6's 20 inputs, the first
+/// layer run open-loop over the rows' senses giving the speed inputs, and the switch teacher's
+/// command as target.
+pub fn demonstrated_sequence(demo: &Dataset, layer: FirstLayer<'_>) -> Result<Sequence, ToolError> {
+    if demo.is_empty() {
+        return Err(ToolError::DatasetContent {
+            what: "scm".into(),
+            message: "the switch demonstration has no samples".into(),
+        });
+    }
+    check_layer(layer)?;
+    let distances: Vec<[f32; 8]> = demo.samples.iter().map(|s| s.distances).collect();
+    let camera: Vec<[f32; 8]> = demo.samples.iter().map(|s| s.camera).collect();
+    let (oa, gs) = (run_module(layer.oa, &distances)?, run_module(layer.gs, &camera)?);
+    let mut sequence = Sequence {
+        inputs: Vec::with_capacity(demo.len() * SCM_INPUTS),
+        targets: demo.samples.iter().map(|s| s.speeds_unit()).collect(),
+    };
+    for k in 0..demo.len() {
+        sequence.inputs.extend_from_slice(&camera[k]);
+        sequence.inputs.extend_from_slice(&distances[k]);
+        sequence.inputs.extend_from_slice(&oa[k]);
+        sequence.inputs.extend_from_slice(&gs[k]);
+    }
+    Ok(sequence)
 }
 
 /// The red-gated construction: Fig. 7's two parts, then the OA part's camera blanked (no red) and
@@ -400,6 +503,52 @@ mod tests {
         let [a, _] = build_fig7(&tiny(0.0, 2), &tiny(100.0, 5), &ScmOptions::default(), None).unwrap();
         assert_eq!(a.len(), 2);
         assert_eq!(&a.inputs[20..28], &tiny(100.0, 5).samples[1].camera);
+    }
+
+    #[test]
+    fn demonstrated_rows_hold_the_first_layers_outputs_and_the_switch_command() {
+        use crate::synthetic;
+        use crate::train::train_module;
+        let p = Progress::hidden();
+        let small = |n| ReservoirOverrides { neurons: Some(n), seed: 1, ..Default::default() };
+        let fit = TrainOptions::default();
+        let oa_data = synthetic::obstacle_avoidance(300, 1);
+        let oa = train_module(ModuleKind::ObstacleAvoidance, &oa_data, &small(20), &fit, &p).unwrap().esn;
+        let gs_data = synthetic::goal_seeking(300, 2);
+        let gs = train_module(ModuleKind::GoalSeeking, &gs_data, &small(20), &fit, &p).unwrap().esn;
+        let (demo, layer) = (tiny(0.0, 5), FirstLayer { oa: &oa, gs: &gs });
+        let rows = demonstrated_sequence(&demo, layer).unwrap();
+        let (mut oa_alone, mut gs_alone) = (oa.clone(), gs.clone());
+        oa_alone.reset();
+        gs_alone.reset();
+        for (k, s) in demo.samples.iter().enumerate() {
+            let row = &rows.inputs[k * SCM_INPUTS..(k + 1) * SCM_INPUTS];
+            assert_eq!(&row[..8], &s.camera, "row {k}: its own camera");
+            assert_eq!(&row[8..16], &s.distances, "row {k}: its own distances");
+            assert_eq!(&row[16..18], oa_alone.step(&s.distances).unwrap(), "row {k}: the OA module's output");
+            assert_eq!(&row[18..20], gs_alone.step(&s.camera).unwrap(), "row {k}: the GS module's output");
+            assert_eq!(rows.targets[k], s.speeds_unit(), "row {k}: the switch teacher's command");
+        }
+
+        // The construction, its data and its speed source must agree.
+        let demonstrated = ScmOptions {
+            speed_source: SpeedSource::Modules,
+            construction: Construction::Demonstrated,
+            ..Default::default()
+        };
+        let train = |data, scm: &ScmOptions, layer| train_scm(data, &small(30), &fit, scm, layer, &p).map(|_| ());
+        let primitives = ScmData::Primitives { oa: &oa_data, gs: &gs_data };
+        let e = train(primitives, &demonstrated, Some(layer)).unwrap_err().to_string();
+        assert!(e.contains("not on the OA and GS demonstrations"), "{e}");
+        let e = train(ScmData::Switch(&demo), &ScmOptions::default(), None).unwrap_err().to_string();
+        assert!(e.contains("fig7 construction needs the OA and GS demonstrations"), "{e}");
+        let by_teachers = ScmOptions { speed_source: SpeedSource::Teachers, ..demonstrated };
+        let e = train(ScmData::Switch(&demo), &by_teachers, Some(layer)).unwrap_err().to_string();
+        assert!(e.contains("use --speed-source modules"), "{e}");
+        let swapped = FirstLayer { oa: &gs, gs: &oa };
+        let e = demonstrated_sequence(&demo, swapped).unwrap_err().to_string();
+        assert!(e.contains("first-layer module is a gs module"), "{e}");
+        assert!(demonstrated_sequence(&Dataset::default(), layer).is_err(), "an empty demonstration");
     }
 
     #[test]

@@ -180,6 +180,27 @@ fn record_train_inspect_predict_and_scm() {
         "200",
     ];
     assert!(ok(&run, p).contains("200 steps"));
+
+    // The demonstrated construction: record the switch teacher, train on it alone.
+    ok(&["record", "scm", "--steps", "1500", "--seed", "5", "--out", "switch.csv", "-q"], p);
+    let modules = ["--speed-source", "modules", "--oa-blob", "oa.blob", "--gs-blob", "gs.blob"];
+    let demonstrated = [
+        &["train", "scm", "--construction", "demonstrated", "--demo", "switch.csv", "--neurons", "60"][..],
+        &["--washout", "50", "--out", "scm4.blob", "-q"],
+        &modules,
+    ]
+    .concat();
+    ok(&demonstrated, p);
+    assert!(ok(&["inspect", "scm4.blob"], p).contains("construction=demonstrated"));
+    let without_modules: Vec<&str> = demonstrated[..demonstrated.len() - modules.len()].to_vec();
+    assert!(fails(&without_modules, p).contains("add --speed-source modules"));
+    let with_primitives = [&demonstrated[..], &["--oa-data", "oa.csv"]].concat();
+    assert!(fails(&with_primitives, p).contains("trains on --demo alone"));
+    let without_demo: Vec<&str> =
+        demonstrated.iter().copied().filter(|a| *a != "--demo" && *a != "switch.csv").collect();
+    assert!(fails(&without_demo, p).contains("--construction demonstrated needs --demo"));
+    let demo_with_fig7 = [&args[..args.len() - 3], &["--demo", "switch.csv"]].concat();
+    assert!(fails(&demo_with_fig7, p).contains("--demo is the switch demonstration"));
 }
 
 #[test]

@@ -36,8 +36,7 @@ fn learned_modules_and_hierarchy_run_in_closed_loop() {
         modrc_tools::record::record(ModuleKind::GoalSeeking, "gs-train", 2000, 2, &Progress::hidden()).unwrap();
     let reservoir = ReservoirOverrides { neurons: Some(60), seed: 4, ..Default::default() };
     let scm = modrc_tools::scm::train_scm(
-        &oa_data,
-        &gs_data,
+        modrc_tools::scm::ScmData::Primitives { oa: &oa_data, gs: &gs_data },
         &reservoir,
         &TrainOptions::default(),
         &Default::default(),

@@ -4,7 +4,7 @@
 use modrc_core::ModuleKind;
 use modrc_tools::predict::{predict, Feedback};
 use modrc_tools::progress::Progress;
-use modrc_tools::scm::{train_scm, Fill, ScmOptions};
+use modrc_tools::scm::{train_scm, Fill, ScmData, ScmOptions};
 use modrc_tools::synthetic;
 use modrc_tools::train::{split_point, train_module, ReservoirOverrides, Scheme, TrainOptions};
 
@@ -96,8 +96,7 @@ fn scm_with_teacher_speeds_is_flagged_degenerate() {
     let gs = synthetic::goal_seeking(1500, 6);
     for fill in [1.0, 0.0] {
         let t = train_scm(
-            &oa,
-            &gs,
+            ScmData::Primitives { oa: &oa, gs: &gs },
             &small(80, Scheme::NormalF32),
             &TrainOptions::default(),
             &ScmOptions { fill: Fill::Constant(fill), ..Default::default() },
@@ -129,8 +128,7 @@ fn scm_with_module_speeds_is_not_degenerate() {
     let scm =
         ScmOptions { fill: Fill::Module, speed_source: modrc_tools::scm::SpeedSource::Modules, ..Default::default() };
     let t = train_scm(
-        &oa,
-        &gs,
+        ScmData::Primitives { oa: &oa, gs: &gs },
         &small(60, Scheme::NormalF32),
         &TrainOptions { input_noise: 0.05, ..opt },
         &scm,

@@ -12,7 +12,7 @@ use crate::progress::Progress;
 
 use crate::dagger::{train_with_dagger, DaggerOptions, TEACHER_SHARE};
 use crate::record::{ActionNoise, OaTeacher, RecordOptions};
-use crate::scm::{train_scm, Construction, Fill, FirstLayer, ScmOptions, SpeedSource};
+use crate::scm::{train_scm, Construction, Fill, FirstLayer, ScmData, ScmOptions, SpeedSource};
 use crate::train::{train_module, ReservoirOverrides, Scheme, TrainOptions, TrainReport};
 
 use super::closed_loop::Agent;
@@ -40,36 +40,39 @@ impl Sizes {
     pub const QUICK: Self = Self { oa_neurons: 100, gs_neurons: 80, scm_neurons: 150, oa_rows: 20_000, gs_rows: 8_000 };
 }
 
-/// Both demonstrations.
+/// The demonstrations.
 #[derive(Clone, Debug)]
 pub struct Demonstrations {
     /// OA teacher in `oa-train`.
     pub oa: Dataset,
     /// GS teacher in `gs-train`.
     pub gs: Dataset,
+    /// The S&CM's own teacher ([`RedSwitch`](modrc_core::teacher::RedSwitch) over the OA teacher
+    /// and the red seeker) in `scm-train`, as long as the OA demonstration; only the demonstrated
+    /// construction uses it.
+    pub switch: Dataset,
 }
 
-/// Records both teachers in their training arenas (§IV, Fig. 4).
+/// Records the three teachers in their training arenas (§IV, Fig. 4; `scm-train` is ours).
 pub fn record_demonstrations(sizes: &Sizes, seed: u64, progress: &Progress) -> Result<Demonstrations, ToolError> {
     let oa = crate::record::record(ModuleKind::ObstacleAvoidance, "oa-train", sizes.oa_rows, seed, progress)?;
     let gs = crate::record::record(ModuleKind::GoalSeeking, "gs-train", sizes.gs_rows, seed, progress)?;
-    Ok(Demonstrations { oa, gs })
+    let switch = crate::record::record(ModuleKind::SwitchCombination, "scm-train", sizes.oa_rows, seed, progress)?;
+    Ok(Demonstrations { oa, gs, switch })
 }
 
-/// The exploring OA recipe of `docs/oa-teacher.md` (not the default): the [`WallFollower`]
-/// teacher recorded with [`ActionNoise::RECOVERY`] in `oa-train`, trained with a bias of
+/// The exploring OA recipe of `docs/oa-teacher.md` (not the default): a memoryless `teacher`
+/// (`reproduce` uses [`EXPLORING_OA_TEACHER`]) recorded with [`ActionNoise::RECOVERY`] in `oa-train`, trained with a bias of
 /// [`EXPLORING_OA_BIAS`] on half the neurons and noise [`EXPLORING_OA_FEEDBACK_NOISE`] on `y_prev`,
 /// then [`EXPLORING_OA_DAGGER_ROUNDS`] rounds of DAgger in `oa-train` ([`crate::dagger`]), each
 /// as long as the demonstration, half of the steps driven by the teacher.
-///
-/// [`WallFollower`]: modrc_core::teacher::WallFollower
 pub fn train_exploring_oa(
+    teacher: OaTeacher,
     sizes: &Sizes,
     scheme: Scheme,
     seed: u64,
     progress: &Progress,
 ) -> Result<TrainedModule, ToolError> {
-    let teacher = OaTeacher::WallFollower;
     let options =
         RecordOptions { oa_teacher: teacher, action_noise: ActionNoise::RECOVERY, ..RecordOptions::default() };
     let kind = ModuleKind::ObstacleAvoidance;
@@ -95,6 +98,9 @@ pub fn train_exploring_oa(
     let (trained, _) = train_with_dagger(&data, &over, &fit, &dagger, progress)?;
     Ok(TrainedModule { esn: trained.esn, report: trained.report })
 }
+
+/// The teacher of the exploring OA recipe in `reproduce`: the wall follower.
+pub const EXPLORING_OA_TEACHER: OaTeacher = OaTeacher::WallFollower;
 
 /// DAgger rounds of the exploring OA recipe.
 pub const EXPLORING_OA_DAGGER_ROUNDS: usize = 2;
@@ -150,10 +156,11 @@ pub struct ScmVariant {
     pub data_fraction: f64,
     /// Recurrent weight scheme: `false` N(0,1) f32 (paper), `true` uniform Q15 (firmware).
     pub q15: bool,
-    /// The red-gated construction (ours, not the paper's): the OA part's camera shows no red and
-    /// the GS part keeps only the rows where red is in view, so "no red" means "follow OA" and
-    /// the S&CM learns to switch instead of to combine.
-    pub red_gated: bool,
+    /// How the training set is built: Fig. 7 as written; red-gated (ours: the OA part's camera
+    /// shows no red and the GS part keeps only the rows where red is in view, so "no red" means
+    /// "follow OA" and the S&CM learns to switch instead of to combine); or demonstrated (ours:
+    /// a demonstration of the [`RedSwitch`](modrc_core::teacher::RedSwitch) teacher itself).
+    pub construction: Construction,
 }
 
 impl ScmVariant {
@@ -169,7 +176,7 @@ impl ScmVariant {
             neurons,
             data_fraction: 1.0,
             q15: false,
-            red_gated: false,
+            construction: Construction::Fig7,
         }
     }
 
@@ -185,7 +192,7 @@ impl ScmVariant {
             self.neurons,
             self.data_fraction,
             if self.q15 { "uniform-q15" } else { "normal-f32" },
-            if self.red_gated { "red-gated" } else { "fig7" }
+            self.construction.name()
         )
     }
 }
@@ -217,11 +224,9 @@ pub fn train_scm_variant(
     seed: u64,
     progress: &Progress,
 ) -> Result<TrainedScm, ToolError> {
-    let (oa_data, gs_data) = if variant.data_fraction < 1.0 {
-        (head(&demos.oa, variant.data_fraction), head(&demos.gs, variant.data_fraction))
-    } else {
-        (demos.oa.clone(), demos.gs.clone())
-    };
+    let part =
+        |data: &Dataset| if variant.data_fraction < 1.0 { head(data, variant.data_fraction) } else { data.clone() };
+    let (oa_data, gs_data, switch_data) = (part(&demos.oa), part(&demos.gs), part(&demos.switch));
     let scheme = if variant.q15 { Scheme::UniformQ15 } else { Scheme::NormalF32 };
     let over = ReservoirOverrides { neurons: Some(variant.neurons), scheme, seed, ..ReservoirOverrides::default() };
     let options = TrainOptions {
@@ -234,10 +239,14 @@ pub fn train_scm_variant(
     let scm = ScmOptions {
         fill: Fill::Constant(variant.fill),
         speed_source: if variant.speeds_from_modules { SpeedSource::Modules } else { SpeedSource::Teachers },
-        construction: if variant.red_gated { Construction::RedGated } else { Construction::Fig7 },
+        construction: variant.construction,
     };
     let layer = variant.speeds_from_modules.then_some(FirstLayer { oa, gs });
-    let t = train_scm(&oa_data, &gs_data, &over, &options, &scm, layer, progress)?;
+    let data = match variant.construction {
+        Construction::Demonstrated => ScmData::Switch(&switch_data),
+        Construction::Fig7 | Construction::RedGated => ScmData::Primitives { oa: &oa_data, gs: &gs_data },
+    };
+    let t = train_scm(data, &over, &options, &scm, layer, progress)?;
     Ok(TrainedScm {
         esn: t.trained.esn,
         report: t.trained.report,

@@ -26,7 +26,7 @@ use super::figures::{arena_scene, behaviour_trajectories, collision_points, fig9
 use super::metrics::RunMetrics;
 use super::pipeline::{
     hierarchy_agent, module_agent, record_demonstrations, train_exploring_oa, train_first_layer, train_scm_variant,
-    vector_modules_agent, ScmVariant, Sizes, TrainedScm,
+    vector_modules_agent, ScmVariant, Sizes, TrainedScm, EXPLORING_OA_TEACHER,
 };
 use super::red_period::{red_period, PhaseMetrics};
 use super::stats::{SuccessRate, Summary};
@@ -36,6 +36,7 @@ use crate::plot::{write_scene, write_time_series, Shade};
 use crate::progress::Progress;
 use crate::record::OaTeacher;
 use crate::report::{minutes_seconds, write_json};
+use crate::scm::Construction;
 use crate::train::{Scheme, TrainReport};
 
 /// What `reproduce` is asked to do.
@@ -56,10 +57,12 @@ pub struct ReproduceOptions {
 /// The ablation list of a reproduction.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, Serialize)]
 pub enum Ablation {
-    /// The paper's protocol, Fig. 7 with fill 0, and the red-gated variants (4 variants).
+    /// The paper's protocol, Fig. 7 with fill 0, the red-gated variants and the demonstrated
+    /// switch (5 variants).
     Short,
     /// Also fill, speed source and y_prev noise one at a time, input noise, no direct inputs,
-    /// half the data, half the neurons and the Q15 weight scheme (14 variants; the paper-size
+    /// half the data, half the neurons, the Q15 weight scheme and the demonstrated switch without
+    /// y_prev noise (16 variants; the paper-size
     /// reproduction then takes 10–20 min on 2 cores).
     Full,
 }
@@ -293,17 +296,23 @@ pub fn ablation_variants(neurons: u32, list: Ablation) -> Vec<ScmVariant> {
         x.fill = 0.0;
         x.speeds_from_modules = true;
         x.feedback_noise = 0.1;
-        x.red_gated = true;
+        x.construction = Construction::RedGated;
+    };
+    let demonstrated = |x: &mut ScmVariant| {
+        x.construction = Construction::Demonstrated;
+        x.speeds_from_modules = true;
+        x.feedback_noise = 0.1;
     };
     if list == Ablation::Short {
         return vec![
             paper.clone(),
             v("fill 0, module speeds, y_prev noise 0.1 (Fig. 7)", &|x| {
                 best_guess(x);
-                x.red_gated = false;
+                x.construction = Construction::Fig7;
             }),
             v("red-gated, fill 0, module speeds, y_prev noise 0.1", &best_guess),
-            v("red-gated, fill 1, teacher speeds", &|x| x.red_gated = true),
+            v("red-gated, fill 1, teacher speeds", &|x| x.construction = Construction::RedGated),
+            v(DEMONSTRATED, &demonstrated),
         ];
     }
     vec![
@@ -320,11 +329,11 @@ pub fn ablation_variants(neurons: u32, list: Ablation) -> Vec<ScmVariant> {
         }),
         v("fill 0, module speeds, y_prev noise 0.1 (Fig. 7)", &|x| {
             best_guess(x);
-            x.red_gated = false;
+            x.construction = Construction::Fig7;
         }),
-        v("red-gated, fill 1, teacher speeds", &|x| x.red_gated = true),
+        v("red-gated, fill 1, teacher speeds", &|x| x.construction = Construction::RedGated),
         v("red-gated, fill 0, teacher speeds", &|x| {
-            x.red_gated = true;
+            x.construction = Construction::RedGated;
             x.fill = 0.0;
         }),
         v("red-gated, fill 0, module speeds, y_prev noise 0.1", &best_guess),
@@ -348,8 +357,16 @@ pub fn ablation_variants(neurons: u32, list: Ablation) -> Vec<ScmVariant> {
             best_guess(x);
             x.q15 = true;
         }),
+        v(DEMONSTRATED, &demonstrated),
+        v("demonstrated switch, no y_prev noise", &|x| {
+            demonstrated(x);
+            x.feedback_noise = 0.0;
+        }),
     ]
 }
+
+/// The ablation's demonstrated-switch variant (`RedSwitch` in `scm-train`, module speeds).
+const DEMONSTRATED: &str = "demonstrated switch, module speeds, y_prev noise 0.1";
 
 fn seeds(count: usize) -> Vec<u64> {
     (0..count as u64).collect()
@@ -514,7 +531,7 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
     let fig5a: Vec<RunMetrics> = runs.iter().map(|e| RunMetrics::of(e, "learned OA")).collect();
     fig5a_scene(&mut ctx, &runs, "Fig. 5a: learned OA network, unseen room, 4000 steps from 4 starts", "fig5a_oa")?;
     note("Fig. 5a with the exploring OA recipe (wall follower, action and y_prev noise, DAgger)");
-    let exploring = train_exploring_oa(&sizes, Scheme::NormalF32, options.seed, progress)?;
+    let exploring = train_exploring_oa(EXPLORING_OA_TEACHER, &sizes, Scheme::NormalF32, options.seed, progress)?;
     training.push(TrainingSummary::of("oa (exploring recipe)", sizes.oa_neurons as usize, &exploring.report));
     let runs = fig5a_runs(&exploring.esn)?;
     let fig5a_exploring: Vec<RunMetrics> = runs.iter().map(|e| RunMetrics::of(e, "learned OA, exploring")).collect();

@@ -1,0 +1,149 @@
+//! The S&CM's own teacher: switch to goal seeking while red is in view and the way ahead is clear.
+
+use crate::controller::{ControlError, Controller, Observation, WheelSpeeds};
+use crate::normalise::check_finite;
+
+use super::{logistic, FRONT, FRONT_LEFT, FRONT_RIGHT};
+
+/// Parameters of [`RedSwitch`]. Sensor values on the raw 0..255 scale.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RedSwitchParams {
+    /// Reading of the nearest of the three front sensors at which half of the command goes back
+    /// to avoidance (240 ≈ 8 cm from the body with the paper's 4–80 cm sensors).
+    pub danger_centre: f32,
+    /// Width of that logistic hand-over, raw units.
+    pub danger_width: f32,
+    /// Share of the command given to goal seeking while no red is in view: its search turn
+    /// mixed into avoidance, so that the camera sweeps the room ("OA + the searching turn of GS").
+    pub search_share: f32,
+}
+
+impl RedSwitchParams {
+    /// The defaults measured in `docs/oa-teacher.md`.
+    pub const DEFAULT: Self = Self { danger_centre: 240.0, danger_width: 6.0, search_share: 0.1 };
+}
+
+impl Default for RedSwitchParams {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
+}
+
+/// Blends an avoidance and a goal-seeking controller: goal seeking while any camera block is red
+/// and nothing is close ahead, avoidance otherwise, and [`RedSwitchParams::search_share`] of goal
+/// seeking while no red is in view. Both are stepped every control step, so each keeps its own
+/// memory current.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RedSwitch<A, G> {
+    /// Obstacle avoidance.
+    pub avoid: A,
+    /// Goal seeking.
+    pub seek: G,
+    /// The parameters.
+    pub params: RedSwitchParams,
+}
+
+impl<A, G> RedSwitch<A, G> {
+    /// Switches between `avoid` and `seek` with `params`.
+    pub const fn new(avoid: A, seek: G, params: RedSwitchParams) -> Self {
+        Self { avoid, seek, params }
+    }
+
+    /// The share of goal seeking in the command for these senses (0..1).
+    pub fn seek_share(&self, observation: &Observation) -> f32 {
+        let q = self.params;
+        let d = &observation.distances;
+        let nearest_ahead = d[FRONT].max(d[FRONT_LEFT]).max(d[FRONT_RIGHT]);
+        let clear = 1.0 - logistic((nearest_ahead - q.danger_centre) / q.danger_width.max(f32::MIN_POSITIVE));
+        let red = observation.camera.iter().any(|&c| c > 0.5);
+        clear * if red { 1.0 } else { q.search_share.clamp(0.0, 1.0) }
+    }
+}
+
+impl<A: Controller, G: Controller> Controller for RedSwitch<A, G> {
+    /// Steps both controllers; fails if either fails or a sense is not finite.
+    fn control(&mut self, observation: &Observation) -> Result<WheelSpeeds, ControlError> {
+        check_finite(&observation.distances)?;
+        check_finite(&observation.camera)?;
+        let avoid = self.avoid.control(observation);
+        let seek = self.seek.control(observation);
+        let (avoid, seek) = (avoid?, seek?);
+        let w = self.seek_share(observation);
+        Ok(WheelSpeeds::new(w * seek.left + (1.0 - w) * avoid.left, w * seek.right + (1.0 - w) * avoid.right))
+    }
+
+    fn reset(&mut self) {
+        self.avoid.reset();
+        self.seek.reset();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A controller that always answers `speeds` and counts its calls.
+    #[derive(Default)]
+    struct Fixed {
+        speeds: (f32, f32),
+        calls: usize,
+    }
+
+    impl Controller for Fixed {
+        fn control(&mut self, _: &Observation) -> Result<WheelSpeeds, ControlError> {
+            self.calls += 1;
+            Ok(WheelSpeeds::new(self.speeds.0, self.speeds.1))
+        }
+    }
+
+    fn switch() -> RedSwitch<Fixed, Fixed> {
+        let avoid = Fixed { speeds: (100.0, -100.0), calls: 0 };
+        let seek = Fixed { speeds: (250.0, 250.0), calls: 0 };
+        RedSwitch::new(avoid, seek, RedSwitchParams::DEFAULT)
+    }
+
+    fn senses(front: f32, red: bool) -> Observation {
+        let mut o = Observation { distances: [0.0; 8], camera: [0.0; 8] };
+        o.distances[FRONT_LEFT] = front;
+        o.camera[3] = if red { 1.0 } else { 0.0 };
+        o
+    }
+
+    fn close(a: WheelSpeeds, b: (f32, f32)) -> bool {
+        (a.left - b.0).abs() < 1.0 && (a.right - b.1).abs() < 1.0
+    }
+
+    #[test]
+    fn seeks_red_when_clear_and_avoids_when_close() {
+        let mut s = switch();
+        assert!(close(s.control(&senses(0.0, true)).unwrap(), (250.0, 250.0)));
+        let blend = |w: f32| (w * 250.0 + (1.0 - w) * 100.0, w * 250.0 - (1.0 - w) * 100.0);
+        let near = s.control(&senses(255.0, true)).unwrap();
+        assert!(close(near, blend(0.076)), "≈ 4 cm: mostly avoidance, {near:?}");
+        let halfway = s.control(&senses(240.0, true)).unwrap();
+        assert!(close(halfway, blend(0.5)), "{halfway:?}");
+        assert_eq!((s.avoid.calls, s.seek.calls), (3, 3), "both are stepped every step");
+    }
+
+    #[test]
+    fn mixes_in_the_search_share_without_red() {
+        let mut s = switch();
+        let share = RedSwitchParams::DEFAULT.search_share;
+        let y = s.control(&senses(0.0, false)).unwrap();
+        assert!(close(y, (100.0 + share * 150.0, -100.0 + share * 350.0)), "{y:?}");
+        s.params.search_share = 0.0;
+        assert!(close(s.control(&senses(0.0, false)).unwrap(), (100.0, -100.0)));
+    }
+
+    #[test]
+    fn rejects_non_finite_senses() {
+        let mut s = switch();
+        let mut o = senses(0.0, true);
+        o.camera[0] = f32::NAN;
+        assert!(s.control(&o).is_err());
+        let mut o = senses(0.0, true);
+        o.distances[5] = f32::INFINITY;
+        assert!(s.control(&o).is_err());
+        assert_eq!(s.avoid.calls, 0, "nothing is stepped on bad senses");
+    }
+}
