@@ -43,7 +43,7 @@ use modrc_tools::experiments::pipeline::{
 use modrc_tools::experiments::reproduce::PERTURBATION;
 use modrc_tools::progress::Progress;
 use modrc_tools::record::{record_with, OaTeacher, RecordOptions};
-use modrc_tools::scm::{train_scm, Construction, FirstLayer as Modules, ScmData, ScmOptions, SpeedSource};
+use modrc_tools::scm::{train_scm, Construction, FirstLayer, ScmData, ScmOptions, SpeedSource};
 use modrc_tools::train::{ReservoirOverrides, Scheme, TrainOptions};
 use modrc_tools::{DynEsn, DynHierarchy};
 use rayon::prelude::*;
@@ -57,8 +57,8 @@ const RISKY_STEPS: usize = 3000;
 /// Control step, seconds.
 const STEP_S: f64 = 0.064;
 
-/// One first layer to test.
-struct FirstLayer {
+/// One first layer to test, with the OA teacher it imitates and the switch teacher's setting.
+struct Candidate {
     name: &'static str,
     teacher: OaTeacher,
     switch: RedSwitchParams,
@@ -147,12 +147,12 @@ fn print_row(layer: &str, controller: &str, s: &Score) {
     );
 }
 
-fn switch_teacher(layer: &FirstLayer) -> RedSwitch<impl Controller, RedSeeker> {
+fn switch_teacher(layer: &Candidate) -> RedSwitch<impl Controller, RedSeeker> {
     RedSwitch::new(layer.teacher.controller(), RedSeeker::default(), layer.switch)
 }
 
 /// The S&CM trained on the switch teacher's demonstration in `scm-train`.
-fn demonstrated_scm(layer: &FirstLayer, neurons: u32, seed: u64, quiet: &Progress) -> DynEsn {
+fn demonstrated_scm(layer: &Candidate, neurons: u32, seed: u64, quiet: &Progress) -> DynEsn {
     let options = RecordOptions { oa_teacher: layer.teacher, switch: layer.switch, ..RecordOptions::default() };
     let demo = record_with(ModuleKind::SwitchCombination, "scm-train", DEMONSTRATION_STEPS, seed, &options, quiet)
         .expect("recordable demonstration");
@@ -163,7 +163,7 @@ fn demonstrated_scm(layer: &FirstLayer, neurons: u32, seed: u64, quiet: &Progres
     };
     let reservoir = ReservoirOverrides { neurons: Some(neurons), seed, ..ReservoirOverrides::default() };
     let fit = TrainOptions { feedback_noise: 0.1, noise_seed: seed, ..TrainOptions::default() };
-    let modules = Modules { oa: &layer.oa, gs: &layer.gs };
+    let modules = FirstLayer { oa: &layer.oa, gs: &layer.gs };
     train_scm(ScmData::Switch(&demo), &reservoir, &fit, &scm, Some(modules), quiet).expect("trainable").trained.esn
 }
 
@@ -192,7 +192,7 @@ fn main() {
         |teacher| train_exploring_oa(teacher, &sizes, Scheme::NormalF32, seed, &quiet).expect("trainable").esn;
     let wall_follower = exploring(OaTeacher::WallFollower);
     let switch = |search_share| RedSwitchParams { search_share, ..RedSwitchParams::DEFAULT };
-    let layer = |name, teacher, search_share, oa: &DynEsn| FirstLayer {
+    let layer = |name, teacher, search_share, oa: &DynEsn| Candidate {
         name,
         teacher,
         switch: switch(search_share),

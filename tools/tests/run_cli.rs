@@ -72,6 +72,22 @@ fn over_the_wall_follower_the_vector_method_reaches_the_pocket() {
 }
 
 #[test]
+fn the_switch_teacher_wanders_then_catches_in_the_red_period() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().to_str().unwrap();
+    let args = ["-q", "run", "--arena", "hierarchy", "--controller", "teacher-switch", "--steps", "2600"];
+    let o = modrc(&[&args[..], &["--out", out]].concat());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let m: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("metrics.json")).unwrap()).unwrap();
+    assert_eq!(m["controller"].as_str(), Some("teacher-switch"), "{m}");
+    let first_catch = m["catch_steps"][0].as_u64().expect("a catch");
+    assert!((1164..1880).contains(&first_catch), "caught while red is shown: {m}");
+    assert_eq!(m["collisions"].as_u64(), Some(0), "{m}");
+    assert_eq!(m["stalled"].as_bool(), Some(false), "{m}");
+}
+
+#[test]
 fn run_rejects_bad_input_with_specific_errors() {
     let cases: [(&[&str], &str); 5] = [
         (&["run", "--controller", "teacher-gs", "--teacher", "smooth"], "--teacher goes with"),

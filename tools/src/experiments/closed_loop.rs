@@ -8,7 +8,7 @@
 //! module the S&CM's output followed. A run is a pure function of (arena, configuration, seed,
 //! agent).
 
-use modrc_core::teacher::{AnyAvoidance, RedSeeker};
+use modrc_core::teacher::{AnyAvoidance, RedSeeker, RedSwitch, RedSwitchParams};
 use modrc_core::vector_method::VectorMethod;
 use modrc_core::{ControlError, Controller, Observation, WheelSpeeds};
 use modrc_sim::geometry::Vec2;
@@ -44,6 +44,8 @@ pub enum Agent {
     TeacherOa(AnyAvoidance),
     /// The GS teacher (red seeker).
     TeacherGs(RedSeeker),
+    /// The S&CM's switch teacher over an OA teacher and the GS teacher.
+    TeacherSwitch(RedSwitch<AnyAvoidance, RedSeeker>),
     /// One learned module alone (Fig. 5).
     Module(Box<DynModuleController>),
     /// The learned hierarchy (Fig. 6); `probe` lists the S&CM neurons to record.
@@ -65,6 +67,7 @@ impl Agent {
         match self {
             Self::TeacherOa(_) => "teacher-oa",
             Self::TeacherGs(_) => "teacher-gs",
+            Self::TeacherSwitch(_) => "teacher-switch",
             Self::Module(_) => "module",
             Self::Hierarchy { .. } => "hierarchy",
             Self::VectorTeachers(_) => "vector-teachers",
@@ -77,6 +80,7 @@ impl Agent {
         match self {
             Self::TeacherOa(c) => Ok((c.control(observation)?, None)),
             Self::TeacherGs(c) => Ok((c.control(observation)?, None)),
+            Self::TeacherSwitch(c) => Ok((c.control(observation)?, None)),
             Self::Module(c) => Ok((c.control(observation)?, None)),
             Self::VectorTeachers(c) => Ok((c.control(observation)?, None)),
             Self::VectorModules(c) => Ok((c.control(observation)?, None)),
@@ -104,6 +108,7 @@ impl Agent {
         match self {
             Self::TeacherOa(c) => c.reset(),
             Self::TeacherGs(c) => c.reset(),
+            Self::TeacherSwitch(c) => c.reset(),
             Self::Module(c) => c.reset(),
             Self::Hierarchy { net, .. } => net.reset(),
             Self::VectorTeachers(c) => c.reset(),
@@ -222,6 +227,11 @@ pub fn teacher_oa(teacher: OaTeacher) -> Agent {
 /// The GS teacher with default parameters.
 pub fn teacher_gs() -> Agent {
     Agent::TeacherGs(RedSeeker::default())
+}
+
+/// The S&CM's switch teacher over the OA teacher `teacher` and the GS teacher (default setting).
+pub fn teacher_switch(teacher: OaTeacher) -> Agent {
+    Agent::TeacherSwitch(RedSwitch::new(teacher.controller(), RedSeeker::default(), RedSwitchParams::DEFAULT))
 }
 
 /// The vector method over the OA teacher `teacher` and the GS teacher.

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use clap::{Args, ValueEnum};
 use modrc_core::ModuleKind;
 
-use super::closed_loop::{teacher_gs, teacher_oa, vector_teachers, Perturbation, Stop};
+use super::closed_loop::{teacher_gs, teacher_oa, teacher_switch, vector_teachers, Perturbation, Stop};
 use super::evaluate::run_seeded;
 use super::figures::{arena_scene, behaviour_trajectories, collision_points, fig9_series, trajectory};
 use super::metrics::{trace_csv, RunMetrics};
@@ -24,6 +24,9 @@ pub enum ControllerChoice {
     TeacherOa,
     /// The GS teacher (red seeker).
     TeacherGs,
+    /// The S&CM's switch teacher (`RedSwitch` over `--teacher` and the red seeker; what `record
+    /// scm` records).
+    TeacherSwitch,
     /// One learned module (`--blob`).
     Module,
     /// The learned hierarchy (`--oa-blob`, `--gs-blob`, `--scm-blob`).
@@ -43,7 +46,7 @@ pub struct RunArgs {
     /// The controller.
     #[arg(long, value_enum, default_value_t = ControllerChoice::TeacherOa)]
     pub controller: ControllerChoice,
-    /// The OA teacher of `teacher-oa` and `vector-teachers` (default: braitenberg).
+    /// The OA teacher of `teacher-oa`, `teacher-switch` and `vector-teachers` (default: braitenberg).
     #[arg(long, value_enum)]
     pub teacher: Option<OaTeacher>,
     /// A learned OA or GS module (with `--controller module`).
@@ -109,13 +112,19 @@ fn need(path: &Option<PathBuf>, flag: &str, controller: &str) -> Result<PathBuf,
 pub fn run_command(args: &RunArgs, progress: &Progress) -> Result<(), ToolError> {
     let arena = crate::record::resolve_arena(&args.arena)?;
     let oa_teacher = args.teacher.unwrap_or_default();
-    let takes_teacher = matches!(args.controller, ControllerChoice::TeacherOa | ControllerChoice::VectorTeachers);
+    let takes_teacher = matches!(
+        args.controller,
+        ControllerChoice::TeacherOa | ControllerChoice::TeacherSwitch | ControllerChoice::VectorTeachers
+    );
     if args.teacher.is_some() && !takes_teacher {
-        return Err(ToolError::Options("--teacher goes with --controller teacher-oa or vector-teachers".into()));
+        return Err(ToolError::Options(
+            "--teacher goes with --controller teacher-oa, teacher-switch or vector-teachers".into(),
+        ));
     }
     let agent = match args.controller {
         ControllerChoice::TeacherOa => teacher_oa(oa_teacher),
         ControllerChoice::TeacherGs => teacher_gs(),
+        ControllerChoice::TeacherSwitch => teacher_switch(oa_teacher),
         ControllerChoice::VectorTeachers => vector_teachers(oa_teacher),
         ControllerChoice::Module => {
             let esn = load_blob(&need(&args.blob, "--blob", "module")?, None)?;
