@@ -185,3 +185,26 @@ fn table_1_vector_method_faster_in_scenario_1() {
     let t = &run().results["table1"];
     assert!(f(t, &["vector_s1", "time_s", "mean"]) < f(t, &["rc_s1", "time_s", "mean"]));
 }
+
+#[test]
+fn the_ablation_runs_every_variant_everywhere_and_ships_the_best_construction() {
+    let r = &run().results;
+    let seeds = r["seeds"].as_u64().unwrap();
+    let rows = r["ablation"].as_array().expect("ablation rows");
+    for row in rows {
+        for experiment in
+            [&row["caught"], &row["scenario1"]["success"], &row["scenario2"]["success"], &row["risky"]["success"]]
+        {
+            assert_eq!(experiment["trials"].as_u64(), Some(seeds), "{}: {experiment}", row["variant"]["name"]);
+        }
+    }
+    let constructions: Vec<&str> = rows.iter().filter_map(|x| x["variant"]["construction"].as_str()).collect();
+    for c in ["fig7", "red-gated", "demonstrated"] {
+        assert!(constructions.contains(&c), "the ablation tries the {c} construction: {constructions:?}");
+    }
+    let best = rows.iter().max_by(|a, b| f(a, &["score"]).total_cmp(&f(b, &["score"]))).unwrap();
+    let shipped = &r["default_variant"];
+    for choice in ["construction", "fill", "speeds_from_modules", "feedback_noise", "input_noise", "direct_inputs"] {
+        assert_eq!(shipped[choice], best["variant"][choice], "the default takes the best row's {choice}");
+    }
+}

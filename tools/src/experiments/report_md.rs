@@ -156,15 +156,17 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
     md.heading(2, "Ablation of the S&CM's training choices");
     md.paragraph(&format!(
         "Each variant is trained on the same demonstrations and first layer (S&CM at {} neurons unless named), then \
-         run for {} seeds in the red-period arena ({} steps) and in scenarios 1 and 2 (until the first catch, at most \
-         {}). Collisions and stalls are counted over all three. The score adds the success fractions (caught in \
-         the red period, reached in scenario 1, reached in scenario 2, kept moving outside the red period) and \
-         subtracts half the mean collisions per run and the fraction of runs with a stall, with the mean time to \
-         the target as a small tie-breaker.",
+         run for {} seeds in the red-period arena ({} steps), in scenarios 1 and 2 (until the first catch, at most \
+         {}) and in the risky configuration ({} steps, on after the catch). Collisions and stalls are counted over \
+         all four. The score adds the success fractions (caught in the red period, reached in scenario 1, reached \
+         in scenario 2, caught in the risky configuration, kept moving outside the red period) and subtracts half \
+         the mean collisions per run and the fraction of runs with a stall, with the mean time to the target as a \
+         small tie-breaker.",
         r.scale.ablation_neurons,
         r.seeds,
         r.scale.red_period_steps,
-        minutes_seconds(r.scale.ablation_limit_steps as f64 * 0.064)
+        minutes_seconds(r.scale.ablation_limit_steps as f64 * 0.064),
+        r.scale.risky_steps
     ));
     let rows: Vec<Vec<String>> = r
         .ablation
@@ -185,6 +187,8 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
                 time_pm(&a.scenario1.time_s),
                 a.scenario2.success.display(),
                 time_pm(&a.scenario2.time_s),
+                a.risky.success.display(),
+                a.risky.stalled_runs.to_string(),
                 format!("{:.2}", a.score),
             ]
         })
@@ -205,6 +209,8 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
             "s1 time",
             "scenario 2 reached",
             "s2 time",
+            "risky: caught",
+            "risky: stalled",
             "score",
         ],
         &rows,
@@ -215,8 +221,8 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
             "**Default hierarchy**: `{}` ({}), the construction of the highest score{}; retrained with {} S&CM \
              neurons, all of the data and N(0, 1) weights for the results below (the ablation chooses how the \
              S&CM is trained, not its size or weights). The best row caught a target in the red period in {} of \
-             the runs, reached the target in scenario 1 in {} and in scenario 2 in {}, and kept moving outside \
-             the red period in {}.",
+             the runs, reached the target in scenario 1 in {} and in scenario 2 in {}, caught it in the risky \
+             configuration in {} ({} runs stalled there), and kept moving outside the red period in {}.",
             r.default_variant.name,
             r.default_variant.describe(),
             if b.variant.name == r.default_variant.name {
@@ -228,6 +234,8 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
             b.caught.display(),
             b.scenario1.success.display(),
             b.scenario2.success.display(),
+            b.risky.success.display(),
+            b.risky.stalled_runs,
             b.keeps_moving.display()
         ));
     }

@@ -181,7 +181,7 @@ pub struct AblationRow {
     pub caught: SuccessRate,
     /// Red-period arena: steps from the object's appearance to the first catch.
     pub steps_to_first_catch: Summary,
-    /// Collisions per run over all its runs (red period, scenario 1, 2).
+    /// Collisions per run over all its runs (red period, scenario 1, 2, risky).
     pub collisions: Summary,
     /// Runs with a stall over all its runs.
     pub stalled_runs: usize,
@@ -197,6 +197,8 @@ pub struct AblationRow {
     pub scenario1: ReachSummary,
     /// Scenario 2 reach.
     pub scenario2: ReachSummary,
+    /// The risky configuration (Fig. 10b), run on after the catch: caught, stalled runs.
+    pub risky: ReachSummary,
     /// Score used to pick the default (higher is better).
     pub score: f64,
 }
@@ -415,9 +417,15 @@ fn finite_or(v: f64, fallback: f64) -> f64 {
 }
 
 fn score(row: &AblationRow) -> f64 {
-    let runs = (row.caught.trials + row.scenario1.success.trials + row.scenario2.success.trials).max(1) as f64;
+    let runs =
+        (row.caught.trials + row.scenario1.success.trials + row.scenario2.success.trials + row.risky.success.trials)
+            .max(1) as f64;
     let collision_rate = row.collisions.mean.max(0.0);
-    row.caught.fraction() + row.scenario1.success.fraction() + row.scenario2.success.fraction() + row.keeps_moving.fraction()
+    row.caught.fraction()
+        + row.scenario1.success.fraction()
+        + row.scenario2.success.fraction()
+        + row.risky.success.fraction()
+        + row.keeps_moving.fraction()
         - 0.5 * collision_rate
         - row.stalled_runs as f64 / runs
         // Faster is better, a small tie-breaker (at most 0.1).
@@ -464,7 +472,18 @@ fn evaluate_variant(
     };
     let (s1_runs, s1) = reach("scenario1")?;
     let (s2_runs, s2) = reach("scenario2")?;
-    let all: Vec<&RunMetrics> = phases.iter().map(|(_, r)| r).chain(&s1_runs).chain(&s2_runs).collect();
+    let risky_runs = sweep(
+        &arena("risky")?,
+        &agent,
+        seed_list,
+        &PERTURBATION,
+        Stop::steps(scale.risky_steps),
+        progress,
+        &format!("ablation {}: risky", variant.name),
+    )?;
+    let risky = ReachSummary::of(&risky_runs, scale.risky_steps as f64 * 0.064);
+    let all: Vec<&RunMetrics> =
+        phases.iter().map(|(_, r)| r).chain(&s1_runs).chain(&s2_runs).chain(&risky_runs).collect();
     let mut row = AblationRow {
         variant: variant.clone(),
         training: TrainingSummary::of_scm(scm, variant.neurons as usize),
@@ -479,6 +498,7 @@ fn evaluate_variant(
         gs_fraction_before: Summary::of(phases.iter().map(|(p, _)| p.before.gs_fraction)),
         scenario1: s1,
         scenario2: s2,
+        risky,
         score: 0.0,
     };
     row.score = score(&row);
