@@ -156,12 +156,13 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
     md.heading(2, "Ablation of the S&CM's training choices");
     md.paragraph(&format!(
         "Each variant is trained on the same demonstrations and first layer (S&CM at {} neurons unless named), then \
-         run for {} seeds in the red-period arena ({} steps), in scenarios 1 and 2 (until the first catch, at most \
-         {}) and in the risky configuration ({} steps, on after the catch). Collisions and stalls are counted over \
-         all four. The score adds the success fractions (caught in the red period, reached in scenario 1, reached \
-         in scenario 2, caught in the risky configuration, kept moving outside the red period) and subtracts half \
-         the mean collisions per run and the fraction of runs with a stall, with the mean time to the target as a \
-         small tie-breaker.",
+         run for {} seeds in the red-period arena ({} steps) and in scenarios 1 and 2 (until the first catch, at \
+         most {}). Collisions and stalls are counted over all three. The score adds the success fractions (caught \
+         in the red period, reached in scenario 1, reached in scenario 2, kept moving outside the red period) and \
+         subtracts half the mean collisions per run and the fraction of runs with a stall, with the mean time to \
+         the target as a small tie-breaker. The risky configuration ({} steps, on after the catch) is shown but \
+         not scored: after the catch the hierarchy is left to the OA module in the pocket, and a score with it \
+         picked a construction that did worse in the red period at the shipped size (`docs/oa-teacher.md`).",
         r.scale.ablation_neurons,
         r.seeds,
         r.scale.red_period_steps,

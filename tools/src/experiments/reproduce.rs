@@ -181,7 +181,7 @@ pub struct AblationRow {
     pub caught: SuccessRate,
     /// Red-period arena: steps from the object's appearance to the first catch.
     pub steps_to_first_catch: Summary,
-    /// Collisions per run over all its runs (red period, scenario 1, 2, risky).
+    /// Collisions per run over the scored runs (red period, scenario 1, 2).
     pub collisions: Summary,
     /// Runs with a stall over all its runs.
     pub stalled_runs: usize,
@@ -197,7 +197,8 @@ pub struct AblationRow {
     pub scenario1: ReachSummary,
     /// Scenario 2 reach.
     pub scenario2: ReachSummary,
-    /// The risky configuration (Fig. 10b), run on after the catch: caught, stalled runs.
+    /// The risky configuration (Fig. 10b), run on after the catch: reported, not scored (see
+    /// `report.md`).
     pub risky: ReachSummary,
     /// Score used to pick the default (higher is better).
     pub score: f64,
@@ -417,15 +418,9 @@ fn finite_or(v: f64, fallback: f64) -> f64 {
 }
 
 fn score(row: &AblationRow) -> f64 {
-    let runs =
-        (row.caught.trials + row.scenario1.success.trials + row.scenario2.success.trials + row.risky.success.trials)
-            .max(1) as f64;
+    let runs = (row.caught.trials + row.scenario1.success.trials + row.scenario2.success.trials).max(1) as f64;
     let collision_rate = row.collisions.mean.max(0.0);
-    row.caught.fraction()
-        + row.scenario1.success.fraction()
-        + row.scenario2.success.fraction()
-        + row.risky.success.fraction()
-        + row.keeps_moving.fraction()
+    row.caught.fraction() + row.scenario1.success.fraction() + row.scenario2.success.fraction() + row.keeps_moving.fraction()
         - 0.5 * collision_rate
         - row.stalled_runs as f64 / runs
         // Faster is better, a small tie-breaker (at most 0.1).
@@ -482,8 +477,7 @@ fn evaluate_variant(
         &format!("ablation {}: risky", variant.name),
     )?;
     let risky = ReachSummary::of(&risky_runs, scale.risky_steps as f64 * 0.064);
-    let all: Vec<&RunMetrics> =
-        phases.iter().map(|(_, r)| r).chain(&s1_runs).chain(&s2_runs).chain(&risky_runs).collect();
+    let all: Vec<&RunMetrics> = phases.iter().map(|(_, r)| r).chain(&s1_runs).chain(&s2_runs).collect();
     let mut row = AblationRow {
         variant: variant.clone(),
         training: TrainingSummary::of_scm(scm, variant.neurons as usize),
