@@ -45,7 +45,7 @@
 //! | one trained module (OA, GS or S&CM) | [`esn`] |
 //! | Fig. 6 hierarchy OA + GS → S&CM | [`hierarchy`] |
 //! | §III camera preprocessing 4×120 → 1×8 | [`camera`] |
-//! | §IV teachers: Braitenberg OA, red-target GS | [`teacher`] |
+//! | §IV teachers: Braitenberg OA, red-target GS; the S&CM's switch teacher (ours) | [`teacher`] |
 //! | §V baseline: the vector method | [`vector_method`] |
 //! | trained weights on disk and in flash | [`blob`] |
 //! | several robots in lockstep (host sweeps) | [`batch`] |

@@ -62,10 +62,11 @@ pub fn record_demonstrations(sizes: &Sizes, seed: u64, progress: &Progress) -> R
 }
 
 /// The exploring OA recipe of `docs/oa-teacher.md` (not the default): a memoryless `teacher`
-/// (`reproduce` uses [`EXPLORING_OA_TEACHER`]) recorded with [`ActionNoise::RECOVERY`] in `oa-train`, trained with a bias of
-/// [`EXPLORING_OA_BIAS`] on half the neurons and noise [`EXPLORING_OA_FEEDBACK_NOISE`] on `y_prev`,
-/// then [`EXPLORING_OA_DAGGER_ROUNDS`] rounds of DAgger in `oa-train` ([`crate::dagger`]), each
-/// as long as the demonstration, half of the steps driven by the teacher.
+/// (`reproduce` uses [`EXPLORING_OA_TEACHER`]) recorded with [`ActionNoise::RECOVERY`] in
+/// `oa-train`, trained with a bias of [`EXPLORING_OA_BIAS`] on half the neurons and noise
+/// [`EXPLORING_OA_FEEDBACK_NOISE`] on `y_prev`, then [`EXPLORING_OA_DAGGER_ROUNDS`] rounds of
+/// DAgger in `oa-train` ([`crate::dagger`]), each as long as the demonstration, half of the steps
+/// driven by the teacher.
 pub fn train_exploring_oa(
     teacher: OaTeacher,
     sizes: &Sizes,
@@ -182,9 +183,11 @@ impl ScmVariant {
 
     /// The `key=value` description of the options.
     pub fn describe(&self) -> String {
+        // The demonstrated construction has no absent module to fill.
+        let fill =
+            if self.construction == Construction::Demonstrated { "none".to_string() } else { self.fill.to_string() };
         format!(
-            "fill={} speed_source={} feedback_noise={} input_noise={} direct_inputs={} neurons={} data={:.2} scheme={} construction={}",
-            self.fill,
+            "fill={fill} speed_source={} feedback_noise={} input_noise={} direct_inputs={} neurons={} data={:.2} scheme={} construction={}",
             if self.speeds_from_modules { "modules" } else { "teachers" },
             self.feedback_noise,
             self.input_noise,
