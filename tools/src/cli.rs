@@ -6,6 +6,7 @@
 use std::path::{Path, PathBuf};
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
+use modrc_core::teacher::RedSwitchParams;
 use modrc_core::ModuleKind;
 
 use crate::atomic::{read_bytes, write_bytes};
@@ -101,6 +102,10 @@ pub struct RecordArgs {
     /// Correlation time of that noise, s.
     #[arg(long, default_value_t = 1.0)]
     pub action_noise_time: f32,
+    /// Share (0..1) of the search turn the switch teacher mixes in while no red is in view
+    /// (default 0.1; `record scm` only).
+    #[arg(long)]
+    pub search_share: Option<f32>,
 }
 
 /// `modrc train …`.
@@ -405,8 +410,16 @@ fn record(args: &RecordArgs, progress: &Progress) -> Result<(), ToolError> {
                 .into(),
         ));
     }
+    let switch = match (args.search_share, args.behaviour) {
+        (None, _) => RedSwitchParams::DEFAULT,
+        (Some(share), Behaviour::Scm) => switch_params(share)?,
+        (Some(_), _) => {
+            return Err(ToolError::Options("--search-share sets the switch teacher of `record scm`".into()));
+        }
+    };
     let options = RecordOptions {
         oa_teacher: args.teacher.unwrap_or_default(),
+        switch,
         action_noise: ActionNoise { std_steps_s: args.action_noise, correlation_s: args.action_noise_time },
         ..RecordOptions::default()
     };
@@ -423,6 +436,14 @@ fn record(args: &RecordArgs, progress: &Progress) -> Result<(), ToolError> {
         );
     }
     Ok(())
+}
+
+/// The switch teacher's default setting with search share `share`, which must lie in 0..1.
+pub fn switch_params(share: f32) -> Result<RedSwitchParams, ToolError> {
+    if !(0.0..=1.0).contains(&share) {
+        return Err(ToolError::Options(format!("--search-share must lie in 0..1, not {share}")));
+    }
+    Ok(RedSwitchParams { search_share: share, ..RedSwitchParams::DEFAULT })
 }
 
 fn train_single(kind: ModuleKind, args: &ModuleArgs, progress: &Progress) -> Result<(), ToolError> {

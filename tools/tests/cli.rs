@@ -183,6 +183,10 @@ fn record_train_inspect_predict_and_scm() {
 
     // The demonstrated construction: record the switch teacher, train on it alone.
     ok(&["record", "scm", "--steps", "1500", "--seed", "5", "--out", "switch.csv", "-q"], p);
+    let e = fails(&["record", "oa", "--search-share", "0.2", "--steps", "10", "-q"], p);
+    assert!(e.contains("--search-share sets the switch teacher of `record scm`"), "{e}");
+    let e = fails(&["record", "scm", "--search-share=-0.1", "--steps", "10", "-q"], p);
+    assert!(e.contains("--search-share must lie in 0..1"), "{e}");
     let modules = ["--speed-source", "modules", "--oa-blob", "oa.blob", "--gs-blob", "gs.blob"];
     let demonstrated = [
         &["train", "scm", "--construction", "demonstrated", "--demo", "switch.csv", "--neurons", "60"][..],

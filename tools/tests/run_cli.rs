@@ -85,6 +85,16 @@ fn the_switch_teacher_wanders_then_catches_in_the_red_period() {
     assert!((1164..1880).contains(&first_catch), "caught while red is shown: {m}");
     assert_eq!(m["collisions"].as_u64(), Some(0), "{m}");
     assert_eq!(m["stalled"].as_bool(), Some(false), "{m}");
+    // The search share is the switch teacher's own flag, checked before anything runs.
+    for (extra, message) in [
+        (&["--search-share", "1.5"][..], "--search-share must lie in 0..1"),
+        (&["--search-share", "NaN"][..], "--search-share must lie in 0..1"),
+    ] {
+        let o = modrc(&[&args[..], extra].concat());
+        assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains(message));
+    }
+    let o = modrc(&["-q", "run", "--controller", "teacher-oa", "--search-share", "0.2", "--steps", "10"]);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--search-share goes with --controller teacher-switch"));
 }
 
 #[test]

@@ -229,9 +229,9 @@ pub fn teacher_gs() -> Agent {
     Agent::TeacherGs(RedSeeker::default())
 }
 
-/// The S&CM's switch teacher over the OA teacher `teacher` and the GS teacher (default setting).
-pub fn teacher_switch(teacher: OaTeacher) -> Agent {
-    Agent::TeacherSwitch(RedSwitch::new(teacher.controller(), RedSeeker::default(), RedSwitchParams::DEFAULT))
+/// The S&CM's switch teacher over the OA teacher `teacher` and the GS teacher.
+pub fn teacher_switch(teacher: OaTeacher, params: RedSwitchParams) -> Agent {
+    Agent::TeacherSwitch(RedSwitch::new(teacher.controller(), RedSeeker::default(), params))
 }
 
 /// The vector method over the OA teacher `teacher` and the GS teacher.

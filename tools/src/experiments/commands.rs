@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
+use modrc_core::teacher::RedSwitchParams;
 use modrc_core::ModuleKind;
 
 use super::closed_loop::{teacher_gs, teacher_oa, teacher_switch, vector_teachers, Perturbation, Stop};
@@ -11,7 +12,7 @@ use super::figures::{arena_scene, behaviour_trajectories, collision_points, fig9
 use super::metrics::{trace_csv, RunMetrics};
 use super::pipeline::{hierarchy_agent, module_agent, vector_modules_agent};
 use super::reproduce::{reproduce, Ablation, ReproduceOptions};
-use crate::cli::load_blob;
+use crate::cli::{load_blob, switch_params};
 use crate::error::ToolError;
 use crate::plot::Shade;
 use crate::progress::Progress;
@@ -49,6 +50,9 @@ pub struct RunArgs {
     /// The OA teacher of `teacher-oa`, `teacher-switch` and `vector-teachers` (default: braitenberg).
     #[arg(long, value_enum)]
     pub teacher: Option<OaTeacher>,
+    /// Share (0..1) of the search turn `teacher-switch` mixes in while no red is in view (default 0.1).
+    #[arg(long)]
+    pub search_share: Option<f32>,
     /// A learned OA or GS module (with `--controller module`).
     #[arg(long)]
     pub blob: Option<PathBuf>,
@@ -121,10 +125,15 @@ pub fn run_command(args: &RunArgs, progress: &Progress) -> Result<(), ToolError>
             "--teacher goes with --controller teacher-oa, teacher-switch or vector-teachers".into(),
         ));
     }
+    if args.search_share.is_some() && args.controller != ControllerChoice::TeacherSwitch {
+        return Err(ToolError::Options("--search-share goes with --controller teacher-switch".into()));
+    }
     let agent = match args.controller {
         ControllerChoice::TeacherOa => teacher_oa(oa_teacher),
         ControllerChoice::TeacherGs => teacher_gs(),
-        ControllerChoice::TeacherSwitch => teacher_switch(oa_teacher),
+        ControllerChoice::TeacherSwitch => {
+            teacher_switch(oa_teacher, args.search_share.map_or(Ok(RedSwitchParams::DEFAULT), switch_params)?)
+        }
         ControllerChoice::VectorTeachers => vector_teachers(oa_teacher),
         ControllerChoice::Module => {
             let esn = load_blob(&need(&args.blob, "--blob", "module")?, None)?;
