@@ -451,32 +451,16 @@ fn evaluate_variant(
         &format!("ablation {}: red period", variant.name),
         |e| (PhaseMetrics::of(e, period), RunMetrics::of(e, "hierarchy")),
     )?;
-    let reach = |name: &str| -> Result<(Vec<RunMetrics>, ReachSummary), ToolError> {
-        let stop = Stop { max_steps: scale.ablation_limit_steps, after_catches: Some(1) };
-        let runs = sweep(
-            &arena(name)?,
-            &agent,
-            seed_list,
-            &PERTURBATION,
-            stop,
-            progress,
-            &format!("ablation {}: {name}", variant.name),
-        )?;
-        let s = ReachSummary::of(&runs, scale.ablation_limit_steps as f64 * 0.064);
+    let reach = |name: &str, stop: Stop| -> Result<(Vec<RunMetrics>, ReachSummary), ToolError> {
+        let label = format!("ablation {}: {name}", variant.name);
+        let runs = sweep(&arena(name)?, &agent, seed_list, &PERTURBATION, stop, progress, &label)?;
+        let s = ReachSummary::of(&runs, stop.max_steps as f64 * 0.064);
         Ok((runs, s))
     };
-    let (s1_runs, s1) = reach("scenario1")?;
-    let (s2_runs, s2) = reach("scenario2")?;
-    let risky_runs = sweep(
-        &arena("risky")?,
-        &agent,
-        seed_list,
-        &PERTURBATION,
-        Stop::steps(scale.risky_steps),
-        progress,
-        &format!("ablation {}: risky", variant.name),
-    )?;
-    let risky = ReachSummary::of(&risky_runs, scale.risky_steps as f64 * 0.064);
+    let to_first_catch = Stop { max_steps: scale.ablation_limit_steps, after_catches: Some(1) };
+    let (s1_runs, s1) = reach("scenario1", to_first_catch)?;
+    let (s2_runs, s2) = reach("scenario2", to_first_catch)?;
+    let (_, risky) = reach("risky", Stop::steps(scale.risky_steps))?;
     let all: Vec<&RunMetrics> = phases.iter().map(|(_, r)| r).chain(&s1_runs).chain(&s2_runs).collect();
     let mut row = AblationRow {
         variant: variant.clone(),
