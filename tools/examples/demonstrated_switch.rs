@@ -28,8 +28,8 @@
 //! ```text
 //! cargo run --release -p modrc-tools --example demonstrated_switch [-- [--paper] [--seed N]]
 //! ```
-//! Quick sizes by default (about 30 s on two cores); `--paper` uses the paper's sizes. `--seed`
-//! (default 1, as `reproduce`) seeds the demonstrations and the reservoirs.
+//! Quick sizes by default (about 30 s on two cores); `--paper` uses the paper's sizes (about
+//! 25 min). `--seed` (default 1, as `reproduce`) seeds the demonstrations and the reservoirs.
 
 use modrc_core::teacher::{RedSeeker, RedSwitch, RedSwitchParams};
 use modrc_core::vector_method::VectorMethod;
