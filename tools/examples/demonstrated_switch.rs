@@ -31,31 +31,29 @@
 //! Quick sizes by default (about 30 s on two cores); `--paper` uses the paper's sizes (about
 //! 25 min). `--seed` (default 1, as `reproduce`) seeds the demonstrations and the reservoirs.
 
-use modrc_core::teacher::{RedSeeker, RedSwitch, RedSwitchParams};
-use modrc_core::vector_method::VectorMethod;
-use modrc_core::{Controller, ModuleKind};
-use modrc_sim::metrics::{catches, collision_count, motion_summary};
-use modrc_sim::{builtin, Arena, SimConfig, Simulation, Trace};
-use modrc_tools::experiments::closed_loop::perturbed_start;
+use modrc_core::teacher::RedSwitchParams;
+use modrc_core::ModuleKind;
+use modrc_sim::{builtin, Arena};
+use modrc_tools::experiments::closed_loop::{teacher_switch, vector_teachers, Agent, Stop};
+use modrc_tools::experiments::evaluate::{sweep, sweep_map, ReachSummary};
 use modrc_tools::experiments::pipeline::{
-    record_demonstrations, train_exploring_oa, train_first_layer, train_scm_variant, ScmVariant, Sizes,
+    hierarchy_agent, record_demonstrations, train_exploring_oa, train_first_layer, train_scm_variant, ScmVariant, Sizes,
 };
+use modrc_tools::experiments::red_period::{red_period, PhaseMetrics};
 use modrc_tools::experiments::reproduce::PERTURBATION;
 use modrc_tools::progress::Progress;
 use modrc_tools::record::{record_with, OaTeacher, RecordOptions};
 use modrc_tools::scm::{train_scm, Construction, FirstLayer, ScmData, ScmOptions, SpeedSource};
 use modrc_tools::train::{ReservoirOverrides, Scheme, TrainOptions};
-use modrc_tools::{DynEsn, DynHierarchy};
-use rayon::prelude::*;
+use modrc_tools::DynEsn;
 
+/// Perturbed runs per cell.
 const SEEDS: u64 = 20;
 const DEMONSTRATION_STEPS: usize = 20_000;
 /// Step limits: red-period run (Fig. 8), Table I run, risky run.
 const RED_PERIOD_STEPS: usize = 2600;
 const REACH_STEPS: usize = 5000;
 const RISKY_STEPS: usize = 3000;
-/// Control step, seconds.
-const STEP_S: f64 = 0.064;
 
 /// One first layer to test, with the OA teacher it imitates and the switch teacher's setting.
 struct Candidate {
@@ -66,89 +64,60 @@ struct Candidate {
     gs: DynEsn,
 }
 
-/// Outcome over the seeds of one controller.
-#[derive(Default)]
+/// What one controller did over the perturbed runs.
 struct Score {
     red_period_catches: usize,
-    s1_reached: usize,
-    s1_time_s: f64,
-    s2_reached: usize,
-    s2_time_s: f64,
-    risky_caught: usize,
-    risky_stalled: usize,
+    scenario1: ReachSummary,
+    scenario2: ReachSummary,
+    risky: ReachSummary,
     collisions: usize,
 }
 
-fn run(arena: &Arena, seed: u64, steps: usize, controller: &mut dyn Controller) -> Trace {
-    let arena = perturbed_start(arena, seed, &PERTURBATION);
-    let mut config = SimConfig::default();
-    config.sensors.noise_std = PERTURBATION.sensor_noise;
-    Simulation::with_config(&arena, seed, config).run(controller, steps).expect("finite senses")
+fn arena(name: &str) -> Arena {
+    builtin::arena(name).expect("built-in arena")
 }
 
-/// Time to the first catch (s) and the collisions before it.
-fn reach(trace: &Trace) -> (Option<f64>, usize) {
-    let first = catches(trace).first().map(|c| c.step);
-    let until = first.unwrap_or(u64::MAX);
-    let collisions = trace.steps.iter().filter(|r| r.step <= until && r.collision.is_some()).count();
-    (first.map(|s| (s + 1) as f64 * STEP_S), collisions)
-}
-
-fn score(make: &(dyn Fn() -> Box<dyn Controller> + Sync)) -> Score {
-    let arena = |name| builtin::arena(name).expect("built-in arena");
-    let (red, s1, s2, risky) = (arena("hierarchy"), arena("scenario1"), arena("scenario2"), arena("risky"));
-    let period = red.routes[0].appear_step..red.routes[0].disappear_step.unwrap_or(u64::MAX);
-    let per_seed: Vec<Score> = (0..SEEDS)
-        .into_par_iter()
-        .map(|seed| {
-            let mut s = Score::default();
-            let t = run(&red, seed, RED_PERIOD_STEPS, make().as_mut());
-            s.red_period_catches = catches(&t).iter().any(|c| period.contains(&c.step)).into();
-            s.collisions += collision_count(&t);
-            for (arena, reached, time) in
-                [(&s1, &mut s.s1_reached, &mut s.s1_time_s), (&s2, &mut s.s2_reached, &mut s.s2_time_s)]
-            {
-                let (t, collisions) = reach(&run(arena, seed, REACH_STEPS, make().as_mut()));
-                *reached = t.is_some().into();
-                *time = t.unwrap_or(0.0);
-                s.collisions += collisions;
-            }
-            let t = run(&risky, seed, RISKY_STEPS, make().as_mut());
-            s.risky_caught = (!catches(&t).is_empty()).into();
-            s.risky_stalled = motion_summary(&t, STEP_S).first_stall.is_some().into();
-            s.collisions += collision_count(&t);
-            s
-        })
-        .collect();
-    per_seed.iter().fold(Score::default(), |a, s| Score {
-        red_period_catches: a.red_period_catches + s.red_period_catches,
-        s1_reached: a.s1_reached + s.s1_reached,
-        s1_time_s: a.s1_time_s + s.s1_time_s,
-        s2_reached: a.s2_reached + s.s2_reached,
-        s2_time_s: a.s2_time_s + s.s2_time_s,
-        risky_caught: a.risky_caught + s.risky_caught,
-        risky_stalled: a.risky_stalled + s.risky_stalled,
-        collisions: a.collisions + s.collisions,
+/// Runs `agent` in the red period, scenarios 1 and 2 (to the first catch) and the risky pocket.
+fn score(agent: &Agent) -> Score {
+    let (seeds, quiet): (Vec<u64>, _) = ((0..SEEDS).collect(), Progress::hidden());
+    let red = arena("hierarchy");
+    let period = red_period(&red).expect("a red period");
+    let phases = sweep_map(&red, agent, &seeds, &PERTURBATION, Stop::steps(RED_PERIOD_STEPS), &quiet, "", |e| {
+        PhaseMetrics::of(e, period)
     })
+    .expect("finite senses");
+    // Each experiment's summary and its collisions.
+    let reach = |name, stop: Stop| {
+        let runs = sweep(&arena(name), agent, &seeds, &PERTURBATION, stop, &quiet, "").expect("finite senses");
+        (ReachSummary::of(&runs, stop.max_steps as f64 * 0.064), runs.iter().map(|r| r.collisions).sum::<usize>())
+    };
+    let to_first_catch = Stop { max_steps: REACH_STEPS, after_catches: Some(1) };
+    let (scenario1, c1) = reach("scenario1", to_first_catch);
+    let (scenario2, c2) = reach("scenario2", to_first_catch);
+    let (risky, c3) = reach("risky", Stop::steps(RISKY_STEPS));
+    Score {
+        red_period_catches: phases.iter().filter(|p| p.catches > 0).count(),
+        collisions: phases.iter().map(|p| p.collisions).sum::<usize>() + c1 + c2 + c3,
+        scenario1,
+        scenario2,
+        risky,
+    }
 }
 
 fn print_row(layer: &str, controller: &str, s: &Score) {
-    let mean = |total: f64, n: usize| if n == 0 { "—".to_string() } else { format!("{:.0} s", total / n as f64) };
+    let reached = |r: &ReachSummary| match r.time_s.count {
+        0 => format!("{}/{SEEDS}, —", r.success.successes),
+        _ => format!("{}/{SEEDS}, {:.0} s", r.success.successes, r.time_s.mean),
+    };
     println!(
-        "| {layer} | {controller} | {}/{SEEDS} | {}/{SEEDS}, {} | {}/{SEEDS}, {} | {}/{SEEDS} | {} | {} |",
+        "| {layer} | {controller} | {}/{SEEDS} | {} | {} | {}/{SEEDS} | {} | {} |",
         s.red_period_catches,
-        s.s1_reached,
-        mean(s.s1_time_s, s.s1_reached),
-        s.s2_reached,
-        mean(s.s2_time_s, s.s2_reached),
-        s.risky_caught,
-        s.risky_stalled,
+        reached(&s.scenario1),
+        reached(&s.scenario2),
+        s.risky.success.successes,
+        s.risky.stalled_runs,
         s.collisions
     );
-}
-
-fn switch_teacher(layer: &Candidate) -> RedSwitch<impl Controller, RedSeeker> {
-    RedSwitch::new(layer.teacher.controller(), RedSeeker::default(), layer.switch)
 }
 
 /// The S&CM trained on the switch teacher's demonstration in `scm-train`.
@@ -222,18 +191,10 @@ fn main() {
     for layer in &layers {
         let demonstrated = demonstrated_scm(layer, sizes.scm_neurons, seed, &quiet);
         let shipped = train_scm_variant(&demos, &layer.oa, &layer.gs, &red_gated, seed, &quiet).expect("trainable").esn;
-        let hierarchy = |scm: &DynEsn| {
-            let net = DynHierarchy::new(layer.oa.clone(), layer.gs.clone(), scm.clone()).expect("a hierarchy");
-            move || -> Box<dyn Controller> { Box::new(net.clone()) }
-        };
-        let teacher = layer.teacher;
-        print_row(layer.name, "the switch teacher", &score(&|| Box::new(switch_teacher(layer))));
+        let hierarchy = |scm: &DynEsn| hierarchy_agent(&layer.oa, &layer.gs, scm, 0).expect("a hierarchy");
+        print_row(layer.name, "the switch teacher", &score(&teacher_switch(layer.teacher, layer.switch)));
         print_row(layer.name, "hierarchy, demonstrated S&CM", &score(&hierarchy(&demonstrated)));
         print_row(layer.name, "hierarchy, red-gated S&CM (shipped)", &score(&hierarchy(&shipped)));
-        print_row(
-            layer.name,
-            "vector method over the teachers",
-            &score(&move || Box::new(VectorMethod::new(teacher.controller(), RedSeeker::default()))),
-        );
+        print_row(layer.name, "vector method over the teachers", &score(&vector_teachers(layer.teacher)));
     }
 }

@@ -89,7 +89,7 @@ pub fn train_with_dagger(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::record::{record_with, RecordOptions};
+    use crate::record::{assert_labelled_by, record_with, RecordOptions};
 
     #[test]
     fn aggregates_the_learners_runs_labelled_by_the_teacher() {
@@ -110,11 +110,7 @@ mod tests {
         let (trained, aggregated) = train_with_dagger(&data, &reservoir, &fit, &dagger, &p).unwrap();
         assert_eq!(aggregated.samples.len(), 1500 + 2 * 500);
         assert_eq!(aggregated.samples[..1500], data.samples[..], "the demonstration comes first, unchanged");
-        let mut teacher = OaTeacher::WallFollower.controller();
-        for s in &aggregated.samples[1500..] {
-            let label = teacher.control(&modrc_core::Observation { distances: s.distances, camera: s.camera }).unwrap();
-            assert_eq!((label.left, label.right), (s.left_steps_s, s.right_steps_s));
-        }
+        assert_labelled_by(&aggregated.samples[1500..], &mut OaTeacher::WallFollower.controller());
         let (again, _) = train_with_dagger(&data, &reservoir, &fit, &dagger, &p).unwrap();
         assert_eq!(trained.esn.to_blob(), again.esn.to_blob(), "seeded: the same bits");
         let plain = train_module(ModuleKind::ObstacleAvoidance, &data, &reservoir, &fit, &p).unwrap();

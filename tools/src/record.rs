@@ -229,6 +229,16 @@ impl OrnsteinUhlenbeck {
     }
 }
 
+/// Asserts that every sample's label is `teacher`'s command on that sample's own senses, in order.
+#[cfg(test)]
+pub(crate) fn assert_labelled_by(samples: &[Sample], teacher: &mut dyn Controller) {
+    for (k, s) in samples.iter().enumerate() {
+        let label = teacher.control(&modrc_core::Observation { distances: s.distances, camera: s.camera });
+        let label = label.unwrap_or_else(|e| panic!("row {k}: the teacher failed: {e}"));
+        assert_eq!((label.left, label.right), (s.left_steps_s, s.right_steps_s), "row {k}");
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -246,11 +256,7 @@ mod tests {
         assert_ne!(last(&clean), last(&noisy), "the noise changes the path");
         // Every label is the teacher's command on that row's readings.
         let mut teacher = WallFollower::default();
-        for s in &noisy.samples {
-            let obs = modrc_core::Observation { distances: s.distances, camera: s.camera };
-            let label = teacher.control(&obs).unwrap();
-            assert_eq!((label.left, label.right), (s.left_steps_s, s.right_steps_s));
-        }
+        assert_labelled_by(&noisy.samples, &mut teacher);
     }
 
     #[test]
@@ -259,11 +265,7 @@ mod tests {
         let options = RecordOptions { oa_teacher: OaTeacher::WallFollower, ..RecordOptions::default() };
         let demo = record_with(ModuleKind::SwitchCombination, "scm-train", 2500, 2, &options, &p).unwrap();
         let mut teacher = RedSwitch::new(WallFollower::default(), RedSeeker::default(), RedSwitchParams::DEFAULT);
-        for s in &demo.samples {
-            let obs = modrc_core::Observation { distances: s.distances, camera: s.camera };
-            let label = teacher.control(&obs).unwrap();
-            assert_eq!((label.left, label.right), (s.left_steps_s, s.right_steps_s));
-        }
+        assert_labelled_by(&demo.samples, &mut teacher);
         assert!(demo.samples[..1500].iter().all(|s| s.camera == [0.0; 8]), "no red before the first red period");
         assert!(demo.samples[1500..].iter().any(|s| s.camera.iter().any(|&c| c > 0.5)), "then red in view");
     }

@@ -56,7 +56,9 @@ impl<A, G> RedSwitch<A, G> {
         let nearest_ahead = d[FRONT].max(d[FRONT_LEFT]).max(d[FRONT_RIGHT]);
         let clear = 1.0 - logistic((nearest_ahead - q.danger_centre) / q.danger_width.max(f32::MIN_POSITIVE));
         let red = observation.camera.iter().any(|&c| c > 0.5);
-        clear * if red { 1.0 } else { q.search_share.clamp(0.0, 1.0) }
+        // A NaN share counts as 0 (`clamp` would keep the NaN).
+        let share = if q.search_share.is_nan() { 0.0 } else { q.search_share.clamp(0.0, 1.0) };
+        clear * if red { 1.0 } else { share }
     }
 }
 
@@ -131,8 +133,10 @@ mod tests {
         let share = RedSwitchParams::DEFAULT.search_share;
         let y = s.control(&senses(0.0, false)).unwrap();
         assert!(close(y, (100.0 + share * 150.0, -100.0 + share * 350.0)), "{y:?}");
-        s.params.search_share = 0.0;
-        assert!(close(s.control(&senses(0.0, false)).unwrap(), (100.0, -100.0)));
+        for share in [0.0, -1.0, f32::NAN] {
+            s.params.search_share = share;
+            assert!(close(s.control(&senses(0.0, false)).unwrap(), (100.0, -100.0)), "share {share}: avoidance alone");
+        }
     }
 
     #[test]
