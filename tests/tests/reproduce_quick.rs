@@ -202,9 +202,15 @@ fn the_ablation_runs_every_variant_everywhere_and_ships_the_best_construction() 
     for c in ["fig7", "red-gated", "demonstrated"] {
         assert!(constructions.contains(&c), "the ablation tries the {c} construction: {constructions:?}");
     }
+    let layers: Vec<&str> = rows.iter().filter_map(|x| x["variant"]["oa_recipe"].as_str()).collect();
+    for l in ["paper", "exploring"] {
+        assert!(layers.contains(&l), "the ablation tries the {l} first layer: {layers:?}");
+    }
     let best = rows.iter().max_by(|a, b| f(a, &["score"]).total_cmp(&f(b, &["score"]))).unwrap();
     let shipped = &r["default_variant"];
-    for choice in ["construction", "fill", "speeds_from_modules", "feedback_noise", "input_noise", "direct_inputs"] {
+    for choice in
+        ["oa_recipe", "construction", "fill", "speeds_from_modules", "feedback_noise", "input_noise", "direct_inputs"]
+    {
         assert_eq!(shipped[choice], best["variant"][choice], "the default takes the best row's {choice}");
     }
 }

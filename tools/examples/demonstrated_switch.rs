@@ -37,7 +37,8 @@ use modrc_sim::{builtin, Arena};
 use modrc_tools::experiments::closed_loop::{teacher_switch, vector_teachers, Agent, Stop};
 use modrc_tools::experiments::evaluate::{sweep, sweep_map, ReachSummary};
 use modrc_tools::experiments::pipeline::{
-    hierarchy_agent, record_demonstrations, train_exploring_oa, train_first_layer, train_scm_variant, ScmVariant, Sizes,
+    hierarchy_agent, record_demonstrations, record_exploring_oa, train_exploring_oa, train_first_layer,
+    train_scm_variant, ScmVariant, Sizes,
 };
 use modrc_tools::experiments::red_period::{red_period, PhaseMetrics};
 use modrc_tools::experiments::reproduce::PERTURBATION;
@@ -133,7 +134,7 @@ fn demonstrated_scm(layer: &Candidate, neurons: u32, seed: u64, quiet: &Progress
     let reservoir = ReservoirOverrides { neurons: Some(neurons), seed, ..ReservoirOverrides::default() };
     let fit = TrainOptions { feedback_noise: 0.1, noise_seed: seed, ..TrainOptions::default() };
     let modules = FirstLayer { oa: &layer.oa, gs: &layer.gs };
-    train_scm(ScmData::Switch(&demo), &reservoir, &fit, &scm, Some(modules), quiet).expect("trainable").trained.esn
+    train_scm(ScmData::Switch(std::slice::from_ref(&demo)), &reservoir, &fit, &scm, Some(modules), quiet).expect("trainable").trained.esn
 }
 
 fn main() {
@@ -157,8 +158,10 @@ fn main() {
     let quiet = Progress::hidden();
     let demos = record_demonstrations(&sizes, seed, &quiet).expect("recordable demonstrations");
     let (default_oa, gs) = train_first_layer(&demos, &sizes, Scheme::NormalF32, seed, &quiet).expect("trainable");
-    let exploring =
-        |teacher| train_exploring_oa(teacher, &sizes, Scheme::NormalF32, seed, &quiet).expect("trainable").esn;
+    let exploring = |teacher| {
+        let data = record_exploring_oa(teacher, &sizes, seed, &quiet).expect("recordable demonstration");
+        train_exploring_oa(teacher, &data, &sizes, Scheme::NormalF32, seed, &quiet).expect("trainable").esn
+    };
     let wall_follower = exploring(OaTeacher::WallFollower);
     let switch = |search_share| RedSwitchParams { search_share, ..RedSwitchParams::DEFAULT };
     let layer = |name, teacher, search_share, oa: &DynEsn| Candidate {

@@ -153,6 +153,7 @@ fn main() {
                         steps: DEMONSTRATION_STEPS,
                         arena: "oa-train".into(),
                         teacher,
+                        switch: modrc_core::teacher::RedSwitchParams::DEFAULT,
                         teacher_share: TEACHER_SHARE,
                         sim: config,
                         seed: 1,

@@ -471,6 +471,7 @@ fn train_single(kind: ModuleKind, args: &ModuleArgs, progress: &Progress) -> Res
             steps: args.dagger.dagger_steps.unwrap_or(data.len()),
             arena: args.dagger.dagger_arena.clone(),
             teacher,
+            switch: modrc_core::teacher::RedSwitchParams::DEFAULT,
             teacher_share: args.dagger.dagger_share,
             sim: modrc_sim::SimConfig::default(),
             seed: args.reservoir.seed,
@@ -522,7 +523,7 @@ fn train_switch(args: &ScmArgs, progress: &Progress) -> Result<(), ToolError> {
     let (demo, primitives);
     let data = if demonstrated {
         demo = Dataset::read_csv(&required(&args.demo, "--demo")?)?;
-        ScmData::Switch(&demo)
+        ScmData::Switch(std::slice::from_ref(&demo))
     } else {
         let (oa, gs) = (required(&args.oa_data, "--oa-data")?, required(&args.gs_data, "--gs-data")?);
         primitives = (Dataset::read_csv(&oa)?, Dataset::read_csv(&gs)?);

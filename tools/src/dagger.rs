@@ -1,4 +1,5 @@
-//! Dataset aggregation (DAgger) for the OA module: the learner drives, the teacher labels.
+//! Dataset aggregation (DAgger) for the OA module and the S&CM: the learner drives, the teacher
+//! labels.
 //!
 //! A module trained on the teacher's own demonstration meets, in closed loop, readings the teacher
 //! never produced: its small errors carry it closer to walls than the teacher ever goes, and there
@@ -6,18 +7,25 @@
 //! in the training arena with a mixture — each step the teacher's command with probability
 //! [`DaggerOptions::teacher_share`], else the trained module's — labels every reading with the
 //! teacher's command for it, appends those rows to the demonstration and retrains, `iterations`
-//! times (Ross et al.'s DAgger with a fixed β). Labels that depend on the readings alone need a
-//! memoryless teacher (`OaTeacher::WallFollower`, `OaTeacher::Smooth`).
+//! times (Ross et al.'s DAgger with a fixed β). The teacher runs on the learner's observation
+//! stream, so its labels are right for what the robot sees if they depend on the readings alone
+//! (`OaTeacher::WallFollower`, `OaTeacher::Smooth`) or on memory of those readings.
+//!
+//! [`train_scm_with_dagger`] does the same for the S&CM of the demonstrated construction: the
+//! whole hierarchy drives in `scm-train`, the [`RedSwitch`] teacher labels, and each of the
+//! learner's runs becomes one more episode of the switch demonstration.
 
 use modrc_core::rng::{mix64, SplitMix64};
+use modrc_core::teacher::{RedSeeker, RedSwitch, RedSwitchParams};
 use modrc_core::{Controller, ModuleKind};
-use modrc_sim::{SimConfig, Simulation};
+use modrc_sim::{Arena, SimConfig, Simulation};
 
 use crate::dataset::Dataset;
-use crate::dyn_esn::DynModuleController;
+use crate::dyn_esn::{DynHierarchy, DynModuleController};
 use crate::error::ToolError;
 use crate::progress::Progress;
 use crate::record::{resolve_arena, sample_of, OaTeacher};
+use crate::scm::{train_scm, FirstLayer, ScmData, ScmOptions, ScmTrained};
 use crate::train::{train_module, ReservoirOverrides, TrainOptions, Trained};
 
 /// How the learner's own runs are collected.
@@ -29,8 +37,10 @@ pub struct DaggerOptions {
     pub steps: usize,
     /// Arena of the learner's runs (a built-in name or a TOML file): the training arena.
     pub arena: String,
-    /// The teacher that labels them.
+    /// The teacher that labels them (for the S&CM, the avoidance half of its switch teacher).
     pub teacher: OaTeacher,
+    /// The S&CM's switch teacher over [`DaggerOptions::teacher`] (S&CM only).
+    pub switch: RedSwitchParams,
     /// Probability that a step executes the teacher's command instead of the module's (β).
     pub teacher_share: f64,
     /// The simulator's robot and sensor models.
@@ -54,36 +64,82 @@ pub fn train_with_dagger(
     progress: &Progress,
 ) -> Result<(Trained, Dataset), ToolError> {
     let kind = ModuleKind::ObstacleAvoidance;
+    let (arena, mut coin) = start(dagger)?;
+    let mut aggregated = data.clone();
+    let mut trained = train_module(kind, &aggregated, reservoir, options, progress)?;
+    for round in 0..dagger.iterations {
+        let mut learner = DynModuleController::new(trained.esn.clone())?;
+        let mut teacher = dagger.teacher.controller();
+        let run = learner_run(&arena, dagger, round, &mut teacher, &mut learner, &mut coin)?;
+        aggregated.samples.extend(run.samples);
+        trained = train_module(kind, &aggregated, reservoir, options, progress)?;
+    }
+    Ok((trained, aggregated))
+}
+
+/// Trains the S&CM on the switch demonstration `demo` by the demonstrated construction over the
+/// first layer `layer`, then runs [`DaggerOptions::iterations`] rounds in which the whole
+/// hierarchy drives (each step the switch teacher's command with probability
+/// [`DaggerOptions::teacher_share`]) and [`RedSwitch`] over [`DaggerOptions::teacher`] labels.
+/// `scm` must select the demonstrated construction. Returns the last S&CM and the episodes it
+/// was trained on (the demonstration first).
+pub fn train_scm_with_dagger(
+    demo: &Dataset,
+    reservoir: &ReservoirOverrides,
+    options: &TrainOptions,
+    scm: &ScmOptions,
+    layer: FirstLayer<'_>,
+    dagger: &DaggerOptions,
+    progress: &Progress,
+) -> Result<(ScmTrained, Vec<Dataset>), ToolError> {
+    let (arena, mut coin) = start(dagger)?;
+    let mut episodes = vec![demo.clone()];
+    let mut trained = train_scm(ScmData::Switch(&episodes), reservoir, options, scm, Some(layer), progress)?;
+    for round in 0..dagger.iterations {
+        let mut learner = DynHierarchy::new(layer.oa.clone(), layer.gs.clone(), trained.trained.esn.clone())?;
+        let mut teacher = RedSwitch::new(dagger.teacher.controller(), RedSeeker::default(), dagger.switch);
+        episodes.push(learner_run(&arena, dagger, round, &mut teacher, &mut learner, &mut coin)?);
+        trained = train_scm(ScmData::Switch(&episodes), reservoir, options, scm, Some(layer), progress)?;
+    }
+    Ok((trained, episodes))
+}
+
+/// Checks the options; the arena and the coin that picks who drives each step.
+fn start(dagger: &DaggerOptions) -> Result<(Arena, SplitMix64), ToolError> {
     if !(0.0..=1.0).contains(&dagger.teacher_share) {
         return Err(ToolError::Options(format!(
             "DAgger's teacher share must lie in 0..1, not {}",
             dagger.teacher_share
         )));
     }
-    let arena = resolve_arena(&dagger.arena)?;
-    let mut coin = SplitMix64::new(mix64(dagger.seed ^ 0xDA66_E500));
-    let mut aggregated = data.clone();
-    let mut trained = train_module(kind, &aggregated, reservoir, options, progress)?;
-    for round in 0..dagger.iterations {
-        let mut learner = DynModuleController::new(trained.esn.clone())?;
-        let mut teacher = dagger.teacher.controller();
-        let mut sim = Simulation::with_config(&arena, dagger.seed.wrapping_add(1 + round as u64), dagger.sim);
-        aggregated.samples.reserve(dagger.steps);
-        for k in 0..dagger.steps {
-            let observation = sim.observe();
-            let fail = |who: &str, e: modrc_core::ControlError| {
-                ToolError::Simulation(format!("DAgger round {round}, step {k}: the {who} failed: {e}"))
-            };
-            let label = teacher.control(&observation).map_err(|e| fail("teacher", e))?;
-            let own = learner.control(&observation).map_err(|e| fail("learned module", e))?;
-            let executed = if f64::from(coin.next_unit()) < dagger.teacher_share { label } else { own };
-            let mut sample = sample_of(&sim.step(executed));
-            (sample.left_steps_s, sample.right_steps_s) = (label.left, label.right);
-            aggregated.samples.push(sample);
-        }
-        trained = train_module(kind, &aggregated, reservoir, options, progress)?;
+    Ok((resolve_arena(&dagger.arena)?, SplitMix64::new(mix64(dagger.seed ^ 0xDA66_E500))))
+}
+
+/// One round: [`DaggerOptions::steps`] control steps in `arena` driven by the teacher or the
+/// learner (drawn per step from `coin`), every row labelled with the teacher's command.
+fn learner_run(
+    arena: &Arena,
+    dagger: &DaggerOptions,
+    round: usize,
+    teacher: &mut dyn Controller,
+    learner: &mut dyn Controller,
+    coin: &mut SplitMix64,
+) -> Result<Dataset, ToolError> {
+    let mut sim = Simulation::with_config(arena, dagger.seed.wrapping_add(1 + round as u64), dagger.sim);
+    let mut run = Dataset { samples: Vec::with_capacity(dagger.steps) };
+    for k in 0..dagger.steps {
+        let observation = sim.observe();
+        let fail = |who: &str, e: modrc_core::ControlError| {
+            ToolError::Simulation(format!("DAgger round {round}, step {k}: the {who} failed: {e}"))
+        };
+        let label = teacher.control(&observation).map_err(|e| fail("teacher", e))?;
+        let own = learner.control(&observation).map_err(|e| fail("learner", e))?;
+        let executed = if f64::from(coin.next_unit()) < dagger.teacher_share { label } else { own };
+        let mut sample = sample_of(&sim.step(executed));
+        (sample.left_steps_s, sample.right_steps_s) = (label.left, label.right);
+        run.samples.push(sample);
     }
-    Ok((trained, aggregated))
+    Ok(run)
 }
 
 #[cfg(test)]
@@ -102,6 +158,7 @@ mod tests {
             steps: 500,
             arena: "oa-train".into(),
             teacher: OaTeacher::WallFollower,
+            switch: RedSwitchParams::DEFAULT,
             teacher_share: TEACHER_SHARE,
             sim: SimConfig::default(),
             seed: 9,

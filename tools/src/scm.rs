@@ -152,8 +152,10 @@ pub enum ScmData<'a> {
         /// The GS teacher's demonstration.
         gs: &'a Dataset,
     },
-    /// A demonstration of the switch itself ([`Construction::Demonstrated`]).
-    Switch(&'a Dataset),
+    /// Demonstrations of the switch itself ([`Construction::Demonstrated`]), one per episode:
+    /// the recording and, after DAgger ([`crate::dagger::train_scm_with_dagger`]), each of the
+    /// learner's runs. The reservoirs start from rest at each.
+    Switch(&'a [Dataset]),
 }
 
 /// The Fig. 7 choices.
@@ -299,7 +301,7 @@ pub fn train_scm(
 ) -> Result<ScmTrained, ToolError> {
     let def = reservoir.definition(ModuleKind::SwitchCombination)?;
     let (sequences, text) = match (scm.construction, data) {
-        (Construction::Demonstrated, ScmData::Switch(demo)) => {
+        (Construction::Demonstrated, ScmData::Switch(demos)) => {
             let layer = match (scm.speed_source, modules) {
                 (SpeedSource::Modules, Some(layer)) => layer,
                 (SpeedSource::Modules, None) => {
@@ -313,9 +315,16 @@ pub fn train_scm(
                     ))
                 }
             };
-            let sequence = demonstrated_sequence(demo, layer)?;
-            let text = format!("module=scm speed_source=modules construction=demonstrated rows={}", sequence.len());
-            (vec![sequence], text)
+            let sequences = demos.iter().map(|d| demonstrated_sequence(d, layer)).collect::<Result<Vec<_>, _>>()?;
+            if sequences.is_empty() {
+                return Err(ToolError::DatasetContent {
+                    what: "scm".into(),
+                    message: "no switch demonstration".into(),
+                });
+            }
+            let rows: Vec<String> = sequences.iter().map(|s| s.len().to_string()).collect();
+            let text = format!("module=scm speed_source=modules construction=demonstrated rows={}", rows.join("+"));
+            (sequences, text)
         }
         (Construction::Demonstrated, ScmData::Primitives { .. }) => {
             return Err(ToolError::Options(
@@ -540,10 +549,10 @@ mod tests {
         let primitives = ScmData::Primitives { oa: &oa_data, gs: &gs_data };
         let e = train(primitives, &demonstrated, Some(layer)).unwrap_err().to_string();
         assert!(e.contains("not on the OA and GS demonstrations"), "{e}");
-        let e = train(ScmData::Switch(&demo), &ScmOptions::default(), None).unwrap_err().to_string();
+        let e = train(ScmData::Switch(std::slice::from_ref(&demo)), &ScmOptions::default(), None).unwrap_err().to_string();
         assert!(e.contains("fig7 construction needs the OA and GS demonstrations"), "{e}");
         let by_teachers = ScmOptions { speed_source: SpeedSource::Teachers, ..demonstrated };
-        let e = train(ScmData::Switch(&demo), &by_teachers, Some(layer)).unwrap_err().to_string();
+        let e = train(ScmData::Switch(std::slice::from_ref(&demo)), &by_teachers, Some(layer)).unwrap_err().to_string();
         assert!(e.contains("use --speed-source modules"), "{e}");
         let swapped = FirstLayer { oa: &gs, gs: &oa };
         let e = demonstrated_sequence(&demo, swapped).unwrap_err().to_string();

@@ -1,7 +1,9 @@
-//! From nothing to trained modules: record both demonstrations, train OA and GS, then train the
-//! S&CM with one [`ScmVariant`] (the paper's Fig. 7 protocol or a variant of it). Calls the
-//! library behind `modrc record` and `modrc train`, never the binary.
+//! From nothing to trained modules: record the demonstrations, train OA (by the paper's recipe
+//! or the exploring one, [`OaRecipe`]) and GS, then train the S&CM with one [`ScmVariant`] (the
+//! paper's Fig. 7 protocol or a variant of it). Calls the library behind `modrc record` and
+//! `modrc train`, never the binary.
 
+use modrc_core::teacher::RedSwitchParams;
 use modrc_core::ModuleKind;
 use serde::Serialize;
 
@@ -10,7 +12,7 @@ use crate::dyn_esn::{DynEsn, DynHierarchy, DynModuleController};
 use crate::error::ToolError;
 use crate::progress::Progress;
 
-use crate::dagger::{train_with_dagger, DaggerOptions, TEACHER_SHARE};
+use crate::dagger::{train_scm_with_dagger, train_with_dagger, DaggerOptions, TEACHER_SHARE};
 use crate::record::{ActionNoise, OaTeacher, RecordOptions};
 use crate::scm::{train_scm, Construction, Fill, FirstLayer, ScmData, ScmOptions, SpeedSource};
 use crate::train::{train_module, ReservoirOverrides, Scheme, TrainOptions, TrainReport};
@@ -40,44 +42,119 @@ impl Sizes {
     pub const QUICK: Self = Self { oa_neurons: 100, gs_neurons: 80, scm_neurons: 150, oa_rows: 20_000, gs_rows: 8_000 };
 }
 
-/// The demonstrations.
+/// How the first layer's OA module is made.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum OaRecipe {
+    /// §IV-A: the `BraitenbergAvoidance` teacher, no bias, the paper's readout ([`train_first_layer`]).
+    #[default]
+    Paper,
+    /// The exploring recipe of `docs/oa-teacher.md` on [`EXPLORING_OA_TEACHER`]
+    /// ([`train_exploring_oa`]).
+    Exploring,
+}
+
+impl OaRecipe {
+    /// The name used in tables and `results.json`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Paper => "paper",
+            Self::Exploring => "exploring",
+        }
+    }
+
+    /// The OA teacher the recipe imitates.
+    pub fn teacher(self) -> OaTeacher {
+        match self {
+            Self::Paper => OaTeacher::default(),
+            Self::Exploring => EXPLORING_OA_TEACHER,
+        }
+    }
+}
+
+impl Serialize for OaRecipe {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.serialize_str(self.name())
+    }
+}
+
+/// The demonstrations of one OA teacher: its own and the switch teacher's over it.
 #[derive(Clone, Debug)]
-pub struct Demonstrations {
-    /// OA teacher in `oa-train`.
+pub struct OaDemonstrations {
+    /// The OA teacher in `oa-train`.
     pub oa: Dataset,
-    /// GS teacher in `gs-train`.
-    pub gs: Dataset,
-    /// The S&CM's own teacher ([`RedSwitch`](modrc_core::teacher::RedSwitch) over the OA teacher
+    /// The S&CM's own teacher ([`RedSwitch`](modrc_core::teacher::RedSwitch) over this OA teacher
     /// and the red seeker) in `scm-train`, as long as the OA demonstration; only the demonstrated
     /// construction uses it.
     pub switch: Dataset,
 }
 
-/// Records the three teachers in their training arenas (§IV, Fig. 4; `scm-train` is ours).
+/// The demonstrations.
+#[derive(Clone, Debug)]
+pub struct Demonstrations {
+    /// For [`OaRecipe::Paper`]: the default OA teacher, recorded as it drives.
+    pub paper: OaDemonstrations,
+    /// For [`OaRecipe::Exploring`]: [`EXPLORING_OA_TEACHER`] recorded with
+    /// [`ActionNoise::RECOVERY`] (the switch teacher over it without action noise).
+    pub exploring: OaDemonstrations,
+    /// GS teacher in `gs-train`.
+    pub gs: Dataset,
+}
+
+impl Demonstrations {
+    /// The demonstrations behind `recipe`.
+    pub fn of(&self, recipe: OaRecipe) -> &OaDemonstrations {
+        match recipe {
+            OaRecipe::Paper => &self.paper,
+            OaRecipe::Exploring => &self.exploring,
+        }
+    }
+}
+
+/// Records the teachers in their training arenas (§IV, Fig. 4; `scm-train` is ours), for both
+/// OA recipes.
 pub fn record_demonstrations(sizes: &Sizes, seed: u64, progress: &Progress) -> Result<Demonstrations, ToolError> {
     let oa = crate::record::record(ModuleKind::ObstacleAvoidance, "oa-train", sizes.oa_rows, seed, progress)?;
     let gs = crate::record::record(ModuleKind::GoalSeeking, "gs-train", sizes.gs_rows, seed, progress)?;
-    let switch = crate::record::record(ModuleKind::SwitchCombination, "scm-train", sizes.oa_rows, seed, progress)?;
-    Ok(Demonstrations { oa, gs, switch })
+    let switch = |teacher| {
+        let options = RecordOptions { oa_teacher: teacher, ..RecordOptions::default() };
+        crate::record::record_with(ModuleKind::SwitchCombination, "scm-train", sizes.oa_rows, seed, &options, progress)
+    };
+    let paper = OaDemonstrations { oa, switch: switch(OaRecipe::Paper.teacher())? };
+    let exploring = OaDemonstrations {
+        oa: record_exploring_oa(EXPLORING_OA_TEACHER, sizes, seed, progress)?,
+        switch: switch(EXPLORING_OA_TEACHER)?,
+    };
+    Ok(Demonstrations { paper, exploring, gs })
 }
 
-/// The exploring OA recipe of `docs/oa-teacher.md` (not the default): a memoryless `teacher`
-/// (`reproduce` uses [`EXPLORING_OA_TEACHER`]) recorded with [`ActionNoise::RECOVERY`] in
-/// `oa-train`, trained with a bias of [`EXPLORING_OA_BIAS`] on half the neurons and noise
+/// The exploring OA recipe's demonstration: `teacher` in `oa-train` with
+/// [`ActionNoise::RECOVERY`], labelled with the teacher's own commands.
+pub fn record_exploring_oa(
+    teacher: OaTeacher,
+    sizes: &Sizes,
+    seed: u64,
+    progress: &Progress,
+) -> Result<Dataset, ToolError> {
+    let options =
+        RecordOptions { oa_teacher: teacher, action_noise: ActionNoise::RECOVERY, ..RecordOptions::default() };
+    crate::record::record_with(ModuleKind::ObstacleAvoidance, "oa-train", sizes.oa_rows, seed, &options, progress)
+}
+
+/// The exploring OA recipe of `docs/oa-teacher.md`: a memoryless `teacher` (`reproduce` uses
+/// [`EXPLORING_OA_TEACHER`]) whose demonstration `data` was recorded by [`record_exploring_oa`],
+/// trained with a bias of [`EXPLORING_OA_BIAS`] on half the neurons and noise
 /// [`EXPLORING_OA_FEEDBACK_NOISE`] on `y_prev`, then [`EXPLORING_OA_DAGGER_ROUNDS`] rounds of
 /// DAgger in `oa-train` ([`crate::dagger`]), each as long as the demonstration, half of the steps
 /// driven by the teacher.
 pub fn train_exploring_oa(
     teacher: OaTeacher,
+    data: &Dataset,
     sizes: &Sizes,
     scheme: Scheme,
     seed: u64,
     progress: &Progress,
 ) -> Result<TrainedModule, ToolError> {
-    let options =
-        RecordOptions { oa_teacher: teacher, action_noise: ActionNoise::RECOVERY, ..RecordOptions::default() };
-    let kind = ModuleKind::ObstacleAvoidance;
-    let data = crate::record::record_with(kind, "oa-train", sizes.oa_rows, seed, &options, progress)?;
+    let sim = RecordOptions::default().sim;
     let over = ReservoirOverrides {
         neurons: Some(sizes.oa_neurons),
         bias: Some(EXPLORING_OA_BIAS),
@@ -92,11 +169,12 @@ pub fn train_exploring_oa(
         steps: sizes.oa_rows,
         arena: "oa-train".into(),
         teacher,
+        switch: modrc_core::teacher::RedSwitchParams::DEFAULT,
         teacher_share: TEACHER_SHARE,
-        sim: options.sim,
+        sim,
         seed,
     };
-    let (trained, _) = train_with_dagger(&data, &over, &fit, &dagger, progress)?;
+    let (trained, _) = train_with_dagger(data, &over, &fit, &dagger, progress)?;
     Ok(TrainedModule { esn: trained.esn, report: trained.report })
 }
 
@@ -131,7 +209,7 @@ pub fn train_first_layer(
 ) -> Result<(TrainedModule, TrainedModule), ToolError> {
     let options = TrainOptions { noise_seed: seed, ..TrainOptions::default() };
     let over = |n| ReservoirOverrides { neurons: Some(n), scheme, seed, ..ReservoirOverrides::default() };
-    let oa = train_module(ModuleKind::ObstacleAvoidance, &demos.oa, &over(sizes.oa_neurons), &options, progress)?;
+    let oa = train_module(ModuleKind::ObstacleAvoidance, &demos.paper.oa, &over(sizes.oa_neurons), &options, progress)?;
     let gs = train_module(ModuleKind::GoalSeeking, &demos.gs, &over(sizes.gs_neurons), &options, progress)?;
     Ok((TrainedModule { esn: oa.esn, report: oa.report }, TrainedModule { esn: gs.esn, report: gs.report }))
 }
@@ -151,6 +229,11 @@ pub struct ScmVariant {
     pub input_noise: f32,
     /// Whether the readout sees the 20 inputs directly.
     pub direct_inputs: bool,
+    /// The first layer's OA module (paper: [`OaRecipe::Paper`]).
+    pub oa_recipe: OaRecipe,
+    /// Rounds of DAgger in `scm-train` after training (demonstrated construction only; each as
+    /// long as the switch demonstration, half the steps driven by the switch teacher).
+    pub dagger_rounds: usize,
     /// S&CM neurons.
     pub neurons: u32,
     /// Fraction of each demonstration used (dataset length).
@@ -174,6 +257,8 @@ impl ScmVariant {
             feedback_noise: 0.0,
             input_noise: 0.0,
             direct_inputs: true,
+            oa_recipe: OaRecipe::Paper,
+            dagger_rounds: 0,
             neurons,
             data_fraction: 1.0,
             q15: false,
@@ -187,7 +272,8 @@ impl ScmVariant {
         let fill =
             if self.construction == Construction::Demonstrated { "none".to_string() } else { self.fill.to_string() };
         format!(
-            "fill={fill} speed_source={} feedback_noise={} input_noise={} direct_inputs={} neurons={} data={:.2} scheme={} construction={}",
+            "oa={} fill={fill} speed_source={} feedback_noise={} input_noise={} direct_inputs={} neurons={} data={:.2} scheme={} construction={} dagger={}",
+            self.oa_recipe.name(),
             if self.speeds_from_modules { "modules" } else { "teachers" },
             self.feedback_noise,
             self.input_noise,
@@ -195,7 +281,8 @@ impl ScmVariant {
             self.neurons,
             self.data_fraction,
             if self.q15 { "uniform-q15" } else { "normal-f32" },
-            self.construction.name()
+            self.construction.name(),
+            self.dagger_rounds
         )
     }
 }
@@ -218,7 +305,8 @@ fn head(data: &Dataset, fraction: f64) -> Dataset {
     Dataset { samples: data.samples[..n.min(data.len())].to_vec() }
 }
 
-/// Trains the S&CM on the Fig. 7 construction with `variant`.
+/// Trains the S&CM with `variant` on the demonstrations of its OA recipe; `oa` must be that
+/// recipe's module.
 pub fn train_scm_variant(
     demos: &Demonstrations,
     oa: &DynEsn,
@@ -229,7 +317,8 @@ pub fn train_scm_variant(
 ) -> Result<TrainedScm, ToolError> {
     let part =
         |data: &Dataset| if variant.data_fraction < 1.0 { head(data, variant.data_fraction) } else { data.clone() };
-    let (oa_data, gs_data, switch_data) = (part(&demos.oa), part(&demos.gs), part(&demos.switch));
+    let own = demos.of(variant.oa_recipe);
+    let (oa_data, gs_data, switch_data) = (part(&own.oa), part(&demos.gs), part(&own.switch));
     let scheme = if variant.q15 { Scheme::UniformQ15 } else { Scheme::NormalF32 };
     let over = ReservoirOverrides { neurons: Some(variant.neurons), scheme, seed, ..ReservoirOverrides::default() };
     let options = TrainOptions {
@@ -245,11 +334,33 @@ pub fn train_scm_variant(
         construction: variant.construction,
     };
     let layer = variant.speeds_from_modules.then_some(FirstLayer { oa, gs });
-    let data = match variant.construction {
-        Construction::Demonstrated => ScmData::Switch(&switch_data),
-        Construction::Fig7 | Construction::RedGated => ScmData::Primitives { oa: &oa_data, gs: &gs_data },
+    let t = match (variant.construction, variant.dagger_rounds, layer) {
+        (Construction::Demonstrated, 1.., Some(layer)) => {
+            let dagger = DaggerOptions {
+                iterations: variant.dagger_rounds,
+                steps: switch_data.len(),
+                arena: "scm-train".into(),
+                teacher: variant.oa_recipe.teacher(),
+                switch: RedSwitchParams::DEFAULT,
+                teacher_share: TEACHER_SHARE,
+                sim: RecordOptions::default().sim,
+                seed,
+            };
+            train_scm_with_dagger(&switch_data, &over, &options, &scm, layer, &dagger, progress)?.0
+        }
+        (_, 1.., _) => {
+            return Err(ToolError::Options(format!(
+                "S&CM variant {:?}: DAgger needs the demonstrated construction with module speeds",
+                variant.name
+            )))
+        }
+        (Construction::Demonstrated, 0, _) => {
+            train_scm(ScmData::Switch(std::slice::from_ref(&switch_data)), &over, &options, &scm, layer, progress)?
+        }
+        (Construction::Fig7 | Construction::RedGated, 0, _) => {
+            train_scm(ScmData::Primitives { oa: &oa_data, gs: &gs_data }, &over, &options, &scm, layer, progress)?
+        }
     };
-    let t = train_scm(data, &over, &options, &scm, layer, progress)?;
     Ok(TrainedScm {
         esn: t.trained.esn,
         report: t.trained.report,

@@ -5,6 +5,7 @@ use std::path::Path;
 
 use super::evaluate::ReachSummary;
 use super::metrics::RunMetrics;
+use super::pipeline::OaRecipe;
 use super::red_period::PhaseMetrics;
 use super::reproduce::{paper, time_pm, Results};
 use crate::report::{minutes_seconds, Markdown};
@@ -99,14 +100,18 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
     });
     image(&mut md, r, "fig5a_oa", "Fig. 5a");
 
-    md.heading(3, "The same with the exploring OA recipe (not the default)");
-    md.paragraph(
+    let shipped_layer = match r.default_variant.oa_recipe {
+        OaRecipe::Paper => "the paper's OA module above",
+        OaRecipe::Exploring => "this exploring OA module",
+    };
+    md.heading(3, "The same with the exploring OA recipe");
+    md.paragraph(&format!(
         "`WallFollower` as the teacher (memoryless, reacts late, follows walls on its left), recorded with action \
          noise σ = 60 steps/s (the labels stay the teacher's), trained with a bias of 1.0 on half the neurons and \
          noise 0.6 on `y_prev`, then two rounds of DAgger in the training arena (the module drives, half \
-         the steps the teacher does, the teacher labels; `docs/oa-teacher.md`). The rest of this report uses \
-         the default OA module above.",
-    );
+         the steps the teacher does, the teacher labels; `docs/oa-teacher.md`). The ablation below tries both \
+         first layers; the default hierarchy uses {shipped_layer}."
+    ));
     md.table(&FIG5A_COLUMNS, &fig5a_rows(&r.fig5a_exploring));
     let stalled = |runs: &[RunMetrics]| runs.iter().map(|m| m.stalled_steps).sum::<usize>();
     let distance = |runs: &[RunMetrics]| runs.iter().map(|m| m.distance_m).sum::<f64>();
@@ -155,14 +160,16 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
 
     md.heading(2, "Ablation of the S&CM's training choices");
     md.paragraph(&format!(
-        "Each variant is trained on the same demonstrations and first layer (S&CM at {} neurons unless named), then \
+        "Each variant is trained on the same demonstrations (S&CM at {} neurons unless named) over the paper's OA \
+         module, or over the exploring one where the name says so (with that recipe's demonstrations), then \
          run for {} seeds in the red-period arena ({} steps) and in scenarios 1 and 2 (until the first catch, at \
          most {}). Collisions and stalls are counted over all three. The score adds the success fractions (caught \
          in the red period, reached in scenario 1, reached in scenario 2, kept moving outside the red period) and \
          subtracts half the mean collisions per run and the fraction of runs with a stall, with the mean time to \
-         the target as a small tie-breaker. The risky configuration ({} steps, on after the catch) is shown but \
-         not scored: after the catch the hierarchy is left to the OA module in the pocket, and a score with it \
-         picked a construction that did worse in the red period at the shipped size (`docs/oa-teacher.md`).",
+         the target as a small tie-breaker. In the risky configuration ({} steps, on after the catch) the \
+         hierarchy must not stall, so the fraction of its runs that stall there is subtracted too; its catches \
+         there are shown but not scored (a score with them picked a construction that did worse in the red \
+         period at the shipped size, `docs/oa-teacher.md`).",
         r.scale.ablation_neurons,
         r.seeds,
         r.scale.red_period_steps,
@@ -274,8 +281,8 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
         ("RC method (default hierarchy), scenario 2", &t.rc_s2, Some(paper::RC_S2)),
         ("vector method (teachers), scenario 1", &t.vector_s1, Some(paper::VECTOR_S1)),
         ("vector method (teachers), scenario 2", &t.vector_s2, Some(paper::VECTOR_S2)),
-        ("vector method (learned modules), scenario 1", &t.vector_modules_s1, None),
-        ("vector method (learned modules), scenario 2", &t.vector_modules_s2, None),
+        ("vector method (the hierarchy's first layer), scenario 1", &t.vector_modules_s1, None),
+        ("vector method (the hierarchy's first layer), scenario 2", &t.vector_modules_s2, None),
         ("RC, paper's Fig. 7 protocol, scenario 1", &t.paper_protocol_s1, None),
         ("RC, paper's Fig. 7 protocol, scenario 2", &t.paper_protocol_s2, None),
     ] {
@@ -349,6 +356,15 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
         } else {
             "**Differs from the paper** (see the counts)."
         }
+    ));
+    let vm = &r.risky.vector_modules;
+    md.paragraph(&format!(
+        "The vector method over the default hierarchy's own first layer ({} OA module): stalled in {} runs ({} \
+         short of the target), caught the target in {}.",
+        r.default_variant.oa_recipe.name(),
+        vm.iter().filter(|m| m.stalled).count(),
+        short(vm),
+        vm.iter().filter(|m| m.catches > 0).count()
     ));
     image(&mut md, r, "fig10b_risky", "Fig. 10b");
 

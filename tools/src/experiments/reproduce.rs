@@ -26,7 +26,7 @@ use super::figures::{arena_scene, behaviour_trajectories, collision_points, fig9
 use super::metrics::RunMetrics;
 use super::pipeline::{
     hierarchy_agent, module_agent, record_demonstrations, train_exploring_oa, train_first_layer, train_scm_variant,
-    vector_modules_agent, ScmVariant, Sizes, TrainedScm, EXPLORING_OA_TEACHER,
+    vector_modules_agent, OaRecipe, ScmVariant, Sizes, TrainedScm, EXPLORING_OA_TEACHER,
 };
 use super::red_period::{red_period, PhaseMetrics};
 use super::stats::{SuccessRate, Summary};
@@ -58,12 +58,11 @@ pub struct ReproduceOptions {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, Serialize)]
 pub enum Ablation {
     /// The paper's protocol, Fig. 7 with fill 0, the red-gated variants and the demonstrated
-    /// switch (5 variants).
+    /// switch, the last two also over the exploring first layer (7 variants).
     Short,
     /// Also fill, speed source and y_prev noise one at a time, input noise, no direct inputs,
     /// half the data, half the neurons, the Q15 weight scheme and the demonstrated switch without
-    /// y_prev noise (16 variants; the paper-size
-    /// reproduction then takes 10–20 min on 2 cores).
+    /// y_prev noise (18 variants; the paper-size reproduction then takes 15–25 min on 2 cores).
     Full,
 }
 
@@ -197,8 +196,8 @@ pub struct AblationRow {
     pub scenario1: ReachSummary,
     /// Scenario 2 reach.
     pub scenario2: ReachSummary,
-    /// The risky configuration (Fig. 10b), run on after the catch: reported, not scored (see
-    /// `report.md`).
+    /// The risky configuration (Fig. 10b), run on after the catch: its stalled runs are scored,
+    /// its catches are not (see `report.md`).
     pub risky: ReachSummary,
     /// Score used to pick the default (higher is better).
     pub score: f64,
@@ -267,9 +266,9 @@ pub struct Table1 {
     pub vector_s1: ReachSummary,
     /// Vector method over the teachers, scenario 2.
     pub vector_s2: ReachSummary,
-    /// Vector method over the learned modules, scenario 1.
+    /// Vector method over the default hierarchy's first layer, scenario 1.
     pub vector_modules_s1: ReachSummary,
-    /// Vector method over the learned modules, scenario 2.
+    /// Vector method over the default hierarchy's first layer, scenario 2.
     pub vector_modules_s2: ReachSummary,
     /// The paper's hierarchy protocol, scenario 1.
     pub paper_protocol_s1: ReachSummary,
@@ -282,8 +281,10 @@ pub struct Table1 {
 pub struct Risky {
     /// Default hierarchy.
     pub rc: Vec<RunMetrics>,
-    /// Vector method over the teachers.
+    /// Vector method over the teachers (the paper's baseline).
     pub vector: Vec<RunMetrics>,
+    /// Vector method over the default hierarchy's own first layer.
+    pub vector_modules: Vec<RunMetrics>,
 }
 
 /// The ablation's variants around the paper's protocol: the short list, or the full one (fill,
@@ -306,6 +307,27 @@ pub fn ablation_variants(neurons: u32, list: Ablation) -> Vec<ScmVariant> {
         x.speeds_from_modules = true;
         x.feedback_noise = 0.1;
     };
+    // The same two constructions over the exploring first layer.
+    let exploring = [
+        v(EXPLORING_DEMONSTRATED, &|x| {
+            demonstrated(x);
+            x.oa_recipe = OaRecipe::Exploring;
+        }),
+        v("exploring OA, demonstrated switch + 2 DAgger rounds", &|x| {
+            demonstrated(x);
+            x.oa_recipe = OaRecipe::Exploring;
+            x.dagger_rounds = 2;
+        }),
+        v("exploring OA, demonstrated switch + 4 DAgger rounds", &|x| {
+            demonstrated(x);
+            x.oa_recipe = OaRecipe::Exploring;
+            x.dagger_rounds = 4;
+        }),
+        v("exploring OA, red-gated, fill 0, module speeds, y_prev noise 0.1", &|x| {
+            best_guess(x);
+            x.oa_recipe = OaRecipe::Exploring;
+        }),
+    ];
     if list == Ablation::Short {
         return vec![
             paper.clone(),
@@ -316,7 +338,10 @@ pub fn ablation_variants(neurons: u32, list: Ablation) -> Vec<ScmVariant> {
             v("red-gated, fill 0, module speeds, y_prev noise 0.1", &best_guess),
             v("red-gated, fill 1, teacher speeds", &|x| x.construction = Construction::RedGated),
             v(DEMONSTRATED, &demonstrated),
-        ];
+        ]
+        .into_iter()
+        .chain(exploring)
+        .collect();
     }
     vec![
         paper.clone(),
@@ -365,11 +390,21 @@ pub fn ablation_variants(neurons: u32, list: Ablation) -> Vec<ScmVariant> {
             demonstrated(x);
             x.feedback_noise = 0.0;
         }),
+        v("demonstrated switch + 2 DAgger rounds", &|x| {
+            demonstrated(x);
+            x.dagger_rounds = 2;
+        }),
     ]
+    .into_iter()
+    .chain(exploring)
+    .collect()
 }
 
 /// The ablation's demonstrated-switch variant (`RedSwitch` in `scm-train`, module speeds).
 const DEMONSTRATED: &str = "demonstrated switch, module speeds, y_prev noise 0.1";
+
+/// The demonstrated switch over the exploring first layer (`RedSwitch` over the wall follower).
+const EXPLORING_DEMONSTRATED: &str = "exploring OA, demonstrated switch, module speeds, y_prev noise 0.1";
 
 fn seeds(count: usize) -> Vec<u64> {
     (0..count as u64).collect()
@@ -423,6 +458,8 @@ fn score(row: &AblationRow) -> f64 {
     row.caught.fraction() + row.scenario1.success.fraction() + row.scenario2.success.fraction() + row.keeps_moving.fraction()
         - 0.5 * collision_rate
         - row.stalled_runs as f64 / runs
+        // The hierarchy must not stall in the risky configuration (its catches there are not scored).
+        - row.risky.stalled_runs as f64 / row.risky.success.trials.max(1) as f64
         // Faster is better, a small tie-breaker (at most 0.1).
         - 0.1 * ((finite_or(row.scenario1.time_s.mean, 1000.0) + finite_or(row.scenario2.time_s.mean, 1000.0)) / 2000.0)
             .clamp(0.0, 1.0)
@@ -529,7 +566,18 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
     let fig5a: Vec<RunMetrics> = runs.iter().map(|e| RunMetrics::of(e, "learned OA")).collect();
     fig5a_scene(&mut ctx, &runs, "Fig. 5a: learned OA network, unseen room, 4000 steps from 4 starts", "fig5a_oa")?;
     note("Fig. 5a with the exploring OA recipe (wall follower, action and y_prev noise, DAgger)");
-    let exploring = train_exploring_oa(EXPLORING_OA_TEACHER, &sizes, Scheme::NormalF32, options.seed, progress)?;
+    let exploring = train_exploring_oa(
+        EXPLORING_OA_TEACHER,
+        &demos.exploring.oa,
+        &sizes,
+        Scheme::NormalF32,
+        options.seed,
+        progress,
+    )?;
+    let oa_of = |recipe: OaRecipe| match recipe {
+        OaRecipe::Paper => &oa.esn,
+        OaRecipe::Exploring => &exploring.esn,
+    };
     training.push(TrainingSummary::of("oa (exploring recipe)", sizes.oa_neurons as usize, &exploring.report));
     let runs = fig5a_runs(&exploring.esn)?;
     let fig5a_exploring: Vec<RunMetrics> = runs.iter().map(|e| RunMetrics::of(e, "learned OA, exploring")).collect();
@@ -565,8 +613,9 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
     let mut ablation = Vec::new();
     for v in &variants {
         note(&format!("ablation: {} ({})", v.name, v.describe()));
-        let scm = train_scm_variant(&demos, &oa.esn, &gs.esn, v, options.seed, &Progress::hidden())?;
-        ablation.push(evaluate_variant(v, &scm, &oa.esn, &gs.esn, &scale, &seed_list, progress)?);
+        let layer_oa = oa_of(v.oa_recipe);
+        let scm = train_scm_variant(&demos, layer_oa, &gs.esn, v, options.seed, &Progress::hidden())?;
+        ablation.push(evaluate_variant(v, &scm, layer_oa, &gs.esn, &scale, &seed_list, progress)?);
     }
     let best = ablation
         .iter()
@@ -596,12 +645,13 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
         ..construction(&best)
     };
     note(&format!("default hierarchy: {} at {} neurons", default_variant.name, default_variant.neurons));
-    let default_scm = train_scm_variant(&demos, &oa.esn, &gs.esn, &default_variant, options.seed, progress)?;
+    let shipped_oa = oa_of(default_variant.oa_recipe);
+    let default_scm = train_scm_variant(&demos, shipped_oa, &gs.esn, &default_variant, options.seed, progress)?;
     training.push(TrainingSummary {
         module: "scm (default)".into(),
         ..TrainingSummary::of_scm(&default_scm, default_variant.neurons as usize)
     });
-    let rc = hierarchy_agent(&oa.esn, &gs.esn, &default_scm.esn, options.seed)?;
+    let rc = hierarchy_agent(shipped_oa, &gs.esn, &default_scm.esn, options.seed)?;
 
     // 5. Fig. 8/9.
     note("Fig. 8/9");
@@ -631,7 +681,7 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
     let stop = Stop { max_steps: scale.reach_limit_steps, after_catches: Some(1) };
     let limit_s = scale.reach_limit_steps as f64 * 0.064;
     let vector = vector_teachers(OaTeacher::default());
-    let vector_mod = vector_modules_agent(&oa.esn, &gs.esn)?;
+    let vector_mod = vector_modules_agent(shipped_oa, &gs.esn)?;
     let s1 = arena("scenario1")?;
     let s2 = arena("scenario2")?;
     let reach = |a: &modrc_sim::Arena, agent: &Agent, label: &str| -> Result<ReachSummary, ToolError> {
@@ -666,6 +716,15 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
     let risky = Risky {
         rc: sweep(&risky_arena, &rc, &seed_list, &PERTURBATION, risky_stop, progress, "risky: RC")?,
         vector: sweep(&risky_arena, &vector, &seed_list, &PERTURBATION, risky_stop, progress, "risky: vector")?,
+        vector_modules: sweep(
+            &risky_arena,
+            &vector_mod,
+            &seed_list,
+            &PERTURBATION,
+            risky_stop,
+            progress,
+            "risky: vector (modules)",
+        )?,
     };
     let mut scene = arena_scene(&risky_arena, "Fig. 10b: risky configuration, RC (gray) vs vector method (black)");
     let e_rc = run_seeded(&risky_arena, &rc, 0, &Perturbation::NONE, risky_stop)?;
@@ -734,6 +793,7 @@ mod tests {
         assert!(differs(&|v| v.neurons != paper.neurons));
         assert!(differs(&|v| v.data_fraction != paper.data_fraction));
         assert!(differs(&|v| v.q15 != paper.q15));
+        assert!(differs(&|v| v.oa_recipe != paper.oa_recipe));
         let mut names: Vec<_> = full.iter().map(|v| v.name.as_str()).collect();
         names.sort_unstable();
         names.dedup();
