@@ -7,6 +7,8 @@ use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 use clap::Parser;
+use modrc_core::ModuleKind;
+use modrc_tools::DynEsn;
 use serde_json::Value;
 
 struct Run {
@@ -75,6 +77,15 @@ fn writes_results_report_and_valid_plots() {
             Some("svg") => svg_is_well_formed(&path),
             other => panic!("unexpected plot type {other:?}"),
         }
+    }
+    let blobs: Vec<&str> =
+        r.results["blobs"].as_array().expect("blob list").iter().filter_map(|b| b.as_str()).collect();
+    assert_eq!(blobs, ["oa.blob", "gs.blob", "scm.blob"]);
+    for (blob, kind) in
+        blobs.iter().zip([ModuleKind::ObstacleAvoidance, ModuleKind::GoalSeeking, ModuleKind::SwitchCombination])
+    {
+        let bytes = std::fs::read(r.dir.join(blob)).unwrap();
+        DynEsn::from_blob_kind(&bytes, kind).unwrap_or_else(|e| panic!("{blob}: {e}"));
     }
     let report = std::fs::read_to_string(r.dir.join("report.md")).unwrap();
     for heading in
@@ -208,9 +219,16 @@ fn the_ablation_runs_every_variant_everywhere_and_ships_the_best_construction() 
     }
     let best = rows.iter().max_by(|a, b| f(a, &["score"]).total_cmp(&f(b, &["score"]))).unwrap();
     let shipped = &r["default_variant"];
-    for choice in
-        ["oa_recipe", "construction", "fill", "speeds_from_modules", "feedback_noise", "input_noise", "direct_inputs"]
-    {
+    for choice in [
+        "oa_recipe",
+        "dagger_rounds",
+        "construction",
+        "fill",
+        "speeds_from_modules",
+        "feedback_noise",
+        "input_noise",
+        "direct_inputs",
+    ] {
         assert_eq!(shipped[choice], best["variant"][choice], "the default takes the best row's {choice}");
     }
 }

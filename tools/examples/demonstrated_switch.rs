@@ -134,7 +134,10 @@ fn demonstrated_scm(layer: &Candidate, neurons: u32, seed: u64, quiet: &Progress
     let reservoir = ReservoirOverrides { neurons: Some(neurons), seed, ..ReservoirOverrides::default() };
     let fit = TrainOptions { feedback_noise: 0.1, noise_seed: seed, ..TrainOptions::default() };
     let modules = FirstLayer { oa: &layer.oa, gs: &layer.gs };
-    train_scm(ScmData::Switch(std::slice::from_ref(&demo)), &reservoir, &fit, &scm, Some(modules), quiet).expect("trainable").trained.esn
+    train_scm(ScmData::Switch(std::slice::from_ref(&demo)), &reservoir, &fit, &scm, Some(modules), quiet)
+        .expect("trainable")
+        .trained
+        .esn
 }
 
 fn main() {

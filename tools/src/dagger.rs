@@ -176,4 +176,54 @@ mod tests {
         let err = train_with_dagger(&data, &reservoir, &fit, &bad, &p).unwrap_err();
         assert!(err.to_string().contains("teacher share"), "{err}");
     }
+
+    #[test]
+    fn the_scm_rounds_add_the_hierarchys_runs_labelled_by_the_switch_teacher() {
+        use crate::scm::{Construction, SpeedSource};
+        let p = Progress::hidden();
+        let small = |n, seed| ReservoirOverrides { neurons: Some(n), seed, ..ReservoirOverrides::default() };
+        let fit = TrainOptions::default();
+        let record = |kind, arena, steps| {
+            let options = RecordOptions { oa_teacher: OaTeacher::WallFollower, ..RecordOptions::default() };
+            record_with(kind, arena, steps, 2, &options, &p).unwrap()
+        };
+        let oa_data = record(ModuleKind::ObstacleAvoidance, "oa-train", 800);
+        let oa = train_module(ModuleKind::ObstacleAvoidance, &oa_data, &small(30, 1), &fit, &p).unwrap().esn;
+        let gs_data = record(ModuleKind::GoalSeeking, "gs-train", 800);
+        let gs = train_module(ModuleKind::GoalSeeking, &gs_data, &small(30, 2), &fit, &p).unwrap().esn;
+        let demo = record(ModuleKind::SwitchCombination, "scm-train", 3000);
+        let scm = ScmOptions {
+            speed_source: SpeedSource::Modules,
+            construction: Construction::Demonstrated,
+            ..ScmOptions::default()
+        };
+        let dagger = DaggerOptions {
+            iterations: 2,
+            steps: 3000,
+            arena: "scm-train".into(),
+            teacher: OaTeacher::WallFollower,
+            switch: RedSwitchParams::DEFAULT,
+            teacher_share: TEACHER_SHARE,
+            sim: SimConfig::default(),
+            seed: 5,
+        };
+        let layer = FirstLayer { oa: &oa, gs: &gs };
+        let train = |d: &DaggerOptions| train_scm_with_dagger(&demo, &small(40, 3), &fit, &scm, layer, d, &p);
+        let (trained, episodes) = train(&dagger).unwrap();
+        assert_eq!(episodes.len(), 3, "the demonstration and one run per round");
+        assert_eq!(episodes[0].samples, demo.samples, "the demonstration comes first, unchanged");
+        for run in &episodes[1..] {
+            assert_eq!(run.len(), 3000);
+            let mut teacher = RedSwitch::new(OaTeacher::WallFollower.controller(), RedSeeker::default(), dagger.switch);
+            assert_labelled_by(&run.samples, &mut teacher);
+            assert!(run.samples.iter().any(|s| s.camera.iter().any(|&c| c > 0.0)), "the red period is in each run");
+        }
+        assert_ne!(episodes[1].samples, episodes[2].samples, "each round drives a new S&CM");
+        let (again, _) = train(&dagger).unwrap();
+        assert_eq!(trained.trained.esn.to_blob(), again.trained.esn.to_blob(), "seeded: the same bits");
+        let plain = train_scm(ScmData::Switch(std::slice::from_ref(&demo)), &small(40, 3), &fit, &scm, Some(layer), &p);
+        assert_ne!(plain.unwrap().trained.esn.to_blob(), trained.trained.esn.to_blob(), "the rounds change the S&CM");
+        let err = train(&DaggerOptions { teacher_share: f64::NAN, ..dagger }).unwrap_err();
+        assert!(err.to_string().contains("teacher share"), "{err}");
+    }
 }

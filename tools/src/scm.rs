@@ -549,7 +549,8 @@ mod tests {
         let primitives = ScmData::Primitives { oa: &oa_data, gs: &gs_data };
         let e = train(primitives, &demonstrated, Some(layer)).unwrap_err().to_string();
         assert!(e.contains("not on the OA and GS demonstrations"), "{e}");
-        let e = train(ScmData::Switch(std::slice::from_ref(&demo)), &ScmOptions::default(), None).unwrap_err().to_string();
+        let e =
+            train(ScmData::Switch(std::slice::from_ref(&demo)), &ScmOptions::default(), None).unwrap_err().to_string();
         assert!(e.contains("fig7 construction needs the OA and GS demonstrations"), "{e}");
         let by_teachers = ScmOptions { speed_source: SpeedSource::Teachers, ..demonstrated };
         let e = train(ScmData::Switch(std::slice::from_ref(&demo)), &by_teachers, Some(layer)).unwrap_err().to_string();

@@ -369,7 +369,14 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
     image(&mut md, r, "fig10b_risky", "Fig. 10b");
 
     md.heading(2, "Files");
-    md.bullets(&["`results.json` — every number above, machine-readable".to_string()]);
+    md.bullets(&[
+        "`results.json` — every number above, machine-readable".to_string(),
+        format!(
+            "{} — the default hierarchy's weights (`modrc run --controller hierarchy --oa-blob oa.blob --gs-blob \
+             gs.blob --scm-blob scm.blob`, or the firmware)",
+            r.blobs.iter().map(|b| format!("`{b}`")).collect::<Vec<_>>().join(", ")
+        ),
+    ]);
     md.bullets(&r.plots.iter().map(|p| format!("`{p}`")).collect::<Vec<_>>());
     md.write(path)
 }

@@ -240,6 +240,9 @@ pub struct Results {
     pub risky: Risky,
     /// Every plot written (relative to the output directory).
     pub plots: Vec<String>,
+    /// The default hierarchy's weight blobs, OA, GS and S&CM (relative to the output directory),
+    /// for `modrc run --controller hierarchy` and the firmware.
+    pub blobs: Vec<String>,
     /// Wall-clock seconds of the whole reproduction.
     pub wall_clock_s: f64,
 }
@@ -652,6 +655,11 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
         ..TrainingSummary::of_scm(&default_scm, default_variant.neurons as usize)
     });
     let rc = hierarchy_agent(shipped_oa, &gs.esn, &default_scm.esn, options.seed)?;
+    let mut blobs = Vec::new();
+    for (name, esn) in [("oa.blob", shipped_oa), ("gs.blob", &gs.esn), ("scm.blob", &default_scm.esn)] {
+        crate::atomic::write_bytes(&options.out.join(name), &esn.to_blob())?;
+        blobs.push(name.to_string());
+    }
 
     // 5. Fig. 8/9.
     note("Fig. 8/9");
@@ -755,6 +763,7 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
         table1,
         risky,
         plots: ctx.plots.clone(),
+        blobs,
         wall_clock_s: started.elapsed().as_secs_f64(),
     };
     write_json(&options.out.join("results.json"), &results)
