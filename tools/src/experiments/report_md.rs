@@ -7,7 +7,7 @@ use super::evaluate::ReachSummary;
 use super::metrics::RunMetrics;
 use super::pipeline::OaRecipe;
 use super::red_period::PhaseMetrics;
-use super::reproduce::{paper, time_pm, Results};
+use super::reproduce::{paper, time_pm, AblationRow, Results};
 use crate::report::{minutes_seconds, Markdown};
 
 fn reach_cells(r: &ReachSummary) -> Vec<String> {
@@ -176,59 +176,25 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
         minutes_seconds(r.scale.ablation_limit_steps as f64 * 0.064),
         r.scale.risky_steps
     ));
-    let rows: Vec<Vec<String>> = r
-        .ablation
-        .iter()
-        .map(|a| {
-            vec![
-                a.variant.name.clone(),
-                a.training.nrmse_free_run.to_string().chars().take(6).collect(),
-                if a.training.degenerate == Some(true) { "yes".into() } else { "no".into() },
-                a.catches.display(1),
-                a.caught.display(),
-                a.steps_to_first_catch.display(0),
-                a.keeps_moving.display(),
-                a.spinning_steps.display(0),
-                a.collisions.display(2),
-                a.stalled_runs.to_string(),
-                a.scenario1.success.display(),
-                time_pm(&a.scenario1.time_s),
-                a.scenario2.success.display(),
-                time_pm(&a.scenario2.time_s),
-                a.risky.success.display(),
-                a.risky.stalled_runs.to_string(),
-                format!("{:.2}", a.score),
-            ]
-        })
-        .collect();
-    md.table(
-        &[
-            "variant",
-            "free-run NRMSE",
-            "degenerate",
-            "catches (red period)",
-            "runs with a catch",
-            "steps to 1st catch",
-            "keeps moving",
-            "spinning steps",
-            "collisions/run",
-            "stalled runs",
-            "scenario 1 reached",
-            "s1 time",
-            "scenario 2 reached",
-            "s2 time",
-            "risky: caught",
-            "risky: stalled",
-            "score",
-        ],
-        &rows,
-    );
-    let best = r.ablation.iter().max_by(|a, b| a.score.partial_cmp(&b.score).unwrap_or(std::cmp::Ordering::Equal));
+    ablation_table(&mut md, &r.ablation);
+    if !r.final_round.is_empty() {
+        md.heading(3, "Final round at the shipped size");
+        md.paragraph(&format!(
+            "The ablation's {} best constructions by score, retrained at {} S&CM neurons with all of the data and \
+             N(0, 1) weights, run and scored the same way; the best of them ships. (At the ablation's size the \
+             ranking does not carry over reliably; `docs/oa-teacher.md`.)",
+            r.final_round.len(),
+            r.default_variant.neurons
+        ));
+        ablation_table(&mut md, &r.final_round);
+    }
+    let scored = if r.final_round.is_empty() { &r.ablation } else { &r.final_round };
+    let best = scored.iter().max_by(|a, b| a.score.total_cmp(&b.score));
     if let Some(b) = best {
         md.paragraph(&format!(
-            "**Default hierarchy**: `{}` ({}), the construction of the highest score{}; retrained with {} S&CM \
-             neurons, all of the data and N(0, 1) weights for the results below (the ablation chooses how the \
-             S&CM is trained, not its size or weights). The best row caught a target in the red period in {} of \
+            "**Default hierarchy**: `{}` ({}), the highest-scoring construction (of the final round, where there is one){}; \
+             trained with {} S&CM neurons, all of the data and N(0, 1) weights for the results below (the ablation chooses how the \
+             S&CM is trained, not its size or weights). That row caught a target in the red period in {} of \
              the runs, reached the target in scenario 1 in {} and in scenario 2 in {}, caught it in the risky \
              configuration in {} ({} runs stalled there), and kept moving outside the red period in {}.",
             r.default_variant.name,
@@ -379,6 +345,56 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
     ]);
     md.bullets(&r.plots.iter().map(|p| format!("`{p}`")).collect::<Vec<_>>());
     md.write(path)
+}
+
+/// One row per ablation variant.
+fn ablation_table(md: &mut Markdown, rows_in: &[AblationRow]) {
+    let rows: Vec<Vec<String>> = rows_in
+        .iter()
+        .map(|a| {
+            vec![
+                a.variant.name.clone(),
+                a.training.nrmse_free_run.to_string().chars().take(6).collect(),
+                if a.training.degenerate == Some(true) { "yes".into() } else { "no".into() },
+                a.catches.display(1),
+                a.caught.display(),
+                a.steps_to_first_catch.display(0),
+                a.keeps_moving.display(),
+                a.spinning_steps.display(0),
+                a.collisions.display(2),
+                a.stalled_runs.to_string(),
+                a.scenario1.success.display(),
+                time_pm(&a.scenario1.time_s),
+                a.scenario2.success.display(),
+                time_pm(&a.scenario2.time_s),
+                a.risky.success.display(),
+                a.risky.stalled_runs.to_string(),
+                format!("{:.2}", a.score),
+            ]
+        })
+        .collect();
+    md.table(
+        &[
+            "variant",
+            "free-run NRMSE",
+            "degenerate",
+            "catches (red period)",
+            "runs with a catch",
+            "steps to 1st catch",
+            "keeps moving",
+            "spinning steps",
+            "collisions/run",
+            "stalled runs",
+            "scenario 1 reached",
+            "s1 time",
+            "scenario 2 reached",
+            "s2 time",
+            "risky: caught",
+            "risky: stalled",
+            "score",
+        ],
+        &rows,
+    );
 }
 
 const FIG5A_COLUMNS: [&str; 6] = ["start", "steps", "collisions", "distance (m)", "stalled steps", "spinning steps"];

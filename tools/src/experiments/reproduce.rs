@@ -228,7 +228,10 @@ pub struct Results {
     pub ablation_list: Ablation,
     /// The ablation, one row per variant.
     pub ablation: Vec<AblationRow>,
-    /// Name of the default variant (the ablation's best).
+    /// The ablation's best constructions rerun at the shipped S&CM size (empty when the ablation
+    /// ran at that size).
+    pub final_round: Vec<AblationRow>,
+    /// The default variant: the final round's best, else the ablation's.
     pub default_variant: ScmVariant,
     /// Fig. 8/9: the default hierarchy in the red-period arena (seed 0).
     pub fig8: PhaseMetrics,
@@ -402,6 +405,11 @@ pub fn ablation_variants(neurons: u32, list: Ablation) -> Vec<ScmVariant> {
     .chain(exploring)
     .collect()
 }
+
+/// How many of the ablation's best constructions are rerun at the shipped S&CM size when the
+/// ablation ran below it. At paper size the 300-neuron ranking did not carry over to 1200
+/// neurons (seed 1: the best row caught in 17/20 red periods at 300 neurons, in 6/20 at 1200).
+pub const FINALISTS: usize = 4;
 
 /// The ablation's demonstrated-switch variant (`RedSwitch` in `scm-train`, module speeds).
 const DEMONSTRATED: &str = "demonstrated switch, module speeds, y_prev noise 0.1";
@@ -620,11 +628,6 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
         let scm = train_scm_variant(&demos, layer_oa, &gs.esn, v, options.seed, &Progress::hidden())?;
         ablation.push(evaluate_variant(v, &scm, layer_oa, &gs.esn, &scale, &seed_list, progress)?);
     }
-    let best = ablation
-        .iter()
-        .max_by(|a, b| a.score.partial_cmp(&b.score).unwrap_or(std::cmp::Ordering::Equal))
-        .map(|r| r.variant.clone())
-        .unwrap_or_else(|| paper_variant.clone());
     // The ablation chooses how the S&CM is trained; the shipped hierarchy keeps the paper's size,
     // all of the data and the paper's N(0, 1) weights, whichever of those variants scored best.
     let construction = |v: &ScmVariant| ScmVariant {
@@ -634,22 +637,57 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
         q15: false,
         ..v.clone()
     };
-    let default_variant = ScmVariant {
-        // Named after the listed variant with this construction at the ablation's own size and data.
-        name: variants
+    // Named after the listed variant with this construction at the ablation's own size and data.
+    let shipped_name = |v: &ScmVariant| {
+        variants
             .iter()
-            .find(|v| {
-                v.neurons == scale.ablation_neurons
-                    && v.data_fraction == 1.0
-                    && !v.q15
-                    && construction(v) == construction(&best)
+            .find(|w| {
+                w.neurons == scale.ablation_neurons
+                    && w.data_fraction == 1.0
+                    && !w.q15
+                    && construction(w) == construction(v)
             })
-            .map_or_else(|| best.name.clone(), |v| v.name.clone()),
-        ..construction(&best)
+            .map_or_else(|| v.name.clone(), |w| w.name.clone())
+    };
+    let mut ranked: Vec<&AblationRow> = ablation.iter().collect();
+    ranked.sort_by(|a, b| b.score.total_cmp(&a.score));
+    // Below the shipped size the ablation ranks the constructions but does not predict them, so
+    // the best few are rerun at the shipped size; at quick size its best row is already final.
+    let rerun = scale.ablation_neurons != sizes.scm_neurons;
+    let mut finalists: Vec<ScmVariant> = Vec::new();
+    for row in ranked {
+        let v = ScmVariant { name: shipped_name(&row.variant), ..construction(&row.variant) };
+        if finalists.len() < if rerun { FINALISTS } else { 1 } && !finalists.contains(&v) {
+            finalists.push(v);
+        }
+    }
+    let mut final_round = Vec::new();
+    let mut shipped: Option<(ScmVariant, TrainedScm, f64)> = None;
+    for v in finalists {
+        note(&format!("final round: {} at {} neurons", v.name, v.neurons));
+        let layer_oa = oa_of(v.oa_recipe);
+        let scm = train_scm_variant(&demos, layer_oa, &gs.esn, &v, options.seed, progress)?;
+        let score = if rerun {
+            let row = evaluate_variant(&v, &scm, layer_oa, &gs.esn, &scale, &seed_list, progress)?;
+            final_round.push(row.clone());
+            row.score
+        } else {
+            0.0
+        };
+        if shipped.as_ref().is_none_or(|(_, _, best)| score > *best) {
+            shipped = Some((v, scm, score));
+        }
+    }
+    let (default_variant, default_scm) = match shipped {
+        Some((v, scm, _)) => (v, scm),
+        None => {
+            let v = ScmVariant { name: paper_variant.name.clone(), ..construction(&paper_variant) };
+            let scm = train_scm_variant(&demos, &oa.esn, &gs.esn, &v, options.seed, progress)?;
+            (v, scm)
+        }
     };
     note(&format!("default hierarchy: {} at {} neurons", default_variant.name, default_variant.neurons));
     let shipped_oa = oa_of(default_variant.oa_recipe);
-    let default_scm = train_scm_variant(&demos, shipped_oa, &gs.esn, &default_variant, options.seed, progress)?;
     training.push(TrainingSummary {
         module: "scm (default)".into(),
         ..TrainingSummary::of_scm(&default_scm, default_variant.neurons as usize)
@@ -757,6 +795,7 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
         paper_protocol,
         ablation_list: options.ablation,
         ablation,
+        final_round,
         default_variant,
         fig8,
         red_period_over_seeds,
