@@ -10,7 +10,7 @@ use modrc_core::teacher::RedSwitchParams;
 use modrc_core::ModuleKind;
 
 use crate::atomic::{read_bytes, write_bytes};
-use crate::dagger::{train_with_dagger, DaggerOptions, TEACHER_SHARE};
+use crate::dagger::{train_scm_with_dagger, train_with_dagger, DaggerOptions, TEACHER_SHARE};
 use crate::dataset::Dataset;
 use crate::dyn_esn::DynEsn;
 use crate::error::ToolError;
@@ -233,12 +233,13 @@ pub struct DaggerArgs {
     /// Rounds of: the module drives, the teacher labels what it meets, retrain (0 = none).
     #[arg(long, default_value_t = 0)]
     pub dagger: usize,
-    /// The teacher that labels the module's runs; must be the one that recorded `--data`.
+    /// The teacher that labels the module's runs; must be the one that recorded `--data` (for
+    /// `train scm`, the OA teacher under the switch teacher of `record scm --teacher`).
     #[arg(long, value_enum)]
     pub teacher: Option<OaTeacher>,
-    /// Arena of the module's runs (default: oa-train, the training arena).
-    #[arg(long, default_value = "oa-train")]
-    pub dagger_arena: String,
+    /// Arena of the module's runs (default: the training arena, oa-train or scm-train).
+    #[arg(long)]
+    pub dagger_arena: Option<String>,
     /// Control steps per round (default: as many as the dataset has).
     #[arg(long)]
     pub dagger_steps: Option<usize>,
@@ -284,6 +285,14 @@ pub struct ScmArgs {
     /// Readout fit.
     #[command(flatten)]
     pub fit: FitArgs,
+
+    /// DAgger for the demonstrated construction: the hierarchy drives, the switch teacher labels.
+    #[command(flatten)]
+    pub dagger: DaggerArgs,
+
+    /// With `--dagger`: the switch teacher's search share, as given to `record scm` (0..1).
+    #[arg(long)]
+    pub search_share: Option<f32>,
 }
 
 /// `modrc predict`.
@@ -469,9 +478,9 @@ fn train_single(kind: ModuleKind, args: &ModuleArgs, progress: &Progress) -> Res
         let dagger = DaggerOptions {
             iterations: args.dagger.dagger,
             steps: args.dagger.dagger_steps.unwrap_or(data.len()),
-            arena: args.dagger.dagger_arena.clone(),
+            arena: args.dagger.dagger_arena.clone().unwrap_or_else(|| "oa-train".into()),
             teacher,
-            switch: modrc_core::teacher::RedSwitchParams::DEFAULT,
+            switch: RedSwitchParams::DEFAULT,
             teacher_share: args.dagger.dagger_share,
             sim: modrc_sim::SimConfig::default(),
             seed: args.reservoir.seed,
@@ -507,6 +516,26 @@ fn train_switch(args: &ScmArgs, progress: &Progress) -> Result<(), ToolError> {
     } else if args.demo.is_some() {
         return Err(ToolError::Options("--demo is the switch demonstration of --construction demonstrated".into()));
     }
+    let dagger_teacher = match (args.dagger.dagger, args.dagger.teacher) {
+        (0, None) if args.search_share.is_none() => None,
+        (0, _) => {
+            return Err(ToolError::Options(
+                "--teacher and --search-share go with --dagger N (the switch teacher labels the DAgger rounds)".into(),
+            ))
+        }
+        _ if !demonstrated => {
+            return Err(ToolError::Options(
+                "--dagger is for --construction demonstrated: the switch teacher labels the hierarchy's runs".into(),
+            ))
+        }
+        (_, None) => {
+            return Err(ToolError::Options(
+                "--dagger needs --teacher, the OA teacher under the switch teacher that recorded --demo".into(),
+            ))
+        }
+        (_, Some(teacher)) => Some(teacher),
+    };
+    let switch = switch_params(args.search_share.unwrap_or(RedSwitchParams::DEFAULT.search_share))?;
     let uses_modules = args.speed_source == SpeedSource::Modules || fill == Fill::Module;
     if !uses_modules && (args.oa_blob.is_some() || args.gs_blob.is_some()) {
         return Err(ToolError::Options(
@@ -543,7 +572,23 @@ fn train_switch(args: &ScmArgs, progress: &Progress) -> Result<(), ToolError> {
     let layer = modules.as_ref().map(|(oa, gs)| FirstLayer { oa, gs });
     let scm = ScmOptions { fill, speed_source: args.speed_source, construction: args.construction };
     let options = args.fit.options(args.reservoir.seed);
-    let trained = train_scm(data, &args.reservoir.overrides(), &options, &scm, layer, progress)?;
+    let trained = match (dagger_teacher, layer, data) {
+        (Some(teacher), Some(layer), ScmData::Switch([demo])) => {
+            let dagger = DaggerOptions {
+                iterations: args.dagger.dagger,
+                steps: args.dagger.dagger_steps.unwrap_or(demo.len()),
+                arena: args.dagger.dagger_arena.clone().unwrap_or_else(|| "scm-train".into()),
+                teacher,
+                switch,
+                teacher_share: args.dagger.dagger_share,
+                sim: modrc_sim::SimConfig::default(),
+                seed: args.reservoir.seed,
+            };
+            let overrides = args.reservoir.overrides();
+            train_scm_with_dagger(demo, &overrides, &options, &scm, layer, &dagger, progress)?.0
+        }
+        _ => train_scm(data, &args.reservoir.overrides(), &options, &scm, layer, progress)?,
+    };
     let out = default_path(&args.out, "scm.blob");
     write_bytes(&out, &trained.trained.esn.to_blob())?;
     summarise(ModuleKind::SwitchCombination, &trained.trained.report, &out, progress);

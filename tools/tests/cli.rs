@@ -196,6 +196,23 @@ fn record_train_inspect_predict_and_scm() {
     .concat();
     ok(&demonstrated, p);
     assert!(ok(&["inspect", "scm4.blob"], p).contains("construction=demonstrated"));
+    // DAgger: the hierarchy drives in scm-train, the switch teacher labels; its runs are episodes.
+    let dagger = ["--dagger", "1", "--dagger-steps", "800", "--teacher", "braitenberg", "--search-share", "0.1"];
+    let with_dagger: Vec<&str> = [&demonstrated[..], &dagger]
+        .concat()
+        .into_iter()
+        .map(|a| if a == "scm4.blob" { "scm5.blob" } else { a })
+        .collect();
+    ok(&with_dagger, p);
+    assert!(ok(&["inspect", "scm5.blob"], p).contains("rows=1500+800"));
+    let e = fails(&[&demonstrated[..], &["--dagger", "1"]].concat(), p);
+    assert!(e.contains("--dagger needs --teacher"), "{e}");
+    let e = fails(&[&demonstrated[..], &["--teacher", "braitenberg"]].concat(), p);
+    assert!(e.contains("go with --dagger N"), "{e}");
+    let e = fails(&[&demonstrated[..], &dagger[..6], &["--search-share", "2"]].concat(), p);
+    assert!(e.contains("--search-share must lie in 0..1"), "{e}");
+    let e = fails(&[&red_gated[..], &dagger[..4]].concat(), p);
+    assert!(e.contains("--dagger is for --construction demonstrated"), "{e}");
     let without_modules: Vec<&str> = demonstrated[..demonstrated.len() - modules.len()].to_vec();
     assert!(fails(&without_modules, p).contains("add --speed-source modules"));
     let with_primitives = [&demonstrated[..], &["--oa-data", "oa.csv"]].concat();
