@@ -280,11 +280,17 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
             t.rc_s2.success.display()
         )
     });
-    let v1_faster = t.vector_s1.time_s.mean < t.rc_s1.time_s.mean;
-    notes.push(if v1_faster {
+    // Faster means by a tenth or more: a fraction of a second on half a minute is a tie.
+    let (v1, rc1) = (t.vector_s1.time_s.mean, t.rc_s1.time_s.mean);
+    notes.push(if v1 < 0.9 * rc1 {
         "As in the paper, the vector method is faster in scenario 1 (nothing between robot and target).".into()
     } else {
-        "**Differs from the paper**: the vector method is not faster than the RC method in scenario 1.".into()
+        format!(
+            "**Differs from the paper**: the vector method is not faster than the RC method in scenario 1 ({} against \
+             {}; the paper: 2m 3s against 4m 11s).",
+            minutes_seconds(v1),
+            minutes_seconds(rc1)
+        )
     });
     let v2_worse = t.vector_s2.success.fraction() < t.rc_s2.success.fraction()
         || t.vector_s2.time_s.mean > 1.5 * t.rc_s2.time_s.mean;

@@ -58,11 +58,13 @@ pub struct ReproduceOptions {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, Serialize)]
 pub enum Ablation {
     /// The paper's protocol, Fig. 7 with fill 0, the red-gated variants and the demonstrated
-    /// switch, the last two also over the exploring first layer (7 variants).
+    /// switch, and over the exploring first layer the demonstrated switch with 0, 2 and 4 DAgger
+    /// rounds and the red-gated construction (9 variants).
     Short,
     /// Also fill, speed source and y_prev noise one at a time, input noise, no direct inputs,
     /// half the data, half the neurons, the Q15 weight scheme and the demonstrated switch without
-    /// y_prev noise (18 variants; the paper-size reproduction then takes 15–25 min on 2 cores).
+    /// y_prev noise, and the demonstrated switch with 2 DAgger rounds on the paper's first layer
+    /// (21 variants; the paper-size reproduction then takes about 20 min on 2 cores).
     Full,
 }
 
