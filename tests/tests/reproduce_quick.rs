@@ -224,7 +224,8 @@ fn the_ablation_runs_every_variant_everywhere_and_ships_the_best_construction() 
     for l in ["paper", "exploring"] {
         assert!(layers.contains(&l), "the ablation tries the {l} first layer: {layers:?}");
     }
-    let best = rows.iter().max_by(|a, b| f(a, &["score"]).total_cmp(&f(b, &["score"]))).unwrap();
+    // The first of equal scores (`max_by` keeps the last, hence `rev`).
+    let best = rows.iter().rev().max_by(|a, b| f(a, &["score"]).total_cmp(&f(b, &["score"]))).unwrap();
     let shipped = &r["default_variant"];
     for choice in [
         "oa_recipe",
