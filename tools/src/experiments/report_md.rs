@@ -189,7 +189,8 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
         ablation_table(&mut md, &r.final_round);
     }
     let scored = if r.final_round.is_empty() { &r.ablation } else { &r.final_round };
-    let best = scored.iter().max_by(|a, b| a.score.total_cmp(&b.score));
+    // The first of equal scores, as `reproduce` ships it (`max_by` keeps the last, hence `rev`).
+    let best = scored.iter().rev().max_by(|a, b| a.score.total_cmp(&b.score));
     if let Some(b) = best {
         md.paragraph(&format!(
             "**Default hierarchy**: `{}` ({}), the highest-scoring construction (of the final round, where there is one){}; \

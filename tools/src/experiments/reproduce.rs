@@ -413,6 +413,25 @@ pub fn ablation_variants(neurons: u32, list: Ablation) -> Vec<ScmVariant> {
 /// neurons (seed 1: the best row caught in 17/20 red periods at 300 neurons, in 6/20 at 1200).
 pub const FINALISTS: usize = 4;
 
+/// The shipped forms (`at_shipped_size`) of the `count` best-scoring variants, best first, each
+/// once; of equal scores the first listed ranks first.
+fn finalists<'a>(
+    scored: impl Iterator<Item = (f64, &'a ScmVariant)>,
+    count: usize,
+    at_shipped_size: impl Fn(&ScmVariant) -> ScmVariant,
+) -> Vec<ScmVariant> {
+    let mut ranked: Vec<(f64, &ScmVariant)> = scored.collect();
+    ranked.sort_by(|a, b| b.0.total_cmp(&a.0));
+    let mut chosen: Vec<ScmVariant> = Vec::new();
+    for (_, v) in ranked {
+        let shipped = at_shipped_size(v);
+        if chosen.len() < count && !chosen.contains(&shipped) {
+            chosen.push(shipped);
+        }
+    }
+    chosen
+}
+
 /// The ablation's demonstrated-switch variant (`RedSwitch` in `scm-train`, module speeds).
 const DEMONSTRATED: &str = "demonstrated switch, module speeds, y_prev noise 0.1";
 
@@ -651,18 +670,12 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
             })
             .map_or_else(|| v.name.clone(), |w| w.name.clone())
     };
-    let mut ranked: Vec<&AblationRow> = ablation.iter().collect();
-    ranked.sort_by(|a, b| b.score.total_cmp(&a.score));
     // Below the shipped size the ablation ranks the constructions but does not predict them, so
     // the best few are rerun at the shipped size; at quick size its best row is already final.
     let rerun = scale.ablation_neurons != sizes.scm_neurons;
-    let mut finalists: Vec<ScmVariant> = Vec::new();
-    for row in ranked {
-        let v = ScmVariant { name: shipped_name(&row.variant), ..construction(&row.variant) };
-        if finalists.len() < if rerun { FINALISTS } else { 1 } && !finalists.contains(&v) {
-            finalists.push(v);
-        }
-    }
+    let finalists = finalists(ablation.iter().map(|r| (r.score, &r.variant)), if rerun { FINALISTS } else { 1 }, |v| {
+        ScmVariant { name: shipped_name(v), ..construction(v) }
+    });
     let mut final_round = Vec::new();
     let mut shipped: Option<(ScmVariant, TrainedScm, f64)> = None;
     for v in finalists {
@@ -844,9 +857,41 @@ mod tests {
         assert!(differs(&|v| v.data_fraction != paper.data_fraction));
         assert!(differs(&|v| v.q15 != paper.q15));
         assert!(differs(&|v| v.oa_recipe != paper.oa_recipe));
+        assert!(differs(&|v| v.dagger_rounds != paper.dagger_rounds));
         let mut names: Vec<_> = full.iter().map(|v| v.name.as_str()).collect();
         names.sort_unstable();
         names.dedup();
         assert_eq!(names.len(), full.len(), "variant names are unique");
+    }
+
+    #[test]
+    fn the_final_round_takes_the_best_distinct_constructions_first_of_equals_first() {
+        let full = ablation_variants(300, Ablation::Full);
+        // A size or data-length variant ships as the construction it varies.
+        let shipped = |v: &ScmVariant| ScmVariant {
+            name: String::new(),
+            neurons: 1200,
+            data_fraction: 1.0,
+            q15: false,
+            ..v.clone()
+        };
+        let score = |name: &str| match name {
+            "red-gated best, half the data" => 3.0,
+            "red-gated, fill 0, module speeds, y_prev noise 0.1" => 3.0,
+            DEMONSTRATED => 2.0,
+            EXPLORING_DEMONSTRATED => 2.0,
+            _ => 1.0,
+        };
+        let pick = |count| finalists(full.iter().map(|v| (score(&v.name), v)), count, shipped);
+        let by_name = |name: &str| shipped(full.iter().find(|v| v.name == name).unwrap());
+        let chosen = pick(3);
+        assert_eq!(chosen.len(), 3);
+        // Half the data and the red-gated best share one shipped construction: it runs once.
+        assert_eq!(chosen[0], by_name("red-gated, fill 0, module speeds, y_prev noise 0.1"));
+        assert_eq!(chosen[1], by_name(DEMONSTRATED), "of equal scores the first listed");
+        assert_eq!(chosen[2], by_name(EXPLORING_DEMONSTRATED));
+        assert_eq!(pick(1), chosen[..1]);
+        assert!(pick(0).is_empty());
+        assert!(chosen.iter().all(|v| v.neurons == 1200 && v.data_fraction == 1.0 && !v.q15));
     }
 }
