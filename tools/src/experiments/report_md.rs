@@ -346,7 +346,8 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
         "`results.json` — every number above, machine-readable".to_string(),
         format!(
             "{} — the default hierarchy's weights (`modrc run --controller hierarchy --oa-blob oa.blob --gs-blob \
-             gs.blob --scm-blob scm.blob`, or the firmware)",
+             gs.blob --scm-blob scm.blob`; N(0, 1) weights, while the firmware takes the uniform Q15 scheme of `modrc \
+             train --scheme uniform-q15`)",
             r.blobs.iter().map(|b| format!("`{b}`")).collect::<Vec<_>>().join(", ")
         ),
     ]);

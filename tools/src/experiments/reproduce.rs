@@ -246,7 +246,8 @@ pub struct Results {
     /// Every plot written (relative to the output directory).
     pub plots: Vec<String>,
     /// The default hierarchy's weight blobs, OA, GS and S&CM (relative to the output directory),
-    /// for `modrc run --controller hierarchy` and the firmware.
+    /// for `modrc run --controller hierarchy` (N(0, 1) weights; the firmware takes the uniform Q15
+    /// scheme, `modrc train --scheme uniform-q15`).
     pub blobs: Vec<String>,
     /// Wall-clock seconds of the whole reproduction.
     pub wall_clock_s: f64,
