@@ -7,7 +7,7 @@ use super::evaluate::ReachSummary;
 use super::metrics::RunMetrics;
 use super::pipeline::OaRecipe;
 use super::red_period::PhaseMetrics;
-use super::reproduce::{paper, time_pm, AblationRow, Results};
+use super::reproduce::{best_row, paper, time_pm, AblationRow, Results};
 use crate::report::{minutes_seconds, Markdown};
 
 fn reach_cells(r: &ReachSummary) -> Vec<String> {
@@ -189,8 +189,7 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
         ablation_table(&mut md, &r.final_round);
     }
     let scored = if r.final_round.is_empty() { &r.ablation } else { &r.final_round };
-    // The first of equal scores, as `reproduce` ships it (`max_by` keeps the last, hence `rev`).
-    let best = scored.iter().rev().max_by(|a, b| a.score.total_cmp(&b.score));
+    let best = best_row(scored);
     if let Some(b) = best {
         md.paragraph(&format!(
             "**Default hierarchy**: `{}` ({}), the highest-scoring construction (of the final round, where there is one){}; \

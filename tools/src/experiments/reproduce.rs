@@ -414,6 +414,12 @@ pub fn ablation_variants(neurons: u32, list: Ablation) -> Vec<ScmVariant> {
 /// neurons (seed 1: the best row caught in 17/20 red periods at 300 neurons, in 6/20 at 1200).
 pub const FINALISTS: usize = 4;
 
+/// The row that ships: the highest score, of equal scores the first listed (as [`finalists`]
+/// ranks them and the final round keeps them).
+pub fn best_row(rows: &[AblationRow]) -> Option<&AblationRow> {
+    rows.iter().rev().max_by(|a, b| a.score.total_cmp(&b.score))
+}
+
 /// The shipped forms (`at_shipped_size`) of the `count` best-scoring variants, best first, each
 /// once; of equal scores the first listed ranks first.
 fn finalists<'a>(
