@@ -498,6 +498,10 @@ fn previous_target(targets: &[[f32; OUTPUTS]], r: usize) -> [f32; OUTPUTS] {
 }
 
 /// Accumulates `MᵀM` and `MᵀT` over the training rows of every sequence, in f64.
+///
+/// Floating-point sums depend on their order, so the rows are split into [`GROUPS`] fixed,
+/// contiguous groups whatever the number of threads: each group is summed in row order (the
+/// groups in parallel), then the groups in order. The same data give the same bits on any machine.
 fn accumulate(
     driven: &[Driven],
     layout: Layout,
@@ -516,43 +520,47 @@ fn accumulate(
         .collect();
     let rows: usize = items.iter().map(|&(_, a, b)| b - a).sum();
     let zero = || (DMatrix::<f64>::zeros(f, f), DMatrix::<f64>::zeros(f, OUTPUTS));
-    let (a, b) = items
-        .par_iter()
-        .with_min_len(8)
-        .fold(zero, |(mut a, mut b), &(s, start, end)| {
-            let d = &driven[s];
-            let count = end - start;
-            let mut chunk = DMatrix::<f64>::zeros(count, f);
-            let mut target = DMatrix::<f64>::zeros(count, OUTPUTS);
-            let mut row = vec![0.0f64; f];
-            for (k, r) in (start..end).enumerate() {
-                let z = d.z_noisy.as_deref().unwrap_or(&d.z);
-                let u = &z[r * m..(r + 1) * m];
-                let states = d.states_noisy.as_deref().unwrap_or(&d.states);
-                let x = &states[(r - washout) * n..(r - washout + 1) * n];
-                let mut y_prev = previous_target(&d.targets, r);
-                if options.feedback_noise > 0.0 {
-                    for (c, y) in y_prev.iter_mut().enumerate() {
-                        *y += options.feedback_noise * noise(options.noise_seed, FEEDBACK_NOISE, s, r, c);
-                    }
-                }
-                layout.write(u, x, y_prev, &mut row);
-                for (j, &v) in row.iter().enumerate() {
-                    chunk[(k, j)] = v;
-                }
-                for o in 0..OUTPUTS {
-                    target[(k, o)] = f64::from(d.targets[r][o]);
+    let add_chunk = |(mut a, mut b): (DMatrix<f64>, DMatrix<f64>), &(s, start, end): &(usize, usize, usize)| {
+        let d = &driven[s];
+        let count = end - start;
+        let mut chunk = DMatrix::<f64>::zeros(count, f);
+        let mut target = DMatrix::<f64>::zeros(count, OUTPUTS);
+        let mut row = vec![0.0f64; f];
+        for (k, r) in (start..end).enumerate() {
+            let z = d.z_noisy.as_deref().unwrap_or(&d.z);
+            let u = &z[r * m..(r + 1) * m];
+            let states = d.states_noisy.as_deref().unwrap_or(&d.states);
+            let x = &states[(r - washout) * n..(r - washout + 1) * n];
+            let mut y_prev = previous_target(&d.targets, r);
+            if options.feedback_noise > 0.0 {
+                for (c, y) in y_prev.iter_mut().enumerate() {
+                    *y += options.feedback_noise * noise(options.noise_seed, FEEDBACK_NOISE, s, r, c);
                 }
             }
-            let chunk_t = chunk.transpose();
-            a.gemm(1.0, &chunk_t, &chunk, 1.0);
-            b.gemm(1.0, &chunk_t, &target, 1.0);
-            bar.inc(count as u64);
-            (a, b)
-        })
-        .reduce(zero, |(a1, b1), (a2, b2)| (a1 + a2, b1 + b2));
+            layout.write(u, x, y_prev, &mut row);
+            for (j, &v) in row.iter().enumerate() {
+                chunk[(k, j)] = v;
+            }
+            for o in 0..OUTPUTS {
+                target[(k, o)] = f64::from(d.targets[r][o]);
+            }
+        }
+        let chunk_t = chunk.transpose();
+        a.gemm(1.0, &chunk_t, &chunk, 1.0);
+        b.gemm(1.0, &chunk_t, &target, 1.0);
+        bar.inc(count as u64);
+        (a, b)
+    };
+    let group = items.len().div_ceil(GROUPS).max(1);
+    let partial: Vec<(DMatrix<f64>, DMatrix<f64>)> =
+        items.par_chunks(group).map(|g| g.iter().fold(zero(), add_chunk)).collect();
+    let (a, b) = partial.into_iter().fold(zero(), |(a1, b1), (a2, b2)| (a1 + a2, b1 + b2));
     (a, b, rows)
 }
+
+/// Fixed groups of [`accumulate`]: enough to keep a few cores busy, few enough that their partial
+/// `MᵀM` (f² f64 each, 12 MB at 1200 neurons) stay small.
+const GROUPS: usize = 8;
 
 /// Solves `(A/n + λ·I') w = B/n` by Cholesky, `I'` the identity without the bias entry.
 fn solve(a: &DMatrix<f64>, b: &DMatrix<f64>, rows: usize, ridge: f64) -> Result<DMatrix<f64>, ToolError> {

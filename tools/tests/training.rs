@@ -4,6 +4,7 @@
 use modrc_core::ModuleKind;
 use modrc_tools::predict::{predict, Feedback};
 use modrc_tools::progress::Progress;
+use modrc_tools::record::{record_with, ActionNoise, OaTeacher, RecordOptions};
 use modrc_tools::scm::{train_scm, Fill, ScmData, ScmOptions};
 use modrc_tools::synthetic;
 use modrc_tools::train::{split_point, train_module, ReservoirOverrides, Scheme, TrainOptions};
@@ -34,6 +35,36 @@ fn oa_and_gs_learn_below_the_bound_in_both_schemes() {
             assert!(r.nrmse_validation < bound && r.nrmse_free_run < bound, "{kind}: {r:?}");
             assert!((r.scale - 0.9 / r.raw_spectral_radius as f32).abs() < 1e-6);
         }
+    }
+}
+
+#[test]
+fn training_gives_the_same_bits_on_any_number_of_threads() {
+    // Enough rows for many accumulation chunks, so a thread-dependent split would show.
+    let options = RecordOptions {
+        oa_teacher: OaTeacher::WallFollower,
+        action_noise: ActionNoise::RECOVERY,
+        ..RecordOptions::default()
+    };
+    let data =
+        record_with(ModuleKind::ObstacleAvoidance, "oa-train", 60_000, 0, &options, &Progress::hidden()).unwrap();
+    let reservoir = ReservoirOverrides { bias: Some(1.0), bias_fraction: Some(0.5), ..small(300, Scheme::NormalF32) };
+    let train = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| {
+            let t = train_module(
+                ModuleKind::ObstacleAvoidance,
+                &data,
+                &reservoir,
+                &TrainOptions::default(),
+                &Progress::hidden(),
+            );
+            t.unwrap().esn.to_blob()
+        })
+    };
+    let one = train(1);
+    for threads in [2, 3, 5] {
+        assert!(train(threads) == one, "{threads} threads train other bits than one");
     }
 }
 
