@@ -7,8 +7,10 @@ use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 use clap::Parser;
-use modrc_core::ModuleKind;
-use modrc_tools::DynEsn;
+use modrc_core::recurrent::SeededQ15;
+use modrc_core::{Esn, Hierarchy, ModuleKind};
+use modrc_sim::{builtin, Simulation};
+use modrc_tools::{DynEsn, DynHierarchy};
 use serde_json::Value;
 
 struct Run {
@@ -88,9 +90,17 @@ fn writes_results_report_and_valid_plots() {
         DynEsn::from_blob_kind(&bytes, kind).unwrap_or_else(|e| panic!("{blob}: {e}"));
     }
     let report = std::fs::read_to_string(r.dir.join("report.md")).unwrap();
-    for heading in
-        ["Fig. 5a", "exploring OA recipe", "Fig. 5b", "Fig. 7 protocol", "Ablation", "Fig. 8", "Table I", "Fig. 10b"]
-    {
+    for heading in [
+        "Fig. 5a",
+        "exploring OA recipe",
+        "Fig. 5b",
+        "Fig. 7 protocol",
+        "Ablation",
+        "Fig. 8",
+        "Table I",
+        "Fig. 10b",
+        "firmware's hierarchy",
+    ] {
         assert!(report.contains(heading), "report.md lacks {heading}");
     }
     assert!(report.contains("4m 11s") && report.contains("9m 38s"), "the paper's Table I is quoted");
@@ -204,6 +214,65 @@ fn table_1_vector_method_much_slower_or_failing_in_scenario_2() {
 fn table_1_vector_method_faster_in_scenario_1() {
     let t = &run().results["table1"];
     assert!(f(t, &["vector_s1", "time_s", "mean"]) < f(t, &["rc_s1", "time_s", "mean"]));
+}
+
+/// The quick sizes, as the firmware's statically sized types (`firmware-template/src/blobs.rs` at
+/// the paper's sizes).
+const QUICK_NEURONS: [usize; 3] = [100, 80, 150];
+type QuickFirmware = Hierarchy<100, 80, 150, SeededQ15<100>, SeededQ15<80>, SeededQ15<150>>;
+
+/// A blob decoded as the firmware decodes it, into a statically sized module.
+fn robot_module<const I: usize, const N: usize>(bytes: &[u8], kind: ModuleKind) -> Esn<I, N, 2, SeededQ15<N>> {
+    Esn::from_blob(bytes, kind).unwrap_or_else(|e| panic!("{kind}: {e}"))
+}
+
+#[test]
+fn the_firmware_hierarchy_works_and_runs_bit_for_bit_as_on_the_host() {
+    let r = run();
+    let sizes = &r.results["scale"]["sizes"];
+    let neurons = ["oa_neurons", "gs_neurons", "scm_neurons"].map(|k| f(sizes, &[k]) as usize);
+    assert_eq!(neurons, QUICK_NEURONS, "the quick sizes changed: update QuickFirmware");
+    let blobs: Vec<Vec<u8>> = r.results["firmware_blobs"]
+        .as_array()
+        .expect("firmware blob list")
+        .iter()
+        .map(|b| std::fs::read(r.dir.join(b.as_str().unwrap())).unwrap())
+        .collect();
+    let [oa, gs, scm] = &blobs[..] else { panic!("three firmware blobs") };
+    let mut robot: QuickFirmware = Hierarchy::new(
+        robot_module(oa, ModuleKind::ObstacleAvoidance),
+        robot_module(gs, ModuleKind::GoalSeeking),
+        robot_module(scm, ModuleKind::SwitchCombination),
+    );
+    let dyn_of = |bytes: &[u8], kind| DynEsn::from_blob_kind(bytes, kind).unwrap();
+    let mut host = DynHierarchy::new(
+        dyn_of(oa, ModuleKind::ObstacleAvoidance),
+        dyn_of(gs, ModuleKind::GoalSeeking),
+        dyn_of(scm, ModuleKind::SwitchCombination),
+    )
+    .unwrap();
+    // The host drives scenario 1 (red in view, then a catch); the robot's types see every reading.
+    let mut sim = Simulation::new(&builtin::arena("scenario1").unwrap(), 0);
+    for step in 0..600 {
+        let observation = sim.observe();
+        let (h, c) = (host.step(&observation).unwrap(), robot.step(&observation).unwrap());
+        for (a, b) in [(h.oa, c.oa), (h.gs, c.gs), (h.scm, c.scm)] {
+            assert_eq!(a.map(f32::to_bits), b.map(f32::to_bits), "step {step}: host {a:?}, robot {b:?}");
+        }
+        sim.step(h.wheel_speeds());
+    }
+    // It is the best of the firmware's round (of equal scores the first), and it works.
+    let round = r.results["firmware_round"].as_array().expect("firmware round");
+    let best = round.iter().rev().max_by(|a, b| f(a, &["score"]).total_cmp(&f(b, &["score"]))).unwrap();
+    let row = &r.results["firmware"];
+    assert_eq!(row, best);
+    assert!(round.iter().all(|x| x["variant"]["q15"] == true), "every candidate has the firmware's weights");
+    let rate = |k: &[&str]| f(row, &[k, &["successes"]].concat()) / f(row, &[k, &["trials"]].concat());
+    assert!(rate(&["caught"]) >= 0.9, "red period: {}", row["caught"]);
+    for s in ["scenario1", "scenario2"] {
+        assert!(rate(&[s, "success"]) >= 0.95, "{s}: {}", row[s]["success"]);
+    }
+    assert!(f(row, &["risky", "stalled_runs"]) * 10.0 <= f(row, &["risky", "success", "trials"]), "{}", row["risky"]);
 }
 
 #[test]

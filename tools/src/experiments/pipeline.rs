@@ -280,10 +280,19 @@ impl ScmVariant {
             self.direct_inputs,
             self.neurons,
             self.data_fraction,
-            if self.q15 { "uniform-q15" } else { "normal-f32" },
+            self.scheme().name(),
             self.construction.name(),
             self.dagger_rounds
         )
+    }
+
+    /// The recurrent weights' scheme: uniform Q15 (the firmware's) or the paper's N(0, 1).
+    pub fn scheme(&self) -> Scheme {
+        if self.q15 {
+            Scheme::UniformQ15
+        } else {
+            Scheme::NormalF32
+        }
     }
 }
 
@@ -319,8 +328,12 @@ pub fn train_scm_variant(
         |data: &Dataset| if variant.data_fraction < 1.0 { head(data, variant.data_fraction) } else { data.clone() };
     let own = demos.of(variant.oa_recipe);
     let (oa_data, gs_data, switch_data) = (part(&own.oa), part(&demos.gs), part(&own.switch));
-    let scheme = if variant.q15 { Scheme::UniformQ15 } else { Scheme::NormalF32 };
-    let over = ReservoirOverrides { neurons: Some(variant.neurons), scheme, seed, ..ReservoirOverrides::default() };
+    let over = ReservoirOverrides {
+        neurons: Some(variant.neurons),
+        scheme: variant.scheme(),
+        seed,
+        ..ReservoirOverrides::default()
+    };
     let options = TrainOptions {
         direct_inputs: variant.direct_inputs,
         feedback_noise: variant.feedback_noise,
@@ -367,6 +380,38 @@ pub fn train_scm_variant(
         speed_inputs_nrmse: t.speed_inputs_nrmse,
         degenerate: t.degenerate,
     })
+}
+
+/// A whole hierarchy, each module with its training figures.
+#[derive(Clone, Debug)]
+pub struct TrainedHierarchy {
+    /// The first layer's OA module, of the variant's recipe.
+    pub oa: TrainedModule,
+    /// The first layer's GS module.
+    pub gs: TrainedModule,
+    /// The second layer.
+    pub scm: TrainedScm,
+}
+
+/// Trains all three modules by `variant`'s recipe, every reservoir in [`ScmVariant::scheme`]:
+/// the first layer of its [`OaRecipe`] at `sizes`, then its S&CM over that layer.
+pub fn train_hierarchy(
+    demos: &Demonstrations,
+    sizes: &Sizes,
+    variant: &ScmVariant,
+    seed: u64,
+    progress: &Progress,
+) -> Result<TrainedHierarchy, ToolError> {
+    let scheme = variant.scheme();
+    let (paper_oa, gs) = train_first_layer(demos, sizes, scheme, seed, progress)?;
+    let oa = match variant.oa_recipe {
+        OaRecipe::Paper => paper_oa,
+        OaRecipe::Exploring => {
+            train_exploring_oa(EXPLORING_OA_TEACHER, &demos.exploring.oa, sizes, scheme, seed, progress)?
+        }
+    };
+    let scm = train_scm_variant(demos, &oa.esn, &gs.esn, variant, seed, progress)?;
+    Ok(TrainedHierarchy { oa, gs, scm })
 }
 
 /// Three S&CM neurons to plot (Fig. 9a: "3 randomly chosen states"), chosen from `seed`.

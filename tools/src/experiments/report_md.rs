@@ -7,11 +7,17 @@ use super::evaluate::ReachSummary;
 use super::metrics::RunMetrics;
 use super::pipeline::OaRecipe;
 use super::red_period::PhaseMetrics;
-use super::reproduce::{best_row, paper, time_pm, AblationRow, Results};
+use super::reproduce::{best_row, paper, time_pm, AblationRow, Results, FIRMWARE_DIR};
 use crate::report::{minutes_seconds, Markdown};
 
 fn reach_cells(r: &ReachSummary) -> Vec<String> {
-    vec![time_pm(&r.time_s), r.distance_m.display(2), r.success.display(), r.stalled_runs.to_string()]
+    vec![
+        time_pm(&r.time_s),
+        r.distance_m.display(2),
+        r.success.display(),
+        r.stalled_runs.to_string(),
+        r.collisions.display(2),
+    ]
 }
 
 fn phase_line(name: &str, p: &PhaseMetrics) -> String {
@@ -225,9 +231,16 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
     let caught = r.red_period_over_seeds.iter().filter(|p| p.catches > 0).count();
     let moving = r.red_period_over_seeds.iter().filter(|p| p.keeps_moving()).count();
     let collisions: usize = r.red_period_over_seeds.iter().map(|p| p.collisions).sum();
+    let teacher = &r.switch_teacher_red_period;
     md.paragraph(&format!(
         "Over {n} seeds: a catch in the red period in {caught}/{n} runs, kept moving before and after it in \
-         {moving}/{n}, {collisions} collisions in total."
+         {moving}/{n}, {collisions} collisions in total. The switch teacher (`RedSwitch` over the first layer's \
+         OA teacher, what the demonstrated construction imitates) in the same runs: a catch in {}/{}, {} \
+         collisions. (A convex corner or a board's tip beside the path falls between two of the eight single \
+         rays, so hand-written controllers brush too; `docs/oa-teacher.md`.)",
+        teacher.iter().filter(|p| p.catches > 0).count(),
+        teacher.len(),
+        teacher.iter().map(|p| p.collisions).sum::<usize>()
     ));
     image(&mut md, r, "fig8_hierarchy", "Fig. 8");
     image(&mut md, r, "fig9_states", "Fig. 9");
@@ -251,6 +264,8 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
         ("vector method (the hierarchy's first layer), scenario 2", &t.vector_modules_s2, None),
         ("RC, paper's Fig. 7 protocol, scenario 1", &t.paper_protocol_s1, None),
         ("RC, paper's Fig. 7 protocol, scenario 2", &t.paper_protocol_s2, None),
+        ("switch teacher (the demonstrator), scenario 1", &t.switch_teacher_s1, None),
+        ("switch teacher (the demonstrator), scenario 2", &t.switch_teacher_s2, None),
     ] {
         let mut row = vec![name.to_string()];
         row.extend(reach_cells(ours));
@@ -264,6 +279,7 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
             "distance m (ours)",
             "reached",
             "stalled runs",
+            "collisions/run",
             "time (paper)",
             "distance m (paper)",
         ],
@@ -340,14 +356,35 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
     ));
     image(&mut md, r, "fig10b_risky", "Fig. 10b");
 
+    md.heading(2, "The firmware's hierarchy (uniform Q15 weights)");
+    md.paragraph(&format!(
+        "The firmware (`firmware-template`) does not store the recurrent weights: it regenerates uniform Q15 \
+         weights on the robot from each reservoir's seed (`SeededQ15`), bit for bit as the host computes them. \
+         Those are other random weights than the N(0, 1) ones above, and a construction that works on one draw \
+         can fail on another. So the {} best constructions (of the final round, else of the ablation) are \
+         retrained at the shipped sizes with that scheme, all three modules, and run and scored like the \
+         ablation; the best is the firmware's hierarchy: `{}`. Its blobs are {}; \
+         `cargo run --release -p modrc-core --example firmware_vectors -- --blobs OUT/{FIRMWARE_DIR}` (from the \
+         workspace root; `OUT` is this directory) checks that they load as the firmware's types and puts them \
+         in `firmware-template/vectors/`. The firmware's types have the paper's sizes, so only a paper-size \
+         run's blobs fit it.",
+        r.firmware_round.len(),
+        r.firmware.variant.name,
+        r.firmware_blobs.iter().map(|b| format!("`{b}`")).collect::<Vec<_>>().join(", ")
+    ));
+    ablation_table(&mut md, &r.firmware_round);
+
     md.heading(2, "Files");
     md.bullets(&[
         "`results.json` — every number above, machine-readable".to_string(),
         format!(
             "{} — the default hierarchy's weights (`modrc run --controller hierarchy --oa-blob oa.blob --gs-blob \
-             gs.blob --scm-blob scm.blob`; N(0, 1) weights, while the firmware takes the uniform Q15 scheme of `modrc \
-             train --scheme uniform-q15`)",
+             gs.blob --scm-blob scm.blob`; N(0, 1) weights)",
             r.blobs.iter().map(|b| format!("`{b}`")).collect::<Vec<_>>().join(", ")
+        ),
+        format!(
+            "{} — the firmware's hierarchy (uniform Q15 weights; `modrc run` takes them too)",
+            r.firmware_blobs.iter().map(|b| format!("`{b}`")).collect::<Vec<_>>().join(", ")
         ),
     ]);
     md.bullets(&r.plots.iter().map(|p| format!("`{p}`")).collect::<Vec<_>>());

@@ -9,7 +9,9 @@
 //!    becomes the default hierarchy (retrained at the paper's size);
 //! 5. Fig. 8/9 with the default hierarchy; Table I (scenario 1 and 2, RC vs vector method, ≥ 20
 //!    seeds); Fig. 10a/b plots; the risky configuration over seeds;
-//! 6. `report.md`, `results.json`, PNG + SVG plots, all written atomically into `--out`.
+//! 6. the firmware's hierarchy: the default's recipe retrained with uniform Q15 weights, measured
+//!    like a finalist, its blobs in `firmware/`;
+//! 7. `report.md`, `results.json`, PNG + SVG plots, all written atomically into `--out`.
 //!
 //! `--quick` runs the same with small reservoirs, short demonstrations and the ablation at quick
 //! size. Independent runs use both cores (rayon).
@@ -20,13 +22,14 @@ use std::time::Instant;
 use modrc_sim::builtin;
 use serde::Serialize;
 
-use super::closed_loop::{vector_teachers, Agent, Episode, Perturbation, Stop};
+use super::closed_loop::{teacher_switch, vector_teachers, Agent, Episode, Perturbation, Stop};
 use super::evaluate::{run_seeded, sweep, sweep_map, ReachSummary};
 use super::figures::{arena_scene, behaviour_trajectories, collision_points, fig9_series, trajectory};
 use super::metrics::RunMetrics;
 use super::pipeline::{
-    hierarchy_agent, module_agent, record_demonstrations, train_exploring_oa, train_first_layer, train_scm_variant,
-    vector_modules_agent, OaRecipe, ScmVariant, Sizes, TrainedScm, EXPLORING_OA_TEACHER,
+    hierarchy_agent, module_agent, record_demonstrations, train_exploring_oa, train_first_layer, train_hierarchy,
+    train_scm_variant, vector_modules_agent, OaRecipe, ScmVariant, Sizes, TrainedHierarchy, TrainedScm,
+    EXPLORING_OA_TEACHER,
 };
 use super::red_period::{red_period, PhaseMetrics};
 use super::stats::{SuccessRate, Summary};
@@ -38,6 +41,7 @@ use crate::record::OaTeacher;
 use crate::report::{minutes_seconds, write_json};
 use crate::scm::Construction;
 use crate::train::{Scheme, TrainReport};
+use modrc_core::teacher::RedSwitchParams;
 
 /// What `reproduce` is asked to do.
 #[derive(Clone, Debug)]
@@ -239,6 +243,9 @@ pub struct Results {
     pub fig8: PhaseMetrics,
     /// The default hierarchy in the red-period arena over seeds.
     pub red_period_over_seeds: Vec<PhaseMetrics>,
+    /// The same runs driven by the switch teacher over the default's OA teacher (`RedSwitch`, what
+    /// the demonstrated construction imitates): what its sensors let a hand-written controller do.
+    pub switch_teacher_red_period: Vec<PhaseMetrics>,
     /// Table I.
     pub table1: Table1,
     /// Fig. 10b over seeds.
@@ -246,9 +253,17 @@ pub struct Results {
     /// Every plot written (relative to the output directory).
     pub plots: Vec<String>,
     /// The default hierarchy's weight blobs, OA, GS and S&CM (relative to the output directory),
-    /// for `modrc run --controller hierarchy` (N(0, 1) weights; the firmware takes the uniform Q15
-    /// scheme, `modrc train --scheme uniform-q15`).
+    /// for `modrc run --controller hierarchy` (N(0, 1) weights; the firmware's are
+    /// [`Results::firmware_blobs`]).
     pub blobs: Vec<String>,
+    /// The firmware's round: the [`FIRMWARE_CANDIDATES`] best constructions (of the final round,
+    /// else of the ablation) retrained at the shipped sizes with uniform Q15 recurrent weights
+    /// (which the firmware regenerates on the robot, `SeededQ15`), run and scored like finalists.
+    pub firmware_round: Vec<AblationRow>,
+    /// The best of them (of equal scores the first): the firmware's hierarchy.
+    pub firmware: AblationRow,
+    /// Its blobs (relative to the output directory), for `firmware_vectors --blobs`.
+    pub firmware_blobs: Vec<String>,
     /// Wall-clock seconds of the whole reproduction.
     pub wall_clock_s: f64,
 }
@@ -283,6 +298,10 @@ pub struct Table1 {
     pub paper_protocol_s1: ReachSummary,
     /// The paper's hierarchy protocol, scenario 2.
     pub paper_protocol_s2: ReachSummary,
+    /// The switch teacher over the default's OA teacher (the demonstrator), scenario 1.
+    pub switch_teacher_s1: ReachSummary,
+    /// The switch teacher, scenario 2.
+    pub switch_teacher_s2: ReachSummary,
 }
 
 /// Fig. 10b over seeds.
@@ -444,6 +463,13 @@ const DEMONSTRATED: &str = "demonstrated switch, module speeds, y_prev noise 0.1
 
 /// The demonstrated switch over the exploring first layer (`RedSwitch` over the wall follower).
 const EXPLORING_DEMONSTRATED: &str = "exploring OA, demonstrated switch, module speeds, y_prev noise 0.1";
+
+/// Constructions retrained with the firmware's weights: other random weights than the shipped
+/// N(0, 1) ones, on which the best construction can do worse (one seed's red period: 0/20).
+pub const FIRMWARE_CANDIDATES: usize = 2;
+
+/// Where `reproduce` writes the firmware's blobs, under its output directory.
+pub const FIRMWARE_DIR: &str = "firmware";
 
 fn seeds(count: usize) -> Vec<u64> {
     (0..count as u64).collect()
@@ -680,12 +706,14 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
     // Below the shipped size the ablation ranks the constructions but does not predict them, so
     // the best few are rerun at the shipped size; at quick size its best row is already final.
     let rerun = scale.ablation_neurons != sizes.scm_neurons;
-    let finalists = finalists(ablation.iter().map(|r| (r.score, &r.variant)), if rerun { FINALISTS } else { 1 }, |v| {
-        ScmVariant { name: shipped_name(v), ..construction(v) }
-    });
+    let contenders =
+        finalists(ablation.iter().map(|r| (r.score, &r.variant)), if rerun { FINALISTS } else { 1 }, |v| ScmVariant {
+            name: shipped_name(v),
+            ..construction(v)
+        });
     let mut final_round = Vec::new();
     let mut shipped: Option<(ScmVariant, TrainedScm, f64)> = None;
-    for v in finalists {
+    for v in contenders {
         note(&format!("final round: {} at {} neurons", v.name, v.neurons));
         let layer_oa = oa_of(v.oa_recipe);
         let scm = train_scm_variant(&demos, layer_oa, &gs.esn, &v, options.seed, progress)?;
@@ -743,6 +771,17 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
         "red period over seeds",
         |e| PhaseMetrics::of(e, period),
     )?;
+    let switch_teacher = teacher_switch(default_variant.oa_recipe.teacher(), RedSwitchParams::DEFAULT);
+    let switch_teacher_red_period = sweep_map(
+        &red,
+        &switch_teacher,
+        &seed_list,
+        &PERTURBATION,
+        Stop::steps(scale.red_period_steps),
+        progress,
+        "red period: switch teacher",
+        |e| PhaseMetrics::of(e, period),
+    )?;
 
     // 6. Table I.
     note("Table I");
@@ -764,6 +803,8 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
         vector_modules_s2: reach(&s2, &vector_mod, "Table I: vector (modules), s2")?,
         paper_protocol_s1: reach(&s1, &paper_agent, "Table I: paper protocol, s1")?,
         paper_protocol_s2: reach(&s2, &paper_agent, "Table I: paper protocol, s2")?,
+        switch_teacher_s1: reach(&s1, &switch_teacher, "Table I: switch teacher, s1")?,
+        switch_teacher_s2: reach(&s2, &switch_teacher, "Table I: switch teacher, s2")?,
     };
     for (a, name, title) in [
         (&s1, "fig10a_scenario1", "Fig. 10a, scenario 1: RC (gray) vs vector method (black)"),
@@ -801,6 +842,35 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
     scene.trajectories.push(trajectory(&e_rc, Shade::Gray, "RC hierarchy"));
     ctx.scene(&scene, "fig10b_risky")?;
 
+    // 8. The firmware's hierarchy: the best constructions again, with uniform Q15 weights.
+    let ranked = if final_round.is_empty() { &ablation } else { &final_round };
+    let candidates = finalists(ranked.iter().map(|r| (r.score, &r.variant)), FIRMWARE_CANDIDATES, |v| ScmVariant {
+        name: format!("{} (uniform Q15)", shipped_name(v)),
+        q15: true,
+        ..construction(v)
+    });
+    let mut firmware_round = Vec::new();
+    let mut firmware: Option<(AblationRow, TrainedHierarchy)> = None;
+    for v in candidates {
+        note(&format!("the firmware's hierarchy: {} at {} neurons", v.name, v.neurons));
+        let net = train_hierarchy(&demos, &sizes, &v, options.seed, progress)?;
+        let row = evaluate_variant(&v, &net.scm, &net.oa.esn, &net.gs.esn, &scale, &seed_list, progress)?;
+        firmware_round.push(row.clone());
+        if firmware.as_ref().is_none_or(|(best, _)| row.score > best.score) {
+            firmware = Some((row, net));
+        }
+    }
+    let (firmware, net) =
+        firmware.ok_or_else(|| ToolError::Options("no construction for the firmware's hierarchy".into()))?;
+    std::fs::create_dir_all(options.out.join(FIRMWARE_DIR))
+        .map_err(|e| ToolError::io(options.out.join(FIRMWARE_DIR), e))?;
+    let mut firmware_blobs = Vec::new();
+    for (name, esn) in [("oa.blob", &net.oa.esn), ("gs.blob", &net.gs.esn), ("scm.blob", &net.scm.esn)] {
+        let file = format!("{FIRMWARE_DIR}/{name}");
+        crate::atomic::write_bytes(&options.out.join(&file), &esn.to_blob())?;
+        firmware_blobs.push(file);
+    }
+
     let results = Results {
         quick: options.quick,
         seeds: seed_list.len(),
@@ -821,10 +891,14 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
         default_variant,
         fig8,
         red_period_over_seeds,
+        switch_teacher_red_period,
         table1,
         risky,
         plots: ctx.plots.clone(),
         blobs,
+        firmware_round,
+        firmware,
+        firmware_blobs,
         wall_clock_s: started.elapsed().as_secs_f64(),
     };
     write_json(&options.out.join("results.json"), &results)
