@@ -1,0 +1,92 @@
+//! Where does the shipped first layer's OA module collide in the unseen room, and could any
+//! teacher on the paper's sensors avoid it there?
+//!
+//! For each pipeline seed this records and trains the exploring OA module exactly as `reproduce`
+//! does at the paper's size (`record_exploring_oa`, `train_exploring_oa`, 300 neurons), drives it
+//! for 4000 steps in `oa-test` from Fig. 5a's 4 starts and 12 more drawn the same way, and counts
+//! the collisions by the obstacle touched. Then it drives each OA teacher straight at the tip of
+//! the 2 cm board `board-west`, from 15 cm away, at several offsets from the tip's axis: within
+//! about 1–2 cm of it no ray of the octagon sees the tip (the forward ray passes beside it and reads
+//! the far wall), so every teacher touches it. `docs/oa-teacher.md` discusses the numbers.
+//!
+//! ```text
+//! cargo run --release -p modrc-tools --example oa_collisions [-- SEEDS]
+//! ```
+//! (default: pipeline seeds 1–6; about 30 s on two cores).
+
+use std::collections::BTreeMap;
+use std::f64::consts::PI;
+
+use modrc_sim::geometry::Vec2;
+use modrc_sim::world::Solid;
+use modrc_sim::{builtin, Pose};
+use modrc_tools::experiments::closed_loop::{teacher_oa, Perturbation, Stop};
+use modrc_tools::experiments::evaluate::run_seeded;
+use modrc_tools::experiments::pipeline::{
+    module_agent, record_exploring_oa, train_exploring_oa, Sizes, EXPLORING_OA_TEACHER,
+};
+use modrc_tools::progress::Progress;
+use modrc_tools::record::OaTeacher;
+use modrc_tools::train::Scheme;
+use rayon::prelude::*;
+
+/// Fig. 5a's spread of start poses (`reproduce`): ±45 cm, any heading, no sensor noise.
+const FIG5A_STARTS: Perturbation = Perturbation { position_m: 0.45, heading_rad: PI, sensor_noise: 0.0 };
+const RUNS: u64 = 16;
+const STEPS: usize = 4000;
+
+fn main() {
+    let seeds: u64 = std::env::args().nth(1).map_or(6, |s| s.parse().expect("SEEDS is a count"));
+    let room = builtin::arena("oa-test").expect("built-in");
+    let name = |solid: &Solid| match solid {
+        Solid::Wall(_) => "border".to_string(),
+        Solid::Object(i) => room.objects[*i].name.clone(),
+    };
+    let per_seed: Vec<BTreeMap<String, usize>> = (1..=seeds)
+        .into_par_iter()
+        .map(|seed| {
+            let p = Progress::hidden();
+            let data = record_exploring_oa(EXPLORING_OA_TEACHER, &Sizes::PAPER, seed, &p).expect("recorded");
+            let oa = train_exploring_oa(EXPLORING_OA_TEACHER, &data, &Sizes::PAPER, Scheme::NormalF32, seed, &p)
+                .expect("trained");
+            let agent = module_agent(&oa.esn).expect("an OA module");
+            let mut by_obstacle = BTreeMap::new();
+            for start in 0..RUNS {
+                let spread = if start == 0 { Perturbation::NONE } else { FIG5A_STARTS };
+                let run = run_seeded(&room, &agent, start, &spread, Stop::steps(STEPS)).expect("finite senses");
+                for c in run.trace.collisions() {
+                    *by_obstacle.entry(name(&c.solid)).or_insert(0) += 1;
+                }
+            }
+            by_obstacle
+        })
+        .collect();
+    println!("Exploring OA module (300 neurons), {RUNS} runs of {STEPS} steps in oa-test per pipeline seed:\n");
+    println!("| pipeline seed | collisions | by obstacle |");
+    println!("|---|---|---|");
+    for (seed, by) in (1..).zip(&per_seed) {
+        let list: Vec<String> = by.iter().map(|(k, v)| format!("{k} {v}")).collect();
+        println!("| {seed} | {} | {} |", by.values().sum::<usize>(), list.join(", "));
+    }
+
+    let tip = room.objects.iter().find(|o| o.name == "board-west").expect("board-west").center.x + 0.175;
+    println!(
+        "\nCollisions of each OA teacher driven west at board-west's tip (x = {tip:.3} m) from 15 cm, 400 steps:\n"
+    );
+    let offsets_cm = [0.0, 0.5, 1.1, 1.6, 2.0, 2.5, 3.0];
+    println!("| teacher | {} |", offsets_cm.iter().map(|o| format!("offset {o} cm")).collect::<Vec<_>>().join(" | "));
+    println!("|---|{}", "---|".repeat(offsets_cm.len()));
+    for teacher in [OaTeacher::Braitenberg, OaTeacher::Smooth, OaTeacher::WallFollower] {
+        let cells: Vec<String> = offsets_cm
+            .iter()
+            .map(|o| {
+                let mut arena = room.clone();
+                arena.start = Pose { position: Vec2::new(tip + 0.15, -o / 100.0), heading: PI };
+                let run = run_seeded(&arena, &teacher_oa(teacher), 0, &Perturbation::NONE, Stop::steps(400))
+                    .expect("finite senses");
+                run.trace.collisions().count().to_string()
+            })
+            .collect();
+        println!("| {teacher:?} | {} |", cells.join(" | "));
+    }
+}
