@@ -761,27 +761,13 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
         &fig9_series(&fig8_run, "Fig. 9: S&CM states (a) and coordinates (b); lines: red appears, caught, removed"),
         "fig9_states",
     )?;
-    let red_period_over_seeds = sweep_map(
-        &red,
-        &rc,
-        &seed_list,
-        &PERTURBATION,
-        Stop::steps(scale.red_period_steps),
-        progress,
-        "red period over seeds",
-        |e| PhaseMetrics::of(e, period),
-    )?;
+    let red_period_runs = |agent: &Agent, label: &str| {
+        let stop = Stop::steps(scale.red_period_steps);
+        sweep_map(&red, agent, &seed_list, &PERTURBATION, stop, progress, label, |e| PhaseMetrics::of(e, period))
+    };
+    let red_period_over_seeds = red_period_runs(&rc, "red period over seeds")?;
     let switch_teacher = teacher_switch(default_variant.oa_recipe.teacher(), RedSwitchParams::DEFAULT);
-    let switch_teacher_red_period = sweep_map(
-        &red,
-        &switch_teacher,
-        &seed_list,
-        &PERTURBATION,
-        Stop::steps(scale.red_period_steps),
-        progress,
-        "red period: switch teacher",
-        |e| PhaseMetrics::of(e, period),
-    )?;
+    let switch_teacher_red_period = red_period_runs(&switch_teacher, "red period: switch teacher")?;
 
     // 6. Table I.
     note("Table I");
