@@ -9,8 +9,8 @@
 //!    becomes the default hierarchy (retrained at the paper's size);
 //! 5. Fig. 8/9 with the default hierarchy; Table I (scenario 1 and 2, RC vs vector method, ≥ 20
 //!    seeds); Fig. 10a/b plots; the risky configuration over seeds;
-//! 6. the firmware's hierarchy: the default's recipe retrained with uniform Q15 weights, measured
-//!    like a finalist, its blobs in `firmware/`;
+//! 6. the firmware's hierarchy: the best constructions retrained with the uniform Q15 weights the
+//!    firmware regenerates, measured like finalists, the best one's blobs in `firmware/`;
 //! 7. `report.md`, `results.json`, PNG + SVG plots, all written atomically into `--out`.
 //!
 //! `--quick` runs the same with small reservoirs, short demonstrations and the ablation at quick
@@ -19,6 +19,7 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+use modrc_core::teacher::RedSwitchParams;
 use modrc_sim::builtin;
 use serde::Serialize;
 
@@ -41,7 +42,6 @@ use crate::record::OaTeacher;
 use crate::report::{minutes_seconds, write_json};
 use crate::scm::Construction;
 use crate::train::{Scheme, TrainReport};
-use modrc_core::teacher::RedSwitchParams;
 
 /// What `reproduce` is asked to do.
 #[derive(Clone, Debug)]
