@@ -1,5 +1,6 @@
-//! Learned modules reach a stated NRMSE bound on held-out demonstrations, `predict` reproduces
-//! the training fit, and the S&CM's degenerate fit is detected.
+//! Learned modules reach a stated NRMSE bound on held-out demonstrations, training gives the same
+//! bits on any number of threads, `predict` reproduces the training fit, and the S&CM's degenerate
+//! fit is detected.
 
 use modrc_core::ModuleKind;
 use modrc_tools::predict::{predict, Feedback};
@@ -40,7 +41,8 @@ fn oa_and_gs_learn_below_the_bound_in_both_schemes() {
 
 #[test]
 fn training_gives_the_same_bits_on_any_number_of_threads() {
-    // Enough rows for many accumulation chunks, so a thread-dependent split would show.
+    // Enough rows and neurons for a thread-dependent split to show: the rayon fold/reduce that
+    // `accumulate` replaced gave other bits on 1 and 2 threads here.
     let options = RecordOptions {
         oa_teacher: OaTeacher::WallFollower,
         action_noise: ActionNoise::RECOVERY,
