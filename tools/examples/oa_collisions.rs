@@ -36,7 +36,15 @@ const RUNS: u64 = 16;
 const STEPS: usize = 4000;
 
 fn main() {
-    let seeds: u64 = std::env::args().nth(1).map_or(6, |s| s.parse().expect("SEEDS is a count"));
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let seeds: u64 = match args.iter().map(|s| s.parse::<u64>()).collect::<Result<Vec<_>, _>>().as_deref() {
+        Ok([]) => 6,
+        Ok([n]) if *n > 0 => *n,
+        _ => {
+            eprintln!("usage: oa_collisions [SEEDS] (a positive integer; default 6)");
+            std::process::exit(2);
+        }
+    };
     let room = builtin::arena("oa-test").expect("built-in");
     let name = |solid: &Solid| match solid {
         Solid::Wall(_) => "border".to_string(),
