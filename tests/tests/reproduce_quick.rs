@@ -216,6 +216,12 @@ fn table_1_vector_method_faster_in_scenario_1() {
     assert!(f(t, &["vector_s1", "time_s", "mean"]) < f(t, &["rc_s1", "time_s", "mean"]));
 }
 
+/// The row `reproduce` ships: the highest score, of equal scores the first (`max_by` keeps the
+/// last, hence `rev`).
+fn best_row(rows: &[Value]) -> &Value {
+    rows.iter().rev().max_by(|a, b| f(a, &["score"]).total_cmp(&f(b, &["score"]))).expect("some rows")
+}
+
 /// The quick sizes, as the firmware's statically sized types (`firmware-template/src/blobs.rs` at
 /// the paper's sizes).
 const QUICK_NEURONS: [usize; 3] = [100, 80, 150];
@@ -263,7 +269,7 @@ fn the_firmware_hierarchy_works_and_runs_bit_for_bit_as_on_the_host() {
     }
     // It is the best of the firmware's round (of equal scores the first), and it works.
     let round = r.results["firmware_round"].as_array().expect("firmware round");
-    let best = round.iter().rev().max_by(|a, b| f(a, &["score"]).total_cmp(&f(b, &["score"]))).unwrap();
+    let best = best_row(round);
     let row = &r.results["firmware"];
     assert_eq!(row, best);
     assert!(round.iter().all(|x| x["variant"]["q15"] == true), "every candidate has the firmware's weights");
@@ -295,8 +301,7 @@ fn the_ablation_runs_every_variant_everywhere_and_ships_the_best_construction() 
     for l in ["paper", "exploring"] {
         assert!(layers.contains(&l), "the ablation tries the {l} first layer: {layers:?}");
     }
-    // The first of equal scores (`max_by` keeps the last, hence `rev`).
-    let best = rows.iter().rev().max_by(|a, b| f(a, &["score"]).total_cmp(&f(b, &["score"]))).unwrap();
+    let best = best_row(rows);
     let shipped = &r["default_variant"];
     for choice in [
         "oa_recipe",
