@@ -267,11 +267,13 @@ fn the_firmware_hierarchy_works_and_runs_bit_for_bit_as_on_the_host() {
         }
         sim.step(h.wheel_speeds());
     }
-    // It is the best of the firmware's round (of equal scores the first), and it works.
+    // It is the best of the firmware's round (of equal scores the first), and it works on the
+    // reported seeds, which the round did not see.
     let round = r.results["firmware_round"].as_array().expect("firmware round");
     let best = best_row(round);
     let row = &r.results["firmware"];
-    assert_eq!(row, best);
+    assert_eq!(row["variant"], best["variant"]);
+    assert_ne!(row, best, "run again on other seeds");
     assert!(round.iter().all(|x| x["variant"]["q15"] == true), "every candidate has the firmware's weights");
     let rate = |k: &[&str]| f(row, &[k, &["successes"]].concat()) / f(row, &[k, &["trials"]].concat());
     assert!(rate(&["caught"]) >= 0.9, "red period: {}", row["caught"]);

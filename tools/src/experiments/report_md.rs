@@ -55,12 +55,17 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
          start by up to ±{:.0} cm in x and y and ±{:.2} rad in heading, adds Gaussian noise σ = {} to the distance \
          values (0..255) and seeds the simulator. Time and distance are measured to the first catch (the robot centre \
          within the arena's catch distance of the red object). Stall: a 10 s window with < 1 cm of travel and \
-         < 0.1 rad of turning; spin: < 1 cm of travel but more turning (the simulator's definitions).",
+         < 0.1 rad of turning; spin: < 1 cm of travel but more turning (the simulator's definitions). \
+         **Held-out runs**: the ablation, the final round and the firmware's round choose on seeds {}; \
+         every result of a shipped hierarchy (Fig. 8/9 over seeds, Table I, Fig. 10b, the firmware's row) runs on \
+         seeds 0–{test_to}, whose start poses and sensor noise no choice saw.",
         r.wall_clock_s,
         r.seeds,
         100.0 * r.perturbation.position_m,
         r.perturbation.heading_rad,
-        r.perturbation.sensor_noise
+        r.perturbation.sensor_noise,
+        selection_seeds(r),
+        test_to = r.seeds - 1,
     ));
     if r.quick {
         md.paragraph(
@@ -168,7 +173,7 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
     md.paragraph(&format!(
         "Each variant is trained on the same demonstrations (S&CM at {} neurons unless named) over the paper's OA \
          module, or over the exploring one where the name says so (with that recipe's demonstrations), then \
-         run for {} seeds in the red-period arena ({} steps) and in scenarios 1 and 2 (until the first catch, at \
+         run for {} selection seeds in the red-period arena ({} steps) and in scenarios 1 and 2 (until the first catch, at \
          most {}). Collisions and stalls are counted over all three. The score adds the success fractions (caught \
          in the red period, reached in scenario 1, reached in scenario 2, kept moving outside the red period) and \
          subtracts half the mean collisions per run and the fraction of runs with a stall, with the mean time to \
@@ -200,7 +205,7 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
         md.paragraph(&format!(
             "**Default hierarchy**: `{}` ({}), the highest-scoring construction (of the final round, where there is one){}; \
              trained with {} S&CM neurons, all of the data and N(0, 1) weights for the results below (the ablation chooses how the \
-             S&CM is trained, not its size or weights). That row caught a target in the red period in {} of \
+             S&CM is trained, not its size or weights). On the selection runs that row caught a target in the red period in {} of \
              the runs, reached the target in scenario 1 in {} and in scenario 2 in {}, caught it in the risky \
              configuration in {} ({} runs stalled there), and kept moving outside the red period in {}.",
             r.default_variant.name,
@@ -363,7 +368,8 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
          Those are other random weights than the N(0, 1) ones above, and a construction that works on one draw \
          can fail on another. So the {} best constructions (of the final round, else of the ablation) are \
          retrained at the shipped sizes with that scheme, all three modules, and run and scored like the \
-         ablation; the best is the firmware's hierarchy: `{}`. Its blobs are {}; \
+         ablation on the selection seeds ; the best is the firmware's hierarchy: `{}`, run again on the reported \
+         seeds. Its blobs are {}; \
          `cargo run --release -p modrc-core --example firmware_vectors -- --blobs OUT/{FIRMWARE_DIR}` (from the \
          workspace root; `OUT` is this directory) checks that they load as the firmware's types and puts them \
          in `firmware-template/vectors/`. The firmware's types have the paper's sizes, so only a paper-size \
@@ -372,7 +378,10 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
         r.firmware.variant.name,
         r.firmware_blobs.iter().map(|b| format!("`{b}`")).collect::<Vec<_>>().join(", ")
     ));
+    md.paragraph(&format!("The firmware's round, on the selection seeds {}:", selection_seeds(r)));
     ablation_table(&mut md, &r.firmware_round);
+    md.paragraph(&format!("The firmware's hierarchy on the reported seeds 0–{}:", r.seeds - 1));
+    ablation_table(&mut md, std::slice::from_ref(&r.firmware));
 
     md.heading(2, "Files");
     md.bullets(&[
@@ -389,6 +398,11 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
     ]);
     md.bullets(&r.plots.iter().map(|p| format!("`{p}`")).collect::<Vec<_>>());
     md.write(path)
+}
+
+/// The selection runs' seeds, `from–to`.
+fn selection_seeds(r: &Results) -> String {
+    format!("{}–{}", r.selection_seeds_from, r.selection_seeds_from + r.seeds as u64 - 1)
 }
 
 /// One row per ablation variant.

@@ -13,6 +13,9 @@
 //!    firmware regenerates, measured like finalists, the best one's blobs in `firmware/`;
 //! 7. `report.md`, `results.json`, PNG + SVG plots, all written atomically into `--out`.
 //!
+//! Every choice (steps 4 and 6) is made on selection runs, seeds from [`SELECTION_SEEDS_FROM`];
+//! every result reported for a shipped hierarchy runs on seeds `0..`, which no choice saw.
+//!
 //! `--quick` runs the same with small reservoirs, short demonstrations and the ablation at quick
 //! size. Independent runs use both cores (rayon).
 
@@ -214,8 +217,11 @@ pub struct AblationRow {
 pub struct Results {
     /// Quick or paper size.
     pub quick: bool,
-    /// Seeds per repeated experiment.
+    /// Seeds per repeated experiment: `0..seeds` for the reported results.
     pub seeds: usize,
+    /// The selection runs (ablation, final round, firmware's round) use seeds
+    /// `selection_seeds_from..selection_seeds_from + seeds` instead ([`SELECTION_SEEDS_FROM`]).
+    pub selection_seeds_from: u64,
     /// The scale used.
     pub scale: Scale,
     /// How runs vary with the seed.
@@ -260,7 +266,8 @@ pub struct Results {
     /// else of the ablation) retrained at the shipped sizes with uniform Q15 recurrent weights
     /// (which the firmware regenerates on the robot, `SeededQ15`), run and scored like finalists.
     pub firmware_round: Vec<AblationRow>,
-    /// The best of them (of equal scores the first): the firmware's hierarchy.
+    /// The best of them (of equal scores the first), the firmware's hierarchy, run and scored again
+    /// on the reported seeds.
     pub firmware: AblationRow,
     /// Its blobs (relative to the output directory), for `firmware_vectors --blobs`.
     pub firmware_blobs: Vec<String>,
@@ -471,8 +478,14 @@ pub const FIRMWARE_CANDIDATES: usize = 2;
 /// Where `reproduce` writes the firmware's blobs, under its output directory.
 pub const FIRMWARE_DIR: &str = "firmware";
 
-fn seeds(count: usize) -> Vec<u64> {
-    (0..count as u64).collect()
+/// The first seed of the selection runs. The ablation, the final round and the firmware's round
+/// choose on seeds `SELECTION_SEEDS_FROM..`; every reported result of the shipped hierarchies (Fig. 8/9
+/// over seeds, Table I, Fig. 10b, the firmware's row) runs on seeds `0..`, whose start poses and
+/// sensor noise no choice saw.
+pub const SELECTION_SEEDS_FROM: u64 = 1000;
+
+fn seeds(from: u64, count: usize) -> Vec<u64> {
+    (from..from + count as u64).collect()
 }
 
 /// The perturbation of repeated runs: ±5 cm, ±0.25 rad, σ = 2 on the distance values.
@@ -590,7 +603,8 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
     let started = Instant::now();
     let scale = Scale::new(options.quick);
     let sizes = scale.sizes;
-    let seed_list = seeds(options.seeds.max(20));
+    let seed_list = seeds(0, options.seeds.max(20));
+    let selection_seeds = seeds(SELECTION_SEEDS_FROM, seed_list.len());
     std::fs::create_dir_all(&options.out).map_err(|e| ToolError::io(&options.out, e))?;
     let mut ctx = Ctx { out: &options.out, plots: Vec::new() };
     let note = |s: &str| progress.note(s);
@@ -680,7 +694,7 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
         note(&format!("ablation: {} ({})", v.name, v.describe()));
         let layer_oa = oa_of(v.oa_recipe);
         let scm = train_scm_variant(&demos, layer_oa, &gs.esn, v, options.seed, &Progress::hidden())?;
-        ablation.push(evaluate_variant(v, &scm, layer_oa, &gs.esn, &scale, &seed_list, progress)?);
+        ablation.push(evaluate_variant(v, &scm, layer_oa, &gs.esn, &scale, &selection_seeds, progress)?);
     }
     // The ablation chooses how the S&CM is trained; the shipped hierarchy keeps the paper's size,
     // all of the data and the paper's N(0, 1) weights, whichever of those variants scored best.
@@ -718,7 +732,7 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
         let layer_oa = oa_of(v.oa_recipe);
         let scm = train_scm_variant(&demos, layer_oa, &gs.esn, &v, options.seed, progress)?;
         let score = if rerun {
-            let row = evaluate_variant(&v, &scm, layer_oa, &gs.esn, &scale, &seed_list, progress)?;
+            let row = evaluate_variant(&v, &scm, layer_oa, &gs.esn, &scale, &selection_seeds, progress)?;
             final_round.push(row.clone());
             row.score
         } else {
@@ -840,14 +854,16 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
     for v in candidates {
         note(&format!("the firmware's hierarchy: {} at {} neurons", v.name, v.neurons));
         let net = train_hierarchy(&demos, &sizes, &v, options.seed, progress)?;
-        let row = evaluate_variant(&v, &net.scm, &net.oa.esn, &net.gs.esn, &scale, &seed_list, progress)?;
+        let row = evaluate_variant(&v, &net.scm, &net.oa.esn, &net.gs.esn, &scale, &selection_seeds, progress)?;
         firmware_round.push(row.clone());
         if firmware.as_ref().is_none_or(|(best, _)| row.score > best.score) {
             firmware = Some((row, net));
         }
     }
-    let (firmware, net) =
+    let (chosen, net) =
         firmware.ok_or_else(|| ToolError::Options("no construction for the firmware's hierarchy".into()))?;
+    note(&format!("the firmware's hierarchy on the reported seeds: {}", chosen.variant.name));
+    let firmware = evaluate_variant(&chosen.variant, &net.scm, &net.oa.esn, &net.gs.esn, &scale, &seed_list, progress)?;
     std::fs::create_dir_all(options.out.join(FIRMWARE_DIR))
         .map_err(|e| ToolError::io(options.out.join(FIRMWARE_DIR), e))?;
     let mut firmware_blobs = Vec::new();
@@ -860,6 +876,7 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
     let results = Results {
         quick: options.quick,
         seeds: seed_list.len(),
+        selection_seeds_from: SELECTION_SEEDS_FROM,
         scale,
         perturbation: PerturbationJson {
             position_m: PERTURBATION.position_m,
