@@ -446,6 +446,14 @@ pub fn best_row(rows: &[AblationRow]) -> Option<&AblationRow> {
     rows.iter().rev().max_by(|a, b| a.score.total_cmp(&b.score))
 }
 
+/// Keeps `item` in `best` if its score is higher than the kept one's: of equal scores the first
+/// offered stays, as [`best_row`] ranks rows.
+fn keep_first_best<T>(best: &mut Option<(f64, T)>, score: f64, item: T) {
+    if best.as_ref().is_none_or(|(kept, _)| score > *kept) {
+        *best = Some((score, item));
+    }
+}
+
 /// The shipped forms (`at_shipped_size`) of the `count` best-scoring variants, best first, each
 /// once; of equal scores the first listed ranks first.
 fn finalists<'a>(
@@ -726,7 +734,7 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
             ..construction(v)
         });
     let mut final_round = Vec::new();
-    let mut shipped: Option<(ScmVariant, TrainedScm, f64)> = None;
+    let mut shipped: Option<(f64, (ScmVariant, TrainedScm))> = None;
     for v in contenders {
         note(&format!("final round: {} at {} neurons", v.name, v.neurons));
         let layer_oa = oa_of(v.oa_recipe);
@@ -738,12 +746,10 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
         } else {
             0.0
         };
-        if shipped.as_ref().is_none_or(|(_, _, best)| score > *best) {
-            shipped = Some((v, scm, score));
-        }
+        keep_first_best(&mut shipped, score, (v, scm));
     }
     let (default_variant, default_scm) = match shipped {
-        Some((v, scm, _)) => (v, scm),
+        Some((_, shipped)) => shipped,
         None => {
             let v = ScmVariant { name: paper_variant.name.clone(), ..construction(&paper_variant) };
             let scm = train_scm_variant(&demos, &oa.esn, &gs.esn, &v, options.seed, progress)?;
@@ -850,17 +856,15 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
         ..construction(v)
     });
     let mut firmware_round = Vec::new();
-    let mut firmware: Option<(AblationRow, TrainedHierarchy)> = None;
+    let mut firmware: Option<(f64, (AblationRow, TrainedHierarchy))> = None;
     for v in candidates {
         note(&format!("the firmware's hierarchy: {} at {} neurons", v.name, v.neurons));
         let net = train_hierarchy(&demos, &sizes, &v, options.seed, progress)?;
         let row = evaluate_variant(&v, &net.scm, &net.oa.esn, &net.gs.esn, &scale, &selection_seeds, progress)?;
         firmware_round.push(row.clone());
-        if firmware.as_ref().is_none_or(|(best, _)| row.score > best.score) {
-            firmware = Some((row, net));
-        }
+        keep_first_best(&mut firmware, row.score, (row, net));
     }
-    let (chosen, net) =
+    let (_, (chosen, net)) =
         firmware.ok_or_else(|| ToolError::Options("no construction for the firmware's hierarchy".into()))?;
     note(&format!("the firmware's hierarchy on the reported seeds: {}", chosen.variant.name));
     let firmware = evaluate_variant(&chosen.variant, &net.scm, &net.oa.esn, &net.gs.esn, &scale, &seed_list, progress)?;
@@ -977,5 +981,14 @@ mod tests {
         assert_eq!(pick(1), chosen[..1]);
         assert!(pick(0).is_empty());
         assert!(chosen.iter().all(|v| v.neurons == 1200 && v.data_fraction == 1.0 && !v.q15));
+    }
+
+    #[test]
+    fn the_kept_best_is_the_first_of_the_highest_scores() {
+        let mut best = None;
+        for (score, name) in [(1.0, "a"), (3.0, "b"), (2.0, "c"), (3.0, "d")] {
+            keep_first_best(&mut best, score, name);
+        }
+        assert_eq!(best, Some((3.0, "b")));
     }
 }
