@@ -125,7 +125,10 @@ fn run_rejects_bad_input_with_specific_errors() {
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(err.contains(needle), "{args:?}: {err}");
     }
-    let o = modrc(&["reproduce", "--seeds", "5"]);
-    assert!(!o.status.success());
-    assert!(String::from_utf8_lossy(&o.stderr).contains("20"));
+    // At least 20 seeds; at most 1000, below the selection runs' seeds.
+    for seeds in ["5", "1001"] {
+        let o = modrc(&["reproduce", "--seeds", seeds]);
+        assert!(!o.status.success());
+        assert!(String::from_utf8_lossy(&o.stderr).contains("20..=1000"), "--seeds {seeds}");
+    }
 }

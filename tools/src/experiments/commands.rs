@@ -2,6 +2,7 @@
 
 use std::path::PathBuf;
 
+use clap::builder::RangedU64ValueParser;
 use clap::{Args, ValueEnum};
 use modrc_core::teacher::RedSwitchParams;
 use modrc_core::ModuleKind;
@@ -11,7 +12,7 @@ use super::evaluate::run_seeded;
 use super::figures::{arena_scene, behaviour_trajectories, collision_points, fig9_series, trajectory};
 use super::metrics::{trace_csv, RunMetrics};
 use super::pipeline::{hierarchy_agent, module_agent, vector_modules_agent};
-use super::reproduce::{reproduce, Ablation, ReproduceOptions};
+use super::reproduce::{reproduce, Ablation, ReproduceOptions, SELECTION_SEEDS_FROM};
 use crate::cli::{load_blob, switch_params};
 use crate::error::ToolError;
 use crate::plot::Shade;
@@ -97,8 +98,8 @@ pub struct ReproduceArgs {
     /// Output directory.
     #[arg(long, short, default_value = "reproduce-out")]
     pub out: PathBuf,
-    /// Seeds per repeated experiment (at least 20).
-    #[arg(long, default_value_t = 20)]
+    /// Seeds per repeated experiment, 20 to 1000 (the selection runs use seeds from 1000 on).
+    #[arg(long, default_value_t = 20, value_parser = RangedU64ValueParser::<usize>::new().range(20..=SELECTION_SEEDS_FROM))]
     pub seeds: usize,
     /// Seed of the demonstrations and reservoirs.
     #[arg(long, default_value_t = 1)]
@@ -199,9 +200,6 @@ pub fn run_command(args: &RunArgs, progress: &Progress) -> Result<(), ToolError>
 
 /// Runs `modrc reproduce`.
 pub fn reproduce_command(args: &ReproduceArgs, progress: &Progress) -> Result<(), ToolError> {
-    if args.seeds < 20 {
-        return Err(ToolError::Options(format!("--seeds {} is below the minimum of 20", args.seeds)));
-    }
     let ablation = args.ablation.unwrap_or(if args.quick { Ablation::Short } else { Ablation::Full });
     let options =
         ReproduceOptions { quick: args.quick, out: args.out.clone(), seeds: args.seeds, seed: args.seed, ablation };

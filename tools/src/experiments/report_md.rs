@@ -368,7 +368,7 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
          Those are other random weights than the N(0, 1) ones above, and a construction that works on one draw \
          can fail on another. So the {} best constructions (of the final round, else of the ablation) are \
          retrained at the shipped sizes with that scheme, all three modules, and run and scored like the \
-         ablation on the selection seeds ; the best is the firmware's hierarchy: `{}`, run again on the reported \
+         ablation on the selection seeds; the best is the firmware's hierarchy: `{}`, run again on the reported \
          seeds. Its blobs are {}; \
          `cargo run --release -p modrc-core --example firmware_vectors -- --blobs OUT/{FIRMWARE_DIR}` (from the \
          workspace root; `OUT` is this directory) checks that they load as the firmware's types and puts them \
