@@ -207,11 +207,24 @@ pub fn train_first_layer(
     seed: u64,
     progress: &Progress,
 ) -> Result<(TrainedModule, TrainedModule), ToolError> {
+    let oa = train_plain(ModuleKind::ObstacleAvoidance, &demos.paper.oa, sizes.oa_neurons, scheme, seed, progress)?;
+    let gs = train_plain(ModuleKind::GoalSeeking, &demos.gs, sizes.gs_neurons, scheme, seed, progress)?;
+    Ok((oa, gs))
+}
+
+/// Trains one first-layer module on `data` as §IV does: the readout alone, no DAgger.
+fn train_plain(
+    kind: ModuleKind,
+    data: &Dataset,
+    neurons: u32,
+    scheme: Scheme,
+    seed: u64,
+    progress: &Progress,
+) -> Result<TrainedModule, ToolError> {
     let options = TrainOptions { noise_seed: seed, ..TrainOptions::default() };
-    let over = |n| ReservoirOverrides { neurons: Some(n), scheme, seed, ..ReservoirOverrides::default() };
-    let oa = train_module(ModuleKind::ObstacleAvoidance, &demos.paper.oa, &over(sizes.oa_neurons), &options, progress)?;
-    let gs = train_module(ModuleKind::GoalSeeking, &demos.gs, &over(sizes.gs_neurons), &options, progress)?;
-    Ok((TrainedModule { esn: oa.esn, report: oa.report }, TrainedModule { esn: gs.esn, report: gs.report }))
+    let overrides = ReservoirOverrides { neurons: Some(neurons), scheme, seed, ..ReservoirOverrides::default() };
+    let m = train_module(kind, data, &overrides, &options, progress)?;
+    Ok(TrainedModule { esn: m.esn, report: m.report })
 }
 
 /// One way to train the S&CM: every choice Fig. 7 leaves open, plus size and data length.
@@ -403,13 +416,15 @@ pub fn train_hierarchy(
     progress: &Progress,
 ) -> Result<TrainedHierarchy, ToolError> {
     let scheme = variant.scheme();
-    let (paper_oa, gs) = train_first_layer(demos, sizes, scheme, seed, progress)?;
     let oa = match variant.oa_recipe {
-        OaRecipe::Paper => paper_oa,
+        OaRecipe::Paper => {
+            train_plain(ModuleKind::ObstacleAvoidance, &demos.paper.oa, sizes.oa_neurons, scheme, seed, progress)?
+        }
         OaRecipe::Exploring => {
             train_exploring_oa(EXPLORING_OA_TEACHER, &demos.exploring.oa, sizes, scheme, seed, progress)?
         }
     };
+    let gs = train_plain(ModuleKind::GoalSeeking, &demos.gs, sizes.gs_neurons, scheme, seed, progress)?;
     let scm = train_scm_variant(demos, &oa.esn, &gs.esn, variant, seed, progress)?;
     Ok(TrainedHierarchy { oa, gs, scm })
 }
