@@ -53,7 +53,8 @@ pub struct ReproduceOptions {
     pub quick: bool,
     /// Output directory (created if missing).
     pub out: PathBuf,
-    /// Seeds per repeated experiment (Table I, ablation, risky); at least 20.
+    /// Seeds per repeated experiment (Table I, ablation, risky): at least 20 (fewer count as 20),
+    /// at most [`SELECTION_SEEDS_FROM`].
     pub seeds: usize,
     /// Seed of the demonstrations and the reservoirs.
     pub seed: u64,
@@ -611,6 +612,12 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
     let started = Instant::now();
     let scale = Scale::new(options.quick);
     let sizes = scale.sizes;
+    if options.seeds as u64 > SELECTION_SEEDS_FROM {
+        return Err(ToolError::Options(format!(
+            "{} seeds would reach the selection runs' seeds (from {SELECTION_SEEDS_FROM})",
+            options.seeds
+        )));
+    }
     let seed_list = seeds(0, options.seeds.max(20));
     let selection_seeds = seeds(SELECTION_SEEDS_FROM, seed_list.len());
     std::fs::create_dir_all(&options.out).map_err(|e| ToolError::io(&options.out, e))?;
@@ -981,6 +988,16 @@ mod tests {
         assert_eq!(pick(1), chosen[..1]);
         assert!(pick(0).is_empty());
         assert!(chosen.iter().all(|v| v.neurons == 1200 && v.data_fraction == 1.0 && !v.q15));
+    }
+
+    #[test]
+    fn more_seeds_than_the_selection_runs_leave_free_is_an_error_before_anything_is_written() {
+        let out = std::env::temp_dir().join(format!("modrc-too-many-seeds-{}", std::process::id()));
+        let options =
+            ReproduceOptions { quick: true, out: out.clone(), seeds: 1001, seed: 1, ablation: Ablation::Short };
+        let err = reproduce(&options, &Progress::hidden()).expect_err("too many seeds");
+        assert!(matches!(err, ToolError::Options(_)), "{err}");
+        assert!(!out.exists(), "nothing written");
     }
 
     #[test]
