@@ -207,9 +207,29 @@ pub fn train_first_layer(
     seed: u64,
     progress: &Progress,
 ) -> Result<(TrainedModule, TrainedModule), ToolError> {
-    let oa = train_plain(ModuleKind::ObstacleAvoidance, &demos.paper.oa, sizes.oa_neurons, scheme, seed, progress)?;
-    let gs = train_plain(ModuleKind::GoalSeeking, &demos.gs, sizes.gs_neurons, scheme, seed, progress)?;
-    Ok((oa, gs))
+    Ok((train_paper_oa(demos, sizes, scheme, seed, progress)?, train_gs(demos, sizes, scheme, seed, progress)?))
+}
+
+/// The paper's OA module (§IV-A): the Braitenberg demonstration, `sizes.oa_neurons`, `scheme`.
+fn train_paper_oa(
+    demos: &Demonstrations,
+    sizes: &Sizes,
+    scheme: Scheme,
+    seed: u64,
+    progress: &Progress,
+) -> Result<TrainedModule, ToolError> {
+    train_plain(ModuleKind::ObstacleAvoidance, &demos.paper.oa, sizes.oa_neurons, scheme, seed, progress)
+}
+
+/// The GS module (§IV-B): the red seeker's demonstration, `sizes.gs_neurons`, `scheme`.
+fn train_gs(
+    demos: &Demonstrations,
+    sizes: &Sizes,
+    scheme: Scheme,
+    seed: u64,
+    progress: &Progress,
+) -> Result<TrainedModule, ToolError> {
+    train_plain(ModuleKind::GoalSeeking, &demos.gs, sizes.gs_neurons, scheme, seed, progress)
 }
 
 /// Trains one first-layer module on `data` as §IV does: the readout alone, no DAgger.
@@ -417,14 +437,12 @@ pub fn train_hierarchy(
 ) -> Result<TrainedHierarchy, ToolError> {
     let scheme = variant.scheme();
     let oa = match variant.oa_recipe {
-        OaRecipe::Paper => {
-            train_plain(ModuleKind::ObstacleAvoidance, &demos.paper.oa, sizes.oa_neurons, scheme, seed, progress)?
-        }
+        OaRecipe::Paper => train_paper_oa(demos, sizes, scheme, seed, progress)?,
         OaRecipe::Exploring => {
             train_exploring_oa(EXPLORING_OA_TEACHER, &demos.exploring.oa, sizes, scheme, seed, progress)?
         }
     };
-    let gs = train_plain(ModuleKind::GoalSeeking, &demos.gs, sizes.gs_neurons, scheme, seed, progress)?;
+    let gs = train_gs(demos, sizes, scheme, seed, progress)?;
     let scm = train_scm_variant(demos, &oa.esn, &gs.esn, variant, seed, progress)?;
     Ok(TrainedHierarchy { oa, gs, scm })
 }

@@ -58,14 +58,14 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
          < 0.1 rad of turning; spin: < 1 cm of travel but more turning (the simulator's definitions). \
          **Held-out runs**: the ablation, the final round and the firmware's round choose on seeds {}; \
          every result of a shipped hierarchy (Fig. 8/9 over seeds, Table I, Fig. 10b, the firmware's row) runs on \
-         seeds 0–{test_to}, whose start poses and sensor noise no choice saw.",
+         seeds {}, whose start poses and sensor noise no choice saw.",
         r.wall_clock_s,
         r.seeds,
         100.0 * r.perturbation.position_m,
         r.perturbation.heading_rad,
         r.perturbation.sensor_noise,
         selection_seeds(r),
-        test_to = r.seeds - 1,
+        reported_seeds(r),
     ));
     if r.quick {
         md.paragraph(
@@ -380,7 +380,7 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
     ));
     md.paragraph(&format!("The firmware's round, on the selection seeds {}:", selection_seeds(r)));
     ablation_table(&mut md, &r.firmware_round);
-    md.paragraph(&format!("The firmware's hierarchy on the reported seeds 0–{}:", r.seeds - 1));
+    md.paragraph(&format!("The firmware's hierarchy on the reported seeds {}:", reported_seeds(r)));
     ablation_table(&mut md, std::slice::from_ref(&r.firmware));
 
     md.heading(2, "Files");
@@ -403,6 +403,11 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
 /// The selection runs' seeds, `from–to`.
 fn selection_seeds(r: &Results) -> String {
     format!("{}–{}", r.selection_seeds_from, r.selection_seeds_from + r.seeds as u64 - 1)
+}
+
+/// The reported runs' seeds, `0–to`.
+fn reported_seeds(r: &Results) -> String {
+    format!("0–{}", r.seeds - 1)
 }
 
 /// One row per ablation variant.
