@@ -47,6 +47,7 @@
 //! | [`supervisor`] | scripted events, catches, random moves |
 //! | [`trace`] | per-step records, events, collisions |
 //! | [`metrics`] | distance, collisions, catches, stall vs spin |
+//! | [`rooms`] | seeded random rooms (`room-<seed>`): unseen arenas for generalisation tests |
 //! | [`robot`] | e-puck body and exact differential-drive arcs |
 //! | [`sensors`] | distance rays and the camera renderer |
 //! | [`world`] | solids, ray casts, contact resolution (never penetrates) |
@@ -66,6 +67,7 @@ pub mod builtin;
 pub mod geometry;
 pub mod metrics;
 pub mod robot;
+pub mod rooms;
 pub mod sensors;
 pub mod sim;
 pub mod supervisor;

@@ -71,7 +71,7 @@ fn svg_is_well_formed(path: &Path) {
 fn writes_results_report_and_valid_plots() {
     let r = run();
     let plots = r.results["plots"].as_array().expect("plot list");
-    assert!(plots.len() >= 18, "every figure as PNG and SVG: {plots:?}");
+    assert!(plots.len() >= 20, "every figure as PNG and SVG: {plots:?}");
     for p in plots {
         let path = r.dir.join(p.as_str().unwrap());
         match path.extension().and_then(|e| e.to_str()) {
@@ -100,6 +100,7 @@ fn writes_results_report_and_valid_plots() {
         "Table I",
         "Fig. 10b",
         "firmware's hierarchy",
+        "Unseen rooms",
     ] {
         assert!(report.contains(heading), "report.md lacks {heading}");
     }
@@ -187,6 +188,29 @@ fn hierarchy_does_not_stall_in_the_risky_configuration_where_the_vector_method_d
     };
     assert!(short("vector") * 10 >= n * 9, "the vector method stalls short of the target: {}/{n}", short("vector"));
     assert!(stalled("rc") * 10 <= n, "hierarchy stalls in {}/{n}", stalled("rc"));
+}
+
+#[test]
+fn in_unseen_rooms_the_hierarchy_finds_the_red_object_where_the_vector_method_stalls() {
+    let u = &run().results["unseen_rooms"];
+    let rooms = f(u, &["rooms"]);
+    assert!(rooms >= 20.0);
+    let s = |k: &str| &u[k]["summary"];
+    let rate = |k: &str| f(s(k), &["success", "successes"]) / f(s(k), &["success", "trials"]);
+    assert_eq!(f(s("rc"), &["success", "trials"]), rooms);
+    assert_eq!(u["rc"]["runs"].as_array().unwrap().len() as f64, rooms);
+    assert!(rate("rc") >= 0.9, "the hierarchy reached the red object in {} rooms", s("rc")["success"]);
+    assert_eq!(f(s("rc"), &["stalled_runs"]), 0.0, "{}", s("rc"));
+    assert!(f(s("rc"), &["collisions", "mean"]) <= 0.5, "{}", s("rc")["collisions"]);
+    assert!(rate("vector") < rate("rc"), "vector method {} vs hierarchy", s("vector")["success"]);
+    assert!(f(s("vector"), &["stalled_runs"]) >= 0.25 * rooms, "{}", s("vector"));
+    // Fig. 5a's test in every room: the shipped OA module keeps moving.
+    let oa = u["oa_module"].as_array().unwrap();
+    assert_eq!(oa.len() as f64, rooms);
+    for m in oa {
+        assert_eq!(f(m, &["steps"]), 4000.0);
+        assert!(!m["stalled"].as_bool().unwrap(), "{m}");
+    }
 }
 
 #[test]

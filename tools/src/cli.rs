@@ -83,7 +83,8 @@ pub struct RecordArgs {
     /// Control steps (64 ms each) to record.
     #[arg(long, default_value_t = 20_000)]
     pub steps: usize,
-    /// Built-in arena name or TOML arena file (default: oa-train / gs-train / scm-train).
+    /// Built-in arena name, seeded random room (`room-<seed>`) or TOML arena file (default: oa-train /
+    /// gs-train / scm-train).
     #[arg(long)]
     pub arena: Option<String>,
     /// Seed of the run (sensor noise, random object moves).

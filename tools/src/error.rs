@@ -69,7 +69,7 @@ pub enum ToolError {
     #[error("invalid options: {0}")]
     Options(String),
     /// An arena name that is neither built in nor a readable file.
-    #[error("unknown arena {name:?} (built-in arenas: {known})")]
+    #[error("unknown arena {name:?} (built-in arenas: {known}; seeded random rooms: room-<seed>; or a TOML file)")]
     UnknownArena {
         /// The name given.
         name: String,

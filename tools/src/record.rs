@@ -28,10 +28,14 @@ use crate::dataset::{Dataset, Sample};
 use crate::error::ToolError;
 use crate::progress::Progress;
 
-/// A built-in arena by name, or an arena TOML file by path.
+/// A built-in arena by name, a seeded random room (`room-<seed>`, [`modrc_sim::rooms`]), or an
+/// arena TOML file by path.
 pub fn resolve_arena(name: &str) -> Result<Arena, ToolError> {
     if let Ok(arena) = builtin::arena(name) {
         return Ok(arena);
+    }
+    if let Some(seed) = modrc_sim::rooms::seed_of(name) {
+        return modrc_sim::rooms::room(seed).map_err(|e| ToolError::Simulation(format!("{name}: {e}")));
     }
     let path = Path::new(name);
     if path.is_file() {

@@ -37,6 +37,18 @@ fn run_writes_metrics_trace_and_plot() {
 }
 
 #[test]
+fn run_drives_in_a_seeded_random_room() {
+    let dir = tempfile::tempdir().unwrap();
+    let args = ["-q", "run", "--arena", "room-3", "--controller", "teacher-oa", "--steps", "300"];
+    let o = modrc(&[&args[..], &["--out", dir.path().to_str().unwrap()]].concat());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let m: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("metrics.json")).unwrap()).unwrap();
+    assert_eq!(m["arena"], "room-3");
+    assert!(m["distance_m"].as_f64().unwrap() > 0.3, "{m}");
+}
+
+#[test]
 fn vector_method_stalls_in_the_risky_configuration() {
     let dir = tempfile::tempdir().unwrap();
     let o = modrc(&[
@@ -99,9 +111,10 @@ fn the_switch_teacher_wanders_then_catches_in_the_red_period() {
 
 #[test]
 fn run_rejects_bad_input_with_specific_errors() {
-    let cases: [(&[&str], &str); 5] = [
+    let cases: [(&[&str], &str); 6] = [
         (&["run", "--controller", "teacher-gs", "--teacher", "smooth"], "--teacher goes with"),
         (&["run", "--arena", "nowhere"], "nowhere"),
+        (&["run", "--arena", "room-x"], "room-<seed>"),
         (&["run", "--controller", "module"], "--blob"),
         (
             &[

@@ -42,7 +42,7 @@ pub enum ControllerChoice {
 /// `modrc run`.
 #[derive(Debug, Args)]
 pub struct RunArgs {
-    /// Built-in arena name or TOML arena file.
+    /// Built-in arena name, seeded random room (`room-<seed>`, e.g. `room-7`) or TOML arena file.
     #[arg(long, default_value = "oa-test")]
     pub arena: String,
     /// The controller.

@@ -65,6 +65,29 @@ where
         .collect()
 }
 
+/// Runs `agent` once in each seeded random room `room-<seed>` of `rooms` ([`modrc_sim::rooms`]),
+/// on both cores; metrics in room order.
+///
+/// The room is the variation, so the start pose is the room's own; the run's seed (the room's)
+/// draws the distance sensors' noise σ = `sensor_noise` and seeds the simulator.
+pub fn sweep_rooms(
+    rooms: &[u64],
+    agent: &Agent,
+    sensor_noise: f64,
+    stop: Stop,
+    progress: &Progress,
+    label: &str,
+) -> Result<Vec<RunMetrics>, ToolError> {
+    let noise_only = Perturbation { sensor_noise, ..Perturbation::NONE };
+    let bar = progress.bar(rooms.len() as u64, label);
+    map_ordered(rooms, &bar, |&seed| {
+        let room = modrc_sim::rooms::room(seed).map_err(|e| ToolError::Simulation(format!("room-{seed}: {e}")))?;
+        run_seeded(&room, agent, seed, &noise_only, stop).map(|e| RunMetrics::of(&e, agent.name()))
+    })
+    .into_iter()
+    .collect()
+}
+
 /// Time and distance to the first catch over seeds (Table I), with the success rate.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ReachSummary {

@@ -383,6 +383,8 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
     md.paragraph(&format!("The firmware's hierarchy on the reported seeds {}:", reported_seeds(r)));
     ablation_table(&mut md, std::slice::from_ref(&r.firmware));
 
+    unseen_rooms(&mut md, r);
+
     md.heading(2, "Files");
     md.bullets(&[
         "`results.json` — every number above, machine-readable".to_string(),
@@ -458,6 +460,89 @@ fn ablation_table(md: &mut Markdown, rows_in: &[AblationRow]) {
         ],
         &rows,
     );
+}
+
+/// The seeded random rooms: what the shipped behaviours do in arenas no choice saw.
+fn unseen_rooms(md: &mut Markdown, r: &Results) {
+    let u = &r.unseen_rooms;
+    md.heading(2, "Unseen rooms — the shipped behaviours in arenas no choice saw (ours; not in the paper)");
+    md.paragraph(&format!(
+        "Every arena above is one of the paper's, and the ablation chose in them. The {} rooms `room-0` … \
+         `room-{}` (`modrc_sim::rooms`; `modrc run --arena room-N` drives any controller in one) are drawn from \
+         their seed: a border of 1.2–1.8 × 0.9–1.3 m, 3–5 boxes and cylinders with at least {:.0} cm between any \
+         two and the border (so every room is solvable; box sides ≥ {:.0} cm, since thinner boards seen end-on \
+         fall between the eight rays for any controller), the red object somewhere, and a start at least {:.0} cm \
+         from it facing anywhere. One run per room, sensor noise σ = {}, stopping at the first catch or after {}.",
+        u.rooms,
+        u.rooms.saturating_sub(1),
+        100.0 * modrc_sim::rooms::ROOM_GAP,
+        100.0 * modrc_sim::rooms::MIN_BOX_SIDE,
+        100.0 * modrc_sim::rooms::MIN_START_TO_TARGET,
+        r.perturbation.sensor_noise,
+        minutes_seconds(r.scale.reach_limit_steps as f64 * 0.064)
+    ));
+    let rows: Vec<Vec<String>> = [
+        ("RC method (default hierarchy)", &u.rc),
+        ("RC method (the firmware's hierarchy)", &u.firmware),
+        ("switch teacher (the demonstrator)", &u.switch_teacher),
+        ("vector method (teachers)", &u.vector),
+    ]
+    .into_iter()
+    .map(|(name, reach)| {
+        let mut row = vec![name.to_string()];
+        row.extend(reach_cells(&reach.summary));
+        row
+    })
+    .collect();
+    md.table(&["controller", "time", "distance m", "reached", "stalled runs", "collisions/run"], &rows);
+    let oa_row = |name: &str, runs: &[RunMetrics]| {
+        vec![
+            name.to_string(),
+            runs.iter().map(|m| m.collisions).sum::<usize>().to_string(),
+            format!("{}/{}", runs.iter().filter(|m| m.collisions == 0).count(), runs.len()),
+            runs.iter().filter(|m| m.stalled).count().to_string(),
+            format!("{:.2}", runs.iter().map(|m| m.distance_m).sum::<f64>() / runs.len().max(1) as f64),
+        ]
+    };
+    md.paragraph(&format!(
+        "Fig. 5a's test in every room: the default hierarchy's OA module ({} recipe) and its teacher alone, {} \
+         steps per room.",
+        r.default_variant.oa_recipe.name(),
+        r.scale.fig5_steps
+    ));
+    md.table(
+        &["OA driven by", "collisions", "rooms without a collision", "stalled runs", "distance per run (m)"],
+        &[oa_row("the learned module", &u.oa_module), oa_row("its teacher", &u.oa_teacher)],
+    );
+    // Paired over the rooms both reach, like Table I's scenario 1 (where the target is within reach).
+    let both: Vec<(&RunMetrics, &RunMetrics)> =
+        u.rc.runs.iter().zip(&u.vector.runs).filter(|(a, b)| a.catches > 0 && b.catches > 0).collect();
+    let mean = |f: &dyn Fn(&(&RunMetrics, &RunMetrics)) -> Option<f64>| {
+        both.iter().filter_map(f).sum::<f64>() / both.len().max(1) as f64
+    };
+    let faster = both
+        .iter()
+        .filter(|(a, b)| {
+            b.time_to_first_catch_s.unwrap_or(f64::INFINITY) < a.time_to_first_catch_s.unwrap_or(f64::INFINITY)
+        })
+        .count();
+    md.paragraph(&format!(
+        "The default hierarchy reached the red object in {} rooms and stalled in {}; the vector method reached it \
+         in {} and stalled in {}. In the {} rooms both reach, the vector method took {} on average over \
+         {:.2} m and the hierarchy {} over {:.2} m; the vector method was the faster in {} of them. (In the \
+         paper's Table I the vector method is faster in scenario 1; see above for ours.)",
+        u.rc.summary.success.display(),
+        u.rc.summary.stalled_runs,
+        u.vector.summary.success.display(),
+        u.vector.summary.stalled_runs,
+        both.len(),
+        minutes_seconds(mean(&|(_, b)| b.time_to_first_catch_s)),
+        mean(&|(_, b)| b.distance_to_first_catch_m),
+        minutes_seconds(mean(&|(a, _)| a.time_to_first_catch_s)),
+        mean(&|(a, _)| a.distance_to_first_catch_m),
+        faster
+    ));
+    image(md, r, "unseen_room0", "An unseen room");
 }
 
 const FIG5A_COLUMNS: [&str; 6] = ["start", "steps", "collisions", "distance (m)", "stalled steps", "spinning steps"];

@@ -11,7 +11,10 @@
 //!    seeds); Fig. 10a/b plots; the risky configuration over seeds;
 //! 6. the firmware's hierarchy: the best constructions retrained with the uniform Q15 weights the
 //!    firmware regenerates, measured like finalists, the best one's blobs in `firmware/`;
-//! 7. `report.md`, `results.json`, PNG + SVG plots, all written atomically into `--out`.
+//! 7. unseen rooms: the shipped and the firmware's hierarchy, the switch teacher and the vector
+//!    method, and the first layer's OA module alone, in seeded random rooms (`modrc_sim::rooms`)
+//!    that no choice saw;
+//! 8. `report.md`, `results.json`, PNG + SVG plots, all written atomically into `--out`.
 //!
 //! Every choice (steps 4 and 6) is made on selection runs, seeds from [`SELECTION_SEEDS_FROM`];
 //! every result reported for a shipped hierarchy runs on seeds `0..`, which no choice saw.
@@ -27,7 +30,7 @@ use modrc_sim::builtin;
 use serde::Serialize;
 
 use super::closed_loop::{teacher_switch, vector_teachers, Agent, Episode, Perturbation, Stop};
-use super::evaluate::{run_seeded, sweep, sweep_map, ReachSummary};
+use super::evaluate::{run_seeded, sweep, sweep_map, sweep_rooms, ReachSummary};
 use super::figures::{arena_scene, behaviour_trajectories, collision_points, fig9_series, trajectory};
 use super::metrics::RunMetrics;
 use super::pipeline::{
@@ -257,6 +260,8 @@ pub struct Results {
     pub table1: Table1,
     /// Fig. 10b over seeds.
     pub risky: Risky,
+    /// Seeded random rooms, one run per room.
+    pub unseen_rooms: UnseenRooms,
     /// Every plot written (relative to the output directory).
     pub plots: Vec<String>,
     /// The default hierarchy's weight blobs, OA, GS and S&CM (relative to the output directory),
@@ -321,6 +326,35 @@ pub struct Risky {
     pub vector: Vec<RunMetrics>,
     /// Vector method over the default hierarchy's own first layer.
     pub vector_modules: Vec<RunMetrics>,
+}
+
+/// The seeded random rooms `room-0..room-<rooms>` (`modrc_sim::rooms`): arenas that neither the
+/// training nor any choice saw, one run per room, with the distance sensors' noise of Table I.
+#[derive(Clone, Debug, Serialize)]
+pub struct UnseenRooms {
+    /// Rooms, `room-0` onwards.
+    pub rooms: usize,
+    /// The default hierarchy to the red object (runs stop at the first catch, Table I's limit).
+    pub rc: RoomReach,
+    /// The firmware's hierarchy, likewise.
+    pub firmware: RoomReach,
+    /// The switch teacher over the default's OA teacher, likewise.
+    pub switch_teacher: RoomReach,
+    /// The vector method over the teachers, likewise.
+    pub vector: RoomReach,
+    /// The default hierarchy's OA module alone, Fig. 5a's steps per room.
+    pub oa_module: Vec<RunMetrics>,
+    /// Its teacher alone, likewise.
+    pub oa_teacher: Vec<RunMetrics>,
+}
+
+/// One controller's runs to the red object in the unseen rooms, and their summary.
+#[derive(Clone, Debug, Serialize)]
+pub struct RoomReach {
+    /// Over all rooms.
+    pub summary: ReachSummary,
+    /// One run per room, in room order.
+    pub runs: Vec<RunMetrics>,
 }
 
 /// The ablation's variants around the paper's protocol: the short list, or the full one (fill,
@@ -884,6 +918,39 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
         firmware_blobs.push(file);
     }
 
+    // 9. Unseen rooms.
+    note("unseen rooms");
+    let rooms: Vec<u64> = seeds(0, seed_list.len());
+    let noise = PERTURBATION.sensor_noise;
+    let room_reach = |agent: &Agent, label: &str| -> Result<RoomReach, ToolError> {
+        let runs = sweep_rooms(&rooms, agent, noise, stop, progress, label)?;
+        Ok(RoomReach { summary: ReachSummary::of(&runs, limit_s), runs })
+    };
+    let oa_alone =
+        |agent: &Agent, label: &str| sweep_rooms(&rooms, agent, noise, Stop::steps(scale.fig5_steps), progress, label);
+    let firmware_rc = hierarchy_agent(&net.oa.esn, &net.gs.esn, &net.scm.esn, options.seed)?;
+    let unseen_rooms = UnseenRooms {
+        rooms: rooms.len(),
+        rc: room_reach(&rc, "unseen rooms: RC")?,
+        firmware: room_reach(&firmware_rc, "unseen rooms: firmware's RC")?,
+        switch_teacher: room_reach(&switch_teacher, "unseen rooms: switch teacher")?,
+        vector: room_reach(&vector, "unseen rooms: vector")?,
+        oa_module: oa_alone(&module_agent(shipped_oa)?, "unseen rooms: OA module")?,
+        oa_teacher: oa_alone(
+            &super::closed_loop::teacher_oa(default_variant.oa_recipe.teacher()),
+            "unseen rooms: OA teacher",
+        )?,
+    };
+    let room0 = modrc_sim::rooms::room(0).map_err(|e| ToolError::Simulation(format!("room-0: {e}")))?;
+    let mut scene = arena_scene(&room0, "An unseen room (room-0): RC (gray) vs vector method (black)");
+    let room_noise = Perturbation { sensor_noise: noise, ..Perturbation::NONE };
+    let e_rc = run_seeded(&room0, &rc, 0, &room_noise, stop)?;
+    let e_v = run_seeded(&room0, &vector, 0, &room_noise, stop)?;
+    scene.trajectories.push(trajectory(&e_v, Shade::Black, "vector method"));
+    scene.trajectories.push(trajectory(&e_rc, Shade::Gray, "RC hierarchy"));
+    scene.crosses.extend(collision_points(&e_rc));
+    ctx.scene(&scene, "unseen_room0")?;
+
     let results = Results {
         quick: options.quick,
         seeds: seed_list.len(),
@@ -908,6 +975,7 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
         switch_teacher_red_period,
         table1,
         risky,
+        unseen_rooms,
         plots: ctx.plots.clone(),
         blobs,
         firmware_round,
