@@ -60,9 +60,9 @@ use core::fmt;
 use crate::controller::{ControlError, Observation, WheelSpeeds, CAMERA_BLOCKS, DISTANCE_SENSORS};
 use crate::definition::{ModuleKind, ReservoirDef};
 use crate::esn::Esn;
-use crate::hierarchy::{scm_input, HierarchyOutputs, SCM_INPUTS};
+use crate::hierarchy::{check_senses, scm_input, HierarchyOutputs, SCM_INPUTS};
 use crate::kernel::{self, Q15_PRODUCT_UNIT};
-use crate::normalise::{check_finite, InputError, ZScore};
+use crate::normalise::{InputError, ZScore};
 use crate::readout::Readout;
 use crate::recurrent::{DenseF32, DenseQ15, FormError, FromDefinition, Recurrent, SeededF32, SeededQ15, SparseF32};
 
@@ -457,11 +457,7 @@ where
         observations: &[Observation; R],
     ) -> Result<[HierarchyOutputs; R], LockstepError<ControlError>> {
         for (robot, o) in observations.iter().enumerate() {
-            let fail = |error: InputError| LockstepError { robot, error: ControlError::Input(error) };
-            check_finite(&o.distances).map_err(fail)?;
-            check_finite(&o.camera).map_err(|InputError::NonFinite { channel }| {
-                fail(InputError::NonFinite { channel: channel + DISTANCE_SENSORS })
-            })?;
+            check_senses(o).map_err(|error| LockstepError { robot, error: ControlError::Input(error) })?;
         }
         let distances = observations.map(|o| o.distances);
         let camera = observations.map(|o| o.camera);
