@@ -51,8 +51,9 @@ impl ModuleKind {
     /// Number of inputs of the module in the paper's topology.
     pub const fn inputs(self) -> usize {
         match self {
-            Self::ObstacleAvoidance | Self::GoalSeeking => 8,
-            Self::SwitchCombination => 20,
+            Self::ObstacleAvoidance => crate::controller::DISTANCE_SENSORS,
+            Self::GoalSeeking => crate::controller::CAMERA_BLOCKS,
+            Self::SwitchCombination => crate::hierarchy::SCM_INPUTS,
         }
     }
 }
@@ -135,7 +136,7 @@ impl ReservoirDef {
         Self {
             seed,
             neurons: 300,
-            inputs: 8,
+            inputs: ModuleKind::ObstacleAvoidance.inputs() as u32,
             scheme: WeightScheme::NormalF32,
             spectral_radius: 0.9,
             scale: 0.0,
@@ -153,6 +154,7 @@ impl ReservoirDef {
     pub const fn paper_gs(seed: u64) -> Self {
         Self {
             neurons: 800,
+            inputs: ModuleKind::GoalSeeking.inputs() as u32,
             connection_fraction: 0.8,
             input_zero_probability: 0.5,
             input_magnitude: 0.09,
@@ -166,7 +168,7 @@ impl ReservoirDef {
     pub const fn paper_scm(seed: u64) -> Self {
         Self {
             neurons: 1200,
-            inputs: 20,
+            inputs: ModuleKind::SwitchCombination.inputs() as u32,
             connection_fraction: 0.8,
             input_zero_probability: 0.0,
             input_magnitude: 0.1,

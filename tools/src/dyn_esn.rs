@@ -509,7 +509,7 @@ pub struct DynModuleController {
 impl DynModuleController {
     /// Wraps an OA or GS module with 8 inputs and 2 outputs.
     pub fn new(esn: DynEsn) -> Result<Self, ToolError> {
-        if esn.kind() == ModuleKind::SwitchCombination || esn.inputs() != 8 || esn.outputs() != 2 {
+        if esn.kind() == ModuleKind::SwitchCombination || esn.inputs() != esn.kind().inputs() || esn.outputs() != 2 {
             return Err(ToolError::Options(format!(
                 "a module controller needs an OA or GS module with 8 inputs and 2 outputs, got {} with {} inputs",
                 esn.kind(),

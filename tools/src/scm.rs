@@ -199,7 +199,7 @@ fn run_module(module: &DynEsn, rows: &[[f32; 8]]) -> Result<Vec<[f32; OUTPUTS]>,
 /// Both first-layer modules are what their places need: OA and GS, 8 inputs, 2 outputs.
 fn check_layer(layer: FirstLayer<'_>) -> Result<(), ToolError> {
     for (esn, kind) in [(layer.oa, ModuleKind::ObstacleAvoidance), (layer.gs, ModuleKind::GoalSeeking)] {
-        if esn.kind() != kind || esn.inputs() != 8 || esn.outputs() != OUTPUTS {
+        if esn.kind() != kind || esn.inputs() != kind.inputs() || esn.outputs() != OUTPUTS {
             return Err(ToolError::Options(format!(
                 "the {kind} first-layer module is a {} module with {} inputs and {} outputs",
                 esn.kind(),
