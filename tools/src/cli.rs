@@ -50,6 +50,8 @@ pub enum Command {
     Run(crate::experiments::commands::RunArgs),
     /// Reproduce the paper end to end: datasets, training, Fig. 5, 8-10, Table I, report and plots.
     Reproduce(crate::experiments::commands::ReproduceArgs),
+    /// Print a built-in arena's or a seeded random room's TOML source (list the names without one).
+    Arena(ArenaArgs),
 }
 
 /// A teacher behaviour of §IV.
@@ -336,6 +338,48 @@ pub struct InspectArgs {
     pub blob: PathBuf,
 }
 
+/// `modrc arena`.
+#[derive(Debug, Args)]
+pub struct ArenaArgs {
+    /// A built-in arena or a seeded random room (`room-<seed>`); without it, the names are listed.
+    pub name: Option<String>,
+    /// Write the source to this file instead of standard output.
+    #[arg(long, short)]
+    pub out: Option<PathBuf>,
+}
+
+/// The TOML source of a built-in arena or of a seeded random room, checked to load.
+fn arena_source(name: &str) -> Result<String, ToolError> {
+    if let Some(src) = modrc_sim::builtin::source(name) {
+        return Ok(src.to_string());
+    }
+    let seed = modrc_sim::rooms::seed_of(name).ok_or_else(|| ToolError::UnknownArena {
+        name: name.to_owned(),
+        known: modrc_sim::builtin::names().collect::<Vec<_>>().join(", "),
+    })?;
+    modrc_sim::rooms::room(seed).map_err(|e| ToolError::Simulation(format!("{name}: {e}")))?;
+    Ok(modrc_sim::rooms::room_toml(seed))
+}
+
+fn arena_command(args: &ArenaArgs, progress: &Progress) -> Result<(), ToolError> {
+    let Some(name) = &args.name else {
+        for name in modrc_sim::builtin::names() {
+            println!("{name}");
+        }
+        println!("room-<seed>  (a seeded random room, e.g. room-7)");
+        return Ok(());
+    };
+    let src = arena_source(name)?;
+    match &args.out {
+        Some(path) => {
+            write_bytes(path, src.as_bytes())?;
+            progress.note(&format!("wrote {}", path.display()));
+        }
+        None => print!("{src}"),
+    }
+    Ok(())
+}
+
 /// Loads and validates a blob; `expected` rejects another module with a specific error.
 pub fn load_blob(path: &Path, expected: Option<ModuleKind>) -> Result<DynEsn, ToolError> {
     let bytes = read_bytes(path)?;
@@ -397,6 +441,7 @@ pub fn run(cli: &Cli) -> Result<(), ToolError> {
         }
         Command::Run(args) => crate::experiments::commands::run_command(args, &progress),
         Command::Reproduce(args) => crate::experiments::commands::reproduce_command(args, &progress),
+        Command::Arena(args) => arena_command(args, &progress),
         Command::Inspect(args) => {
             let bytes = read_bytes(&args.blob)?;
             let text = crate::inspect::describe(&bytes)

@@ -46,6 +46,23 @@ fn run_drives_in_a_seeded_random_room() {
         serde_json::from_slice(&std::fs::read(dir.path().join("metrics.json")).unwrap()).unwrap();
     assert_eq!(m["arena"], "room-3");
     assert!(m["distance_m"].as_f64().unwrap() > 0.3, "{m}");
+
+    // `modrc arena` writes its source; run from that file, the room gives the same metrics.
+    let file = dir.path().join("room-3.toml");
+    let o = modrc(&["-q", "arena", "room-3", "--out", file.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let again = dir.path().join("again");
+    let o = modrc(&[&args[..3], &[file.to_str().unwrap()], &args[4..], &["--out", again.to_str().unwrap()]].concat());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let m2: serde_json::Value = serde_json::from_slice(&std::fs::read(again.join("metrics.json")).unwrap()).unwrap();
+    assert_eq!(m, m2);
+
+    let listed = String::from_utf8(modrc(&["arena"]).stdout).unwrap();
+    assert!(listed.contains("oa-test") && listed.contains("room-<seed>"), "{listed}");
+    let builtin = String::from_utf8(modrc(&["arena", "risky"]).stdout).unwrap();
+    assert!(builtin.contains("name = \"risky\""), "{builtin}");
+    let o = modrc(&["arena", "room-"]);
+    assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("unknown arena"));
 }
 
 #[test]
