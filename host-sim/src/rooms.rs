@@ -21,6 +21,7 @@ use modrc_core::rng::{mix64, SplitMix64};
 use rand_core::RngCore;
 
 use crate::arena::{Arena, ArenaError};
+use crate::geometry::Vec2;
 use crate::robot::RobotSpec;
 
 /// Free space kept between any two solids' bounding circles, and between them and the border,
@@ -45,15 +46,13 @@ const SHAPE_TRIES: usize = 8;
 /// A solid placed so far: centre and bounding radius, metres.
 #[derive(Clone, Copy)]
 struct Disc {
-    x: f64,
-    y: f64,
+    center: Vec2,
     r: f64,
 }
 
 impl Disc {
     fn clear_of(&self, o: &Disc, gap: f64) -> bool {
-        let (dx, dy) = (self.x - o.x, self.y - o.y);
-        (dx * dx + dy * dy).sqrt() >= self.r + o.r + gap
+        (self.center - o.center).length() >= self.r + o.r + gap
     }
 }
 
@@ -62,7 +61,7 @@ struct Draw(SplitMix64);
 impl Draw {
     /// Uniform in `lo..hi`.
     fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (self.0.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64) * (hi - lo)
+        lo + crate::supervisor::uniform(&mut self.0) * (hi - lo)
     }
 
     /// A disc of radius `r` inside the border `(half_w, half_h)`, `gap` clear of it and of every
@@ -80,7 +79,8 @@ impl Draw {
             return None;
         }
         (0..PLACEMENT_TRIES).find_map(|_| {
-            let d = Disc { x: self.uniform(-mx, mx), y: self.uniform(-my, my), r };
+            let center = Vec2::new(self.uniform(-mx, mx), self.uniform(-my, my));
+            let d = Disc { center, r };
             (placed.iter().all(|p| d.clear_of(p, gap)) && accept(&d)).then_some(d)
         })
     }
@@ -99,18 +99,23 @@ pub fn room_toml(seed: u64) -> String {
     // The red object and the start first, so that they always find a place; then the obstacles,
     // each kept only if it fits (the start keeps half the gap, as the robot may start near a wall).
     let body = RobotSpec::EPUCK.body_radius;
-    let corner = |r: f64| Disc { x: -half.0 + r + ROOM_GAP, y: -half.1 + r + ROOM_GAP, r };
+    let corner = |r: f64| Disc { center: Vec2::new(-half.0 + r + ROOM_GAP, -half.1 + r + ROOM_GAP), r };
     let target = draw.place(TARGET_RADIUS, half, ROOM_GAP, &[], |_| true).unwrap_or(corner(TARGET_RADIUS));
-    let far_from_target = |d: &Disc| (d.x - target.x).hypot(d.y - target.y) >= MIN_START_TO_TARGET;
+    let far_from_target = |d: &Disc| {
+        let v = d.center - target.center;
+        v.x.hypot(v.y) >= MIN_START_TO_TARGET
+    };
     let start = draw.place(body, half, ROOM_GAP / 2.0, &[target], far_from_target).unwrap_or(Disc {
-        x: -target.x.signum() * (half.0 - body - ROOM_GAP),
-        y: -target.y.signum() * (half.1 - body - ROOM_GAP),
+        center: Vec2::new(
+            -target.center.x.signum() * (half.0 - body - ROOM_GAP),
+            -target.center.y.signum() * (half.1 - body - ROOM_GAP),
+        ),
         r: body,
     });
     let _ = write!(
         src,
         "\n[[target]]\nname = \"red\"\nradius = {TARGET_RADIUS}\npositions = [[{}, {}]]\n",
-        target.x, target.y
+        target.center.x, target.center.y
     );
     let mut placed = vec![target];
     let obstacles = 3 + (draw.0.next_u64() % 3) as usize;
@@ -127,14 +132,18 @@ pub fn room_toml(seed: u64) -> String {
                 (format!("size = [{w}, {h}]\nangle = {angle}\n"), (w * w + h * h).sqrt() / 2.0)
             };
             if let Some(d) = draw.place(r, half, ROOM_GAP, &placed, |d| d.clear_of(&start, ROOM_GAP / 2.0)) {
-                let _ = write!(src, "\n[[obstacle]]\nname = \"obstacle-{i}\"\ncenter = [{}, {}]\n{shape}", d.x, d.y);
+                let _ = write!(
+                    src,
+                    "\n[[obstacle]]\nname = \"obstacle-{i}\"\ncenter = [{}, {}]\n{shape}",
+                    d.center.x, d.center.y
+                );
                 placed.push(d);
                 break;
             }
         }
     }
     let heading = draw.uniform(-std::f64::consts::PI, std::f64::consts::PI);
-    let _ = write!(src, "\n[robot]\nposition = [{}, {}]\nheading = {heading}\n", start.x, start.y);
+    let _ = write!(src, "\n[robot]\nposition = [{}, {}]\nheading = {heading}\n", start.center.x, start.center.y);
     src
 }
 
@@ -151,7 +160,6 @@ pub fn seed_of(name: &str) -> Option<u64> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::Vec2;
     use crate::world::ObjectKind;
 
     #[test]

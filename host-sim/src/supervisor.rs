@@ -46,7 +46,8 @@ pub struct Supervisor {
     catches: u64,
 }
 
-fn uniform(rng: &mut SplitMix64) -> f64 {
+/// Uniform in `[0, 1)`, 53 bits.
+pub(crate) fn uniform(rng: &mut SplitMix64) -> f64 {
     (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
 }
 
