@@ -357,7 +357,7 @@ fn arena_source(name: &str) -> Result<String, ToolError> {
         name: name.to_owned(),
         known: modrc_sim::builtin::names().collect::<Vec<_>>().join(", "),
     })?;
-    modrc_sim::rooms::room(seed).map_err(|e| ToolError::Simulation(format!("{name}: {e}")))?;
+    crate::record::room(seed)?;
     Ok(modrc_sim::rooms::room_toml(seed))
 }
 

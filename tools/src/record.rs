@@ -35,13 +35,19 @@ pub fn resolve_arena(name: &str) -> Result<Arena, ToolError> {
         return Ok(arena);
     }
     if let Some(seed) = modrc_sim::rooms::seed_of(name) {
-        return modrc_sim::rooms::room(seed).map_err(|e| ToolError::Simulation(format!("{name}: {e}")));
+        return room(seed);
     }
     let path = Path::new(name);
     if path.is_file() {
         return Arena::from_file(path).map_err(|e| ToolError::Simulation(format!("{name}: {e}")));
     }
     Err(ToolError::UnknownArena { name: name.to_owned(), known: builtin::names().collect::<Vec<_>>().join(", ") })
+}
+
+/// The seeded random room `room-<seed>` ([`modrc_sim::rooms`]).
+pub fn room(seed: u64) -> Result<Arena, ToolError> {
+    modrc_sim::rooms::room(seed)
+        .map_err(|e| ToolError::Simulation(format!("{}{seed}: {e}", modrc_sim::rooms::ROOM_PREFIX)))
 }
 
 /// The dataset row of one trace step.

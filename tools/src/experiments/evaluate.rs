@@ -81,8 +81,8 @@ pub fn sweep_rooms(
     let noise_only = Perturbation { sensor_noise, ..Perturbation::NONE };
     let bar = progress.bar(rooms.len() as u64, label);
     map_ordered(rooms, &bar, |&seed| {
-        let room = modrc_sim::rooms::room(seed).map_err(|e| ToolError::Simulation(format!("room-{seed}: {e}")))?;
-        run_seeded(&room, agent, seed, &noise_only, stop).map(|e| RunMetrics::of(&e, agent.name()))
+        run_seeded(&crate::record::room(seed)?, agent, seed, &noise_only, stop)
+            .map(|e| RunMetrics::of(&e, agent.name()))
     })
     .into_iter()
     .collect()

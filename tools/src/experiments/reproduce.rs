@@ -941,7 +941,7 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
             "unseen rooms: OA teacher",
         )?,
     };
-    let room0 = modrc_sim::rooms::room(0).map_err(|e| ToolError::Simulation(format!("room-0: {e}")))?;
+    let room0 = crate::record::room(0)?;
     let mut scene = arena_scene(&room0, "An unseen room (room-0): RC (gray) vs vector method (black)");
     let room_noise = Perturbation { sensor_noise: noise, ..Perturbation::NONE };
     let e_rc = run_seeded(&room0, &rc, 0, &room_noise, stop)?;
