@@ -34,6 +34,15 @@ pub const MIN_BOX_SIDE: f64 = 0.05;
 /// Radius of the red object, metres (as in the paper's scenarios).
 pub const TARGET_RADIUS: f64 = 0.06;
 
+/// Range of the border's width, metres (centred on the origin).
+pub const WIDTH_RANGE: (f64, f64) = (1.2, 1.8);
+
+/// Range of the border's height, metres.
+pub const HEIGHT_RANGE: (f64, f64) = (0.9, 1.3);
+
+/// Obstacles drawn per room, `min..=max` (one that finds no place is left out).
+pub const OBSTACLES: (u64, u64) = (3, 5);
+
 /// Shortest distance from the start to the red object's centre, metres.
 pub const MIN_START_TO_TARGET: f64 = 0.6;
 
@@ -89,7 +98,10 @@ impl Draw {
 /// The TOML source of room `seed` (see the [module docs](self)).
 pub fn room_toml(seed: u64) -> String {
     let mut draw = Draw(SplitMix64::new(mix64(seed ^ 0x524F_4F4D_5345_4544)));
-    let half = (draw.uniform(0.6, 0.9), draw.uniform(0.45, 0.65));
+    let half = (
+        draw.uniform(WIDTH_RANGE.0 / 2.0, WIDTH_RANGE.1 / 2.0),
+        draw.uniform(HEIGHT_RANGE.0 / 2.0, HEIGHT_RANGE.1 / 2.0),
+    );
     let mut src = format!(
         "# A seeded random room (modrc_sim::rooms, seed {seed}).\nname = \"{ROOM_PREFIX}{seed}\"\n\
          description = \"seeded random room {seed}: not used by any choice the pipeline makes\"\n\n\
@@ -118,7 +130,7 @@ pub fn room_toml(seed: u64) -> String {
         target.center.x, target.center.y
     );
     let mut placed = vec![target];
-    let obstacles = 3 + (draw.0.next_u64() % 3) as usize;
+    let obstacles = OBSTACLES.0 + draw.0.next_u64() % (OBSTACLES.1 - OBSTACLES.0 + 1);
     // Each obstacle gets a few shapes to try, so that a crowded room still gets all of them.
     for i in 0..obstacles {
         for _ in 0..SHAPE_TRIES {

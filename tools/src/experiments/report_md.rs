@@ -469,12 +469,18 @@ fn unseen_rooms(md: &mut Markdown, r: &Results) {
     md.paragraph(&format!(
         "Every arena above is one of the paper's, and the ablation chose in them. The {} rooms `room-0` … \
          `room-{}` (`modrc_sim::rooms`; `modrc run --arena room-N` drives any controller in one) are drawn from \
-         their seed: a border of 1.2–1.8 × 0.9–1.3 m, 3–5 boxes and cylinders with at least {:.0} cm between any \
+         their seed: a border of {}–{} × {}–{} m, {}–{} boxes and cylinders with at least {:.0} cm between any \
          two and the border (so every room is solvable; box sides ≥ {:.0} cm, since thinner boards seen end-on \
          fall between the eight rays for any controller), the red object somewhere, and a start at least {:.0} cm \
          from it facing anywhere. One run per room, sensor noise σ = {}, stopping at the first catch or after {}.",
         u.rooms,
         u.rooms.saturating_sub(1),
+        modrc_sim::rooms::WIDTH_RANGE.0,
+        modrc_sim::rooms::WIDTH_RANGE.1,
+        modrc_sim::rooms::HEIGHT_RANGE.0,
+        modrc_sim::rooms::HEIGHT_RANGE.1,
+        modrc_sim::rooms::OBSTACLES.0,
+        modrc_sim::rooms::OBSTACLES.1,
         100.0 * modrc_sim::rooms::ROOM_GAP,
         100.0 * modrc_sim::rooms::MIN_BOX_SIDE,
         100.0 * modrc_sim::rooms::MIN_START_TO_TARGET,

@@ -29,7 +29,7 @@ use modrc_core::teacher::RedSwitchParams;
 use modrc_sim::builtin;
 use serde::Serialize;
 
-use super::closed_loop::{teacher_switch, vector_teachers, Agent, Episode, Perturbation, Stop};
+use super::closed_loop::{teacher_oa, teacher_switch, vector_teachers, Agent, Episode, Perturbation, Stop};
 use super::evaluate::{run_seeded, sweep, sweep_map, sweep_rooms, ReachSummary};
 use super::figures::{arena_scene, behaviour_trajectories, collision_points, fig9_series, trajectory};
 use super::metrics::RunMetrics;
@@ -936,10 +936,7 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
         switch_teacher: room_reach(&switch_teacher, "unseen rooms: switch teacher")?,
         vector: room_reach(&vector, "unseen rooms: vector")?,
         oa_module: oa_alone(&module_agent(shipped_oa)?, "unseen rooms: OA module")?,
-        oa_teacher: oa_alone(
-            &super::closed_loop::teacher_oa(default_variant.oa_recipe.teacher()),
-            "unseen rooms: OA teacher",
-        )?,
+        oa_teacher: oa_alone(&teacher_oa(default_variant.oa_recipe.teacher()), "unseen rooms: OA teacher")?,
     };
     let room0 = crate::record::room(0)?;
     let mut scene = arena_scene(&room0, "An unseen room (room-0): RC (gray) vs vector method (black)");
