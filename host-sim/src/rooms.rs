@@ -104,7 +104,7 @@ pub fn room_toml(seed: u64) -> String {
     );
     let mut src = format!(
         "# A seeded random room (modrc_sim::rooms, seed {seed}).\nname = \"{ROOM_PREFIX}{seed}\"\n\
-         description = \"seeded random room {seed}: not used by any choice the pipeline makes\"\n\n\
+         description = \"seeded random room {seed}\"\n\n\
          [border]\nmin = [{}, {}]\nmax = [{}, {}]\n",
         -half.0, -half.1, half.0, half.1
     );

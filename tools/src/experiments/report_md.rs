@@ -180,12 +180,17 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
          the target as a small tie-breaker. In the risky configuration ({} steps, on after the catch) the \
          hierarchy must not stall, so the fraction of its runs that stall there is subtracted too; its catches \
          there are shown but not scored (a score with them picked a construction that did worse in the red \
-         period at the shipped size, `docs/oa-teacher.md`).",
+         period at the shipped size, `docs/oa-teacher.md`). Last, one seeded random room per selection seed \
+         (`room-{}` … `room-{}`, unlike any of the paper's arenas; see the unseen rooms below, which are \
+         others): the fraction of rooms where it reaches the red object is added and the fraction where it \
+         stalls subtracted.",
         r.scale.ablation_neurons,
         r.seeds,
         r.scale.red_period_steps,
         minutes_seconds(r.scale.ablation_limit_steps as f64 * 0.064),
-        r.scale.risky_steps
+        r.scale.risky_steps,
+        r.selection_seeds_from,
+        r.selection_seeds_from + r.seeds as u64 - 1
     ));
     ablation_table(&mut md, &r.ablation);
     if !r.final_round.is_empty() {
@@ -434,6 +439,8 @@ fn ablation_table(md: &mut Markdown, rows_in: &[AblationRow]) {
                 time_pm(&a.scenario2.time_s),
                 a.risky.success.display(),
                 a.risky.stalled_runs.to_string(),
+                a.rooms.success.display(),
+                a.rooms.stalled_runs.to_string(),
                 format!("{:.2}", a.score),
             ]
         })
@@ -456,6 +463,8 @@ fn ablation_table(md: &mut Markdown, rows_in: &[AblationRow]) {
             "s2 time",
             "risky: caught",
             "risky: stalled",
+            "rooms: reached",
+            "rooms: stalled",
             "score",
         ],
         &rows,
@@ -467,12 +476,13 @@ fn unseen_rooms(md: &mut Markdown, r: &Results) {
     let u = &r.unseen_rooms;
     md.heading(2, "Unseen rooms — the shipped behaviours in arenas no choice saw (ours; not in the paper)");
     md.paragraph(&format!(
-        "Every arena above is one of the paper's, and the ablation chose in them. The {} rooms `room-0` … \
-         `room-{}` (`modrc_sim::rooms`; `modrc run --arena room-N` drives any controller in one) are drawn from \
+        "Every arena above is one of the paper's, and the ablation chose in them and in the rooms \
+         from `room-{}` on. The {} rooms `room-0` … `room-{}` are others that no choice saw (`modrc_sim::rooms`; `modrc run --arena room-N` drives any controller in one) are drawn from \
          their seed: a border of {}–{} × {}–{} m, {}–{} boxes and cylinders with at least {:.0} cm between any \
          two and the border (so every room is solvable; box sides ≥ {:.0} cm, since thinner boards seen end-on \
          fall between the eight rays for any controller), the red object somewhere, and a start at least {:.0} cm \
          from it facing anywhere. One run per room, sensor noise σ = {}, stopping at the first catch or after {}.",
+        r.selection_seeds_from,
         u.rooms,
         u.rooms.saturating_sub(1),
         modrc_sim::rooms::WIDTH_RANGE.0,

@@ -16,8 +16,9 @@
 //!    that no choice saw;
 //! 8. `report.md`, `results.json`, PNG + SVG plots, all written atomically into `--out`.
 //!
-//! Every choice (steps 4 and 6) is made on selection runs, seeds from [`SELECTION_SEEDS_FROM`];
-//! every result reported for a shipped hierarchy runs on seeds `0..`, which no choice saw.
+//! Every choice (steps 4 and 6) is made on selection runs, seeds from [`SELECTION_SEEDS_FROM`]
+//! (start poses and sensor noise in the paper's arenas, and rooms `room-<seed>`); every result
+//! reported for a shipped hierarchy runs on seeds `0..`, which no choice saw.
 //!
 //! `--quick` runs the same with small reservoirs, short demonstrations and the ablation at quick
 //! size. Independent runs use both cores (rayon).
@@ -75,7 +76,7 @@ pub enum Ablation {
     /// Also fill, speed source and y_prev noise one at a time, input noise, no direct inputs,
     /// half the data, half the neurons, the Q15 weight scheme and the demonstrated switch without
     /// y_prev noise, and the demonstrated switch with 2 DAgger rounds on the paper's first layer
-    /// (21 variants; the paper-size reproduction then takes about 20 min on 2 cores).
+    /// (21 variants; the paper-size reproduction then takes about 27 min on 2 cores).
     Full,
 }
 
@@ -212,6 +213,9 @@ pub struct AblationRow {
     /// The risky configuration (Fig. 10b), run on after the catch: its stalled runs are scored,
     /// its catches are not (see `report.md`).
     pub risky: ReachSummary,
+    /// Seeded random rooms, `room-<seed>` for each run seed, to the first catch: reaching the red
+    /// object is scored, and so is not stalling.
+    pub rooms: ReachSummary,
     /// Score used to pick the default (higher is better).
     pub score: f64,
 }
@@ -581,6 +585,9 @@ fn score(row: &AblationRow) -> f64 {
         - row.stalled_runs as f64 / runs
         // The hierarchy must not stall in the risky configuration (its catches there are not scored).
         - row.risky.stalled_runs as f64 / row.risky.success.trials.max(1) as f64
+        // Rooms no built-in arena resembles: reach the red object, do not stall.
+        + row.rooms.success.fraction()
+        - row.rooms.stalled_runs as f64 / row.rooms.success.trials.max(1) as f64
         // Faster is better, a small tie-breaker (at most 0.1).
         - 0.1 * ((finite_or(row.scenario1.time_s.mean, 1000.0) + finite_or(row.scenario2.time_s.mean, 1000.0)) / 2000.0)
             .clamp(0.0, 1.0)
@@ -619,6 +626,9 @@ fn evaluate_variant(
     let (s1_runs, s1) = reach("scenario1", to_first_catch)?;
     let (s2_runs, s2) = reach("scenario2", to_first_catch)?;
     let (_, risky) = reach("risky", Stop::steps(scale.risky_steps))?;
+    let room_stop = Stop { max_steps: scale.reach_limit_steps, after_catches: Some(1) };
+    let room_runs = sweep_rooms(seed_list, &agent, PERTURBATION.sensor_noise, room_stop, progress, "ablation: rooms")?;
+    let rooms = ReachSummary::of(&room_runs, room_stop.max_steps as f64 * 0.064);
     let all: Vec<&RunMetrics> = phases.iter().map(|(_, r)| r).chain(&s1_runs).chain(&s2_runs).collect();
     let mut row = AblationRow {
         variant: variant.clone(),
@@ -635,6 +645,7 @@ fn evaluate_variant(
         scenario1: s1,
         scenario2: s2,
         risky,
+        rooms,
         score: 0.0,
     };
     row.score = score(&row);
