@@ -90,9 +90,9 @@ fn score(agent: &Agent) -> Score {
     // Each experiment's summary and its collisions.
     let reach = |name, stop: Stop| {
         let runs = sweep(&arena(name), agent, &seeds, &PERTURBATION, stop, &quiet, "").expect("finite senses");
-        (ReachSummary::of(&runs, stop.max_steps as f64 * 0.064), runs.iter().map(|r| r.collisions).sum::<usize>())
+        (ReachSummary::of(&runs, stop), runs.iter().map(|r| r.collisions).sum::<usize>())
     };
-    let to_first_catch = Stop { max_steps: REACH_STEPS, after_catches: Some(1) };
+    let to_first_catch = Stop::first_catch(REACH_STEPS);
     let (scenario1, c1) = reach("scenario1", to_first_catch);
     let (scenario2, c2) = reach("scenario2", to_first_catch);
     let (risky, c3) = reach("risky", Stop::steps(RISKY_STEPS));

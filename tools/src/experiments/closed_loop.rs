@@ -12,7 +12,7 @@ use modrc_core::teacher::{AnyAvoidance, RedSeeker, RedSwitch, RedSwitchParams};
 use modrc_core::vector_method::VectorMethod;
 use modrc_core::{ControlError, Controller, Observation, WheelSpeeds};
 use modrc_sim::geometry::Vec2;
-use modrc_sim::{Arena, Pose, SimConfig, Simulation, Trace};
+use modrc_sim::{Arena, Pose, RobotSpec, SimConfig, Simulation, Trace};
 
 use crate::dyn_esn::{DynHierarchy, DynModuleController};
 use crate::record::OaTeacher;
@@ -117,6 +117,9 @@ impl Agent {
     }
 }
 
+/// Seconds per control step of the simulated e-puck (the paper's 64 ms).
+pub const CONTROL_STEP_S: f64 = RobotSpec::EPUCK.control_step;
+
 /// When an episode ends.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Stop {
@@ -130,6 +133,16 @@ impl Stop {
     /// Exactly `steps` steps.
     pub fn steps(steps: usize) -> Self {
         Self { max_steps: steps, after_catches: None }
+    }
+
+    /// Until the first catch, at most `max_steps` steps.
+    pub fn first_catch(max_steps: usize) -> Self {
+        Self { max_steps, after_catches: Some(1) }
+    }
+
+    /// The step limit in seconds of simulated time.
+    pub fn limit_s(&self) -> f64 {
+        self.max_steps as f64 * CONTROL_STEP_S
     }
 }
 
@@ -246,7 +259,7 @@ mod tests {
     #[test]
     fn episodes_are_deterministic_and_stop_on_catch() {
         let arena = modrc_sim::builtin::arena("gs-test").unwrap();
-        let stop = Stop { max_steps: 3000, after_catches: Some(1) };
+        let stop = Stop::first_catch(3000);
         let a = run_episode(&arena, SimConfig::default(), 3, &mut teacher_gs(), stop).unwrap();
         let b = run_episode(&arena, SimConfig::default(), 3, &mut teacher_gs(), stop).unwrap();
         assert_eq!(a.trace, b.trace);

@@ -106,15 +106,15 @@ pub struct ReachSummary {
 }
 
 impl ReachSummary {
-    /// Summarises runs that stop at the first catch.
-    pub fn of(runs: &[RunMetrics], limit_s: f64) -> Self {
+    /// Summarises runs that stopped by `stop` (at the first catch or at its step limit).
+    pub fn of(runs: &[RunMetrics], stop: Stop) -> Self {
         Self {
             success: SuccessRate::of(runs.iter().map(|r| r.catches > 0)),
             time_s: Summary::of(runs.iter().filter_map(|r| r.time_to_first_catch_s)),
             distance_m: Summary::of(runs.iter().filter_map(|r| r.distance_to_first_catch_m)),
             collisions: Summary::of(runs.iter().map(|r| r.collisions as f64)),
             stalled_runs: runs.iter().filter(|r| r.stalled).count(),
-            limit_s,
+            limit_s: stop.limit_s(),
         }
     }
 }

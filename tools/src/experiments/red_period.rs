@@ -9,7 +9,11 @@ use modrc_sim::metrics::{classify, Motion, MOTION_WINDOW_S};
 use modrc_sim::Arena;
 use serde::Serialize;
 
-use super::closed_loop::{Behaviour, Episode};
+use super::closed_loop::{Behaviour, Episode, CONTROL_STEP_S};
+
+/// Least mean speed, m/s, of a phase that [keeps moving](PhaseMetrics::keeps_moving): about a
+/// quarter of the e-puck's 3.9 cm/s at full speed.
+pub const KEEPS_MOVING_MIN_SPEED_M_S: f64 = 0.01;
 
 /// One phase of the run (before / during / after the red period).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
@@ -83,13 +87,13 @@ impl PhaseMetrics {
     }
 
     /// Moving before and after the red period: no stall, at most a quarter of the time spinning,
-    /// and at least 2 cm/s on average.
+    /// and at least [`KEEPS_MOVING_MIN_SPEED_M_S`] on average.
     pub fn keeps_moving(&self) -> bool {
         [self.before, self.after].iter().all(|p| {
             p.steps == 0
                 || (p.stalled_steps == 0
                     && p.spinning_steps * 4 <= p.steps
-                    && p.distance_m >= 0.02 * p.steps as f64 * 0.064 * 0.5)
+                    && p.distance_m >= KEEPS_MOVING_MIN_SPEED_M_S * p.steps as f64 * CONTROL_STEP_S)
         })
     }
 }

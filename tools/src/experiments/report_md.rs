@@ -181,13 +181,13 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
          hierarchy must not stall, so the fraction of its runs that stall there is subtracted too; its catches \
          there are shown but not scored (a score with them picked a construction that did worse in the red \
          period at the shipped size, `docs/oa-teacher.md`). Last, one seeded random room per selection seed \
-         (`room-{}` … `room-{}`, unlike any of the paper's arenas; see the unseen rooms below, which are \
-         others): the fraction of rooms where it reaches the red object is added and the fraction where it \
-         stalls subtracted.",
+         (`room-{}` … `room-{}`, unlike any of the paper's arenas, and other rooms than the unseen ones \
+         below), run like those: the fraction of rooms where it reaches the red object is added and the \
+         fraction where it stalls subtracted.",
         r.scale.ablation_neurons,
         r.seeds,
         r.scale.red_period_steps,
-        minutes_seconds(r.scale.ablation_limit_steps as f64 * 0.064),
+        minutes_seconds(r.scale.ablation_reach_stop().limit_s()),
         r.scale.risky_steps,
         r.selection_seeds_from,
         r.selection_seeds_from + r.seeds as u64 - 1
@@ -260,7 +260,7 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
         "Mean ± sd over the successful runs of {} seeds (the paper: 5 runs, means only); runs stop at the first \
          catch or after {}.",
         r.seeds,
-        minutes_seconds(r.scale.reach_limit_steps as f64 * 0.064)
+        minutes_seconds(r.scale.reach_stop().limit_s())
     ));
     let paper_cells =
         |p: (f64, f64)| vec![minutes_seconds(p.0), format!("{:.2}", p.1), "5/5 (paper)".into(), "".into()];
@@ -477,8 +477,8 @@ fn unseen_rooms(md: &mut Markdown, r: &Results) {
     md.heading(2, "Unseen rooms — the shipped behaviours in arenas no choice saw (ours; not in the paper)");
     md.paragraph(&format!(
         "Every arena above is one of the paper's, and the ablation chose in them and in the rooms \
-         from `room-{}` on. The {} rooms `room-0` … `room-{}` are others that no choice saw (`modrc_sim::rooms`; `modrc run --arena room-N` drives any controller in one) are drawn from \
-         their seed: a border of {}–{} × {}–{} m, {}–{} boxes and cylinders with at least {:.0} cm between any \
+         from `room-{}` on. The {} rooms `room-0` … `room-{}` (`modrc_sim::rooms`; `modrc run --arena \
+         room-N` drives any controller in one) are others, which no choice saw, each drawn from its seed: a border of {}–{} × {}–{} m, {}–{} boxes and cylinders with at least {:.0} cm between any \
          two and the border (so every room is solvable; box sides ≥ {:.0} cm, since thinner boards seen end-on \
          fall between the eight rays for any controller), the red object somewhere, and a start at least {:.0} cm \
          from it facing anywhere. One run per room, sensor noise σ = {}, stopping at the first catch or after {}.",
@@ -495,7 +495,7 @@ fn unseen_rooms(md: &mut Markdown, r: &Results) {
         100.0 * modrc_sim::rooms::MIN_BOX_SIDE,
         100.0 * modrc_sim::rooms::MIN_START_TO_TARGET,
         r.perturbation.sensor_noise,
-        minutes_seconds(r.scale.reach_limit_steps as f64 * 0.064)
+        minutes_seconds(r.scale.reach_stop().limit_s())
     ));
     let rows: Vec<Vec<String>> = [
         ("RC method (default hierarchy)", &u.rc),

@@ -135,6 +135,17 @@ impl Scale {
             }
         }
     }
+
+    /// A Table I run and a room's: to the first catch, at most [`Self::reach_limit_steps`].
+    pub fn reach_stop(&self) -> Stop {
+        Stop::first_catch(self.reach_limit_steps)
+    }
+
+    /// An ablation run in scenario 1 or 2: to the first catch, at most
+    /// [`Self::ablation_limit_steps`].
+    pub fn ablation_reach_stop(&self) -> Stop {
+        Stop::first_catch(self.ablation_limit_steps)
+    }
 }
 
 /// Training figures of one module.
@@ -619,16 +630,17 @@ fn evaluate_variant(
     let reach = |name: &str, stop: Stop| -> Result<(Vec<RunMetrics>, ReachSummary), ToolError> {
         let label = format!("ablation {}: {name}", variant.name);
         let runs = sweep(&arena(name)?, &agent, seed_list, &PERTURBATION, stop, progress, &label)?;
-        let s = ReachSummary::of(&runs, stop.max_steps as f64 * 0.064);
-        Ok((runs, s))
+        let summary = ReachSummary::of(&runs, stop);
+        Ok((runs, summary))
     };
-    let to_first_catch = Stop { max_steps: scale.ablation_limit_steps, after_catches: Some(1) };
-    let (s1_runs, s1) = reach("scenario1", to_first_catch)?;
-    let (s2_runs, s2) = reach("scenario2", to_first_catch)?;
+    let (s1_runs, s1) = reach("scenario1", scale.ablation_reach_stop())?;
+    let (s2_runs, s2) = reach("scenario2", scale.ablation_reach_stop())?;
     let (_, risky) = reach("risky", Stop::steps(scale.risky_steps))?;
-    let room_stop = Stop { max_steps: scale.reach_limit_steps, after_catches: Some(1) };
-    let room_runs = sweep_rooms(seed_list, &agent, PERTURBATION.sensor_noise, room_stop, progress, "ablation: rooms")?;
-    let rooms = ReachSummary::of(&room_runs, room_stop.max_steps as f64 * 0.064);
+    // The rooms run as long as the reported ones (step 9), so that the two sets compare.
+    let room_label = format!("ablation {}: rooms", variant.name);
+    let room_runs =
+        sweep_rooms(seed_list, &agent, PERTURBATION.sensor_noise, scale.reach_stop(), progress, &room_label)?;
+    let rooms = ReachSummary::of(&room_runs, scale.reach_stop());
     let all: Vec<&RunMetrics> = phases.iter().map(|(_, r)| r).chain(&s1_runs).chain(&s2_runs).collect();
     let mut row = AblationRow {
         variant: variant.clone(),
@@ -843,14 +855,13 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
 
     // 6. Table I.
     note("Table I");
-    let stop = Stop { max_steps: scale.reach_limit_steps, after_catches: Some(1) };
-    let limit_s = scale.reach_limit_steps as f64 * 0.064;
+    let stop = scale.reach_stop();
     let vector = vector_teachers(OaTeacher::default());
     let vector_mod = vector_modules_agent(shipped_oa, &gs.esn)?;
     let s1 = arena("scenario1")?;
     let s2 = arena("scenario2")?;
     let reach = |a: &modrc_sim::Arena, agent: &Agent, label: &str| -> Result<ReachSummary, ToolError> {
-        Ok(ReachSummary::of(&sweep(a, agent, &seed_list, &PERTURBATION, stop, progress, label)?, limit_s))
+        Ok(ReachSummary::of(&sweep(a, agent, &seed_list, &PERTURBATION, stop, progress, label)?, stop))
     };
     let table1 = Table1 {
         rc_s1: reach(&s1, &rc, "Table I: RC, scenario 1")?,
@@ -935,7 +946,7 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
     let noise = PERTURBATION.sensor_noise;
     let room_reach = |agent: &Agent, label: &str| -> Result<RoomReach, ToolError> {
         let runs = sweep_rooms(&rooms, agent, noise, stop, progress, label)?;
-        Ok(RoomReach { summary: ReachSummary::of(&runs, limit_s), runs })
+        Ok(RoomReach { summary: ReachSummary::of(&runs, stop), runs })
     };
     let oa_alone =
         |agent: &Agent, label: &str| sweep_rooms(&rooms, agent, noise, Stop::steps(scale.fig5_steps), progress, label);
