@@ -313,9 +313,13 @@ fn the_ablation_runs_every_variant_everywhere_and_ships_the_best_construction() 
     let seeds = r["seeds"].as_u64().unwrap();
     let rows = r["ablation"].as_array().expect("ablation rows");
     for row in rows {
-        for experiment in
-            [&row["caught"], &row["scenario1"]["success"], &row["scenario2"]["success"], &row["risky"]["success"]]
-        {
+        for experiment in [
+            &row["caught"],
+            &row["scenario1"]["success"],
+            &row["scenario2"]["success"],
+            &row["risky"]["success"],
+            &row["rooms"]["success"],
+        ] {
             assert_eq!(experiment["trials"].as_u64(), Some(seeds), "{}: {experiment}", row["variant"]["name"]);
         }
     }
