@@ -114,6 +114,7 @@ pub fn room_toml(seed: u64) -> String {
     let corner = |r: f64| Disc { center: Vec2::new(-half.0 + r + ROOM_GAP, -half.1 + r + ROOM_GAP), r };
     let target = draw.place(TARGET_RADIUS, half, ROOM_GAP, &[], |_| true).unwrap_or(corner(TARGET_RADIUS));
     let far_from_target = |d: &Disc| {
+        // `hypot`, not `length()`: the two can differ in the last bit, and every room's bits rest on it.
         let v = d.center - target.center;
         v.x.hypot(v.y) >= MIN_START_TO_TARGET
     };

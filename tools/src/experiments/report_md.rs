@@ -478,10 +478,11 @@ fn unseen_rooms(md: &mut Markdown, r: &Results) {
     md.paragraph(&format!(
         "Every arena above is one of the paper's, and the ablation chose in them and in the rooms \
          from `room-{}` on. The {} rooms `room-0` … `room-{}` (`modrc_sim::rooms`; `modrc run --arena \
-         room-N` drives any controller in one) are others, which no choice saw, each drawn from its seed: a border of {}–{} × {}–{} m, {}–{} boxes and cylinders with at least {:.0} cm between any \
-         two and the border (so every room is solvable; box sides ≥ {:.0} cm, since thinner boards seen end-on \
-         fall between the eight rays for any controller), the red object somewhere, and a start at least {:.0} cm \
-         from it facing anywhere. One run per room, sensor noise σ = {}, stopping at the first catch or after {}.",
+         room-N` drives any controller in one) are others, which no choice saw, each drawn from its seed: \
+         a border of {}–{} × {}–{} m, {}–{} boxes and cylinders with at least {:.0} cm between any two and the \
+         border (so every room is solvable; box sides ≥ {:.0} cm, since thinner boards seen end-on fall between \
+         the eight rays for any controller), the red object somewhere, and a start at least {:.0} cm from it \
+         facing anywhere. One run per room, sensor noise σ = {}, stopping at the first catch or after {}.",
         r.selection_seeds_from,
         u.rooms,
         u.rooms.saturating_sub(1),
