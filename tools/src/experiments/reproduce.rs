@@ -529,9 +529,11 @@ const DEMONSTRATED: &str = "demonstrated switch, module speeds, y_prev noise 0.1
 /// The demonstrated switch over the exploring first layer (`RedSwitch` over the wall follower).
 const EXPLORING_DEMONSTRATED: &str = "exploring OA, demonstrated switch, module speeds, y_prev noise 0.1";
 
-/// Constructions retrained with the firmware's weights: other random weights than the shipped
-/// N(0, 1) ones, on which the best construction can do worse (one seed's red period: 0/20).
-pub const FIRMWARE_CANDIDATES: usize = 2;
+/// Constructions retrained with the firmware's weights: all of the final round's, best first.
+/// Uniform Q15 weights are other random weights than the shipped N(0, 1) ones, on which the best
+/// construction can do worse: with only the best 2, paper seed 2's firmware caught nothing in the
+/// red period (0/20); its 4th construction passes everything.
+pub const FIRMWARE_CANDIDATES: usize = FINALISTS;
 
 /// Where `reproduce` writes the firmware's blobs, under its output directory.
 pub const FIRMWARE_DIR: &str = "firmware";
