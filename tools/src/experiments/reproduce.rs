@@ -606,6 +606,8 @@ fn score(row: &AblationRow) -> f64 {
             .clamp(0.0, 1.0)
 }
 
+/// Evaluates one trained variant on `seed_list`: its ablation row, and its runs in the rooms
+/// `room-<seed>` of `seed_list` (the row keeps only their summary).
 #[allow(clippy::too_many_arguments)]
 fn evaluate_variant(
     variant: &ScmVariant,
@@ -615,7 +617,7 @@ fn evaluate_variant(
     scale: &Scale,
     seed_list: &[u64],
     progress: &Progress,
-) -> Result<AblationRow, ToolError> {
+) -> Result<(AblationRow, Vec<RunMetrics>), ToolError> {
     let agent = hierarchy_agent(oa, gs, &scm.esn, 0)?;
     let red = arena("hierarchy")?;
     let period = red_period(&red).unwrap_or((0, u64::MAX));
@@ -663,7 +665,7 @@ fn evaluate_variant(
         score: 0.0,
     };
     row.score = score(&row);
-    Ok(row)
+    Ok((row, room_runs))
 }
 
 /// Runs the whole reproduction and writes its outputs; returns the results.
@@ -768,7 +770,7 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
         note(&format!("ablation: {} ({})", v.name, v.describe()));
         let layer_oa = oa_of(v.oa_recipe);
         let scm = train_scm_variant(&demos, layer_oa, &gs.esn, v, options.seed, &Progress::hidden())?;
-        ablation.push(evaluate_variant(v, &scm, layer_oa, &gs.esn, &scale, &selection_seeds, progress)?);
+        ablation.push(evaluate_variant(v, &scm, layer_oa, &gs.esn, &scale, &selection_seeds, progress)?.0);
     }
     // The ablation chooses how the S&CM is trained; the shipped hierarchy keeps the paper's size,
     // all of the data and the paper's N(0, 1) weights, whichever of those variants scored best.
@@ -806,7 +808,7 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
         let layer_oa = oa_of(v.oa_recipe);
         let scm = train_scm_variant(&demos, layer_oa, &gs.esn, &v, options.seed, progress)?;
         let score = if rerun {
-            let row = evaluate_variant(&v, &scm, layer_oa, &gs.esn, &scale, &selection_seeds, progress)?;
+            let (row, _) = evaluate_variant(&v, &scm, layer_oa, &gs.esn, &scale, &selection_seeds, progress)?;
             final_round.push(row.clone());
             row.score
         } else {
@@ -925,14 +927,16 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
     for v in candidates {
         note(&format!("the firmware's hierarchy: {} at {} neurons", v.name, v.neurons));
         let net = train_hierarchy(&demos, &sizes, &v, options.seed, progress)?;
-        let row = evaluate_variant(&v, &net.scm, &net.oa.esn, &net.gs.esn, &scale, &selection_seeds, progress)?;
+        let (row, _) = evaluate_variant(&v, &net.scm, &net.oa.esn, &net.gs.esn, &scale, &selection_seeds, progress)?;
         firmware_round.push(row.clone());
         keep_first_best(&mut firmware, row.score, (row, net));
     }
     let (_, (chosen, net)) =
         firmware.ok_or_else(|| ToolError::Options("no construction for the firmware's hierarchy".into()))?;
     note(&format!("the firmware's hierarchy on the reported seeds: {}", chosen.variant.name));
-    let firmware = evaluate_variant(&chosen.variant, &net.scm, &net.oa.esn, &net.gs.esn, &scale, &seed_list, progress)?;
+    // Its rooms are the reported ones (step 9's): `seed_list` is `room-0` onwards.
+    let (firmware, firmware_room_runs) =
+        evaluate_variant(&chosen.variant, &net.scm, &net.oa.esn, &net.gs.esn, &scale, &seed_list, progress)?;
     std::fs::create_dir_all(options.out.join(FIRMWARE_DIR))
         .map_err(|e| ToolError::io(options.out.join(FIRMWARE_DIR), e))?;
     let mut firmware_blobs = Vec::new();
@@ -944,19 +948,19 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
 
     // 9. Unseen rooms.
     note("unseen rooms");
-    let rooms: Vec<u64> = seeds(0, seed_list.len());
+    // `room-0` onwards, as many as seeds: the firmware's evaluation above ran the same rooms.
+    let rooms = &seed_list;
     let noise = PERTURBATION.sensor_noise;
     let room_reach = |agent: &Agent, label: &str| -> Result<RoomReach, ToolError> {
-        let runs = sweep_rooms(&rooms, agent, noise, stop, progress, label)?;
+        let runs = sweep_rooms(rooms, agent, noise, stop, progress, label)?;
         Ok(RoomReach { summary: ReachSummary::of(&runs, stop), runs })
     };
     let oa_alone =
-        |agent: &Agent, label: &str| sweep_rooms(&rooms, agent, noise, Stop::steps(scale.fig5_steps), progress, label);
-    let firmware_rc = hierarchy_agent(&net.oa.esn, &net.gs.esn, &net.scm.esn, options.seed)?;
+        |agent: &Agent, label: &str| sweep_rooms(rooms, agent, noise, Stop::steps(scale.fig5_steps), progress, label);
     let unseen_rooms = UnseenRooms {
         rooms: rooms.len(),
         rc: room_reach(&rc, "unseen rooms: RC")?,
-        firmware: room_reach(&firmware_rc, "unseen rooms: firmware's RC")?,
+        firmware: RoomReach { summary: firmware.rooms.clone(), runs: firmware_room_runs },
         switch_teacher: room_reach(&switch_teacher, "unseen rooms: switch teacher")?,
         vector: room_reach(&vector, "unseen rooms: vector")?,
         oa_module: oa_alone(&module_agent(shipped_oa)?, "unseen rooms: OA module")?,
