@@ -137,6 +137,20 @@ fn exploring_oa_recipe_keeps_moving_in_the_unseen_room() {
 }
 
 #[test]
+fn fig5a_collisions_are_counted_by_the_unseen_rooms_obstacles() {
+    let r = &run().results;
+    let oa_test = builtin::arena("oa-test").unwrap();
+    for (runs, touched) in [("fig5a", "fig5a_touched"), ("fig5a_exploring", "fig5a_exploring_touched")] {
+        let total: f64 = r[runs].as_array().unwrap().iter().map(|m| f(m, &["collisions"])).sum();
+        let by_obstacle = r[touched].as_object().unwrap();
+        assert_eq!(by_obstacle.values().map(|v| v.as_f64().unwrap()).sum::<f64>(), total, "{touched}");
+        for name in by_obstacle.keys() {
+            assert!(name == "wall" || oa_test.objects.iter().any(|o| &o.name == name), "{touched}: {name}");
+        }
+    }
+}
+
+#[test]
 fn learned_gs_catches_the_four_successive_targets() {
     let m = &run().results["fig5b"];
     assert!(f(m, &["catches"]) >= 4.0, "{m}");

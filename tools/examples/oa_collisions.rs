@@ -18,10 +18,10 @@ use std::collections::BTreeMap;
 use std::f64::consts::PI;
 
 use modrc_sim::geometry::Vec2;
-use modrc_sim::world::Solid;
 use modrc_sim::{builtin, Pose};
 use modrc_tools::experiments::closed_loop::{teacher_oa, Perturbation, Stop};
 use modrc_tools::experiments::evaluate::run_seeded;
+use modrc_tools::experiments::metrics::collisions_by_solid;
 use modrc_tools::experiments::pipeline::{
     module_agent, record_exploring_oa, train_exploring_oa, Sizes, EXPLORING_OA_TEACHER,
 };
@@ -46,10 +46,6 @@ fn main() {
         }
     };
     let room = builtin::arena("oa-test").expect("built-in");
-    let name = |solid: &Solid| match solid {
-        Solid::Wall(_) => "border".to_string(),
-        Solid::Object(i) => room.objects[*i].name.clone(),
-    };
     let per_seed: Vec<BTreeMap<String, usize>> = (1..=seeds)
         .into_par_iter()
         .map(|seed| {
@@ -58,15 +54,13 @@ fn main() {
             let oa = train_exploring_oa(EXPLORING_OA_TEACHER, &data, &Sizes::PAPER, Scheme::NormalF32, seed, &p)
                 .expect("trained");
             let agent = module_agent(&oa.esn).expect("an OA module");
-            let mut by_obstacle = BTreeMap::new();
-            for start in 0..RUNS {
-                let spread = if start == 0 { Perturbation::NONE } else { FIG5A_STARTS };
-                let run = run_seeded(&room, &agent, start, &spread, Stop::steps(STEPS)).expect("finite senses");
-                for c in run.trace.collisions() {
-                    *by_obstacle.entry(name(&c.solid)).or_insert(0) += 1;
-                }
-            }
-            by_obstacle
+            let runs: Vec<_> = (0..RUNS)
+                .map(|start| {
+                    let spread = if start == 0 { Perturbation::NONE } else { FIG5A_STARTS };
+                    run_seeded(&room, &agent, start, &spread, Stop::steps(STEPS)).expect("finite senses")
+                })
+                .collect();
+            collisions_by_solid(&room, &runs)
         })
         .collect();
     println!("Exploring OA module (300 neurons), {RUNS} runs of {STEPS} steps in oa-test per pipeline seed:\n");

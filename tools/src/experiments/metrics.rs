@@ -3,7 +3,11 @@
 //! a 10 s window with < 1 cm of translation and < 0.1 rad of rotation, a spin one with < 1 cm of
 //! translation and more rotation).
 
+use std::collections::BTreeMap;
+
 use modrc_sim::metrics::{catches, collision_count, distance_travelled, motion_summary};
+use modrc_sim::world::Solid;
+use modrc_sim::Arena;
 use serde::Serialize;
 
 use super::closed_loop::Episode;
@@ -121,6 +125,22 @@ impl RunMetrics {
             self.longest_spin_s
         )
     }
+}
+
+/// Collisions over `episodes` in `arena` by what was touched: the object's name, or `wall`.
+pub fn collisions_by_solid<'a>(
+    arena: &Arena,
+    episodes: impl IntoIterator<Item = &'a Episode>,
+) -> BTreeMap<String, usize> {
+    let mut by_solid = BTreeMap::new();
+    for c in episodes.into_iter().flat_map(|e| e.trace.collisions()) {
+        let name = match c.solid {
+            Solid::Object(i) => arena.objects.get(i).map_or_else(|| format!("object {i}"), |o| o.name.clone()),
+            Solid::Wall(_) => "wall".to_string(),
+        };
+        *by_solid.entry(name).or_insert(0) += 1;
+    }
+    by_solid
 }
 
 /// Whether the first stall (a window start, step) came before the first catch (step), or at all

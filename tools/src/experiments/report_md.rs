@@ -107,7 +107,12 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
     md.paragraph(&if total == 0 {
         "As in the paper: 4000 samples in a room never seen in training without a collision, from every start.".into()
     } else {
-        format!("**Differs from the paper**: {total} collisions in total over the starts.")
+        format!(
+            "**Differs from the paper**: {total} collisions in total over the starts (by obstacle: {}). The room's \
+             inner walls, `board-west` and `board-north`, are 2 cm boards: seen head-on their tips fall between \
+             the eight single rays, and every OA teacher touches them there too (`docs/oa-teacher.md`).",
+            by_obstacle(&r.fig5a_touched)
+        )
     });
     image(&mut md, r, "fig5a_oa", "Fig. 5a");
 
@@ -127,9 +132,10 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
     let stalled = |runs: &[RunMetrics]| runs.iter().map(|m| m.stalled_steps).sum::<usize>();
     let distance = |runs: &[RunMetrics]| runs.iter().map(|m| m.distance_m).sum::<f64>();
     md.paragraph(&format!(
-        "Over the 4 starts: {} collisions, {} stalled steps and {:.1} m travelled, against {} collisions, {} stalled \
-         steps and {:.1} m for the default module.",
+        "Over the 4 starts: {} collisions ({}), {} stalled steps and {:.1} m travelled, against {} collisions, {} \
+         stalled steps and {:.1} m for the default module.",
         r.fig5a_exploring.iter().map(|m| m.collisions).sum::<usize>(),
+        by_obstacle(&r.fig5a_exploring_touched),
         stalled(&r.fig5a_exploring),
         distance(&r.fig5a_exploring),
         total,
@@ -563,6 +569,14 @@ fn unseen_rooms(md: &mut Markdown, r: &Results) {
 }
 
 const FIG5A_COLUMNS: [&str; 6] = ["start", "steps", "collisions", "distance (m)", "stalled steps", "spinning steps"];
+
+/// `board-west 1, small-box 2`, or `none`.
+fn by_obstacle(touched: &std::collections::BTreeMap<String, usize>) -> String {
+    if touched.is_empty() {
+        return "none".into();
+    }
+    touched.iter().map(|(name, n)| format!("{name} {n}")).collect::<Vec<_>>().join(", ")
+}
 
 /// One Fig. 5a table row per start.
 fn fig5a_rows(runs: &[RunMetrics]) -> Vec<Vec<String>> {

@@ -23,6 +23,7 @@
 //! `--quick` runs the same with small reservoirs, short demonstrations and the ablation at quick
 //! size. Independent runs use both cores (rayon).
 
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -33,7 +34,7 @@ use serde::Serialize;
 use super::closed_loop::{teacher_oa, teacher_switch, vector_teachers, Agent, Episode, Perturbation, Stop};
 use super::evaluate::{run_seeded, sweep, sweep_map, sweep_rooms, ReachSummary};
 use super::figures::{arena_scene, behaviour_trajectories, collision_points, fig9_series, trajectory};
-use super::metrics::RunMetrics;
+use super::metrics::{collisions_by_solid, RunMetrics};
 use super::pipeline::{
     hierarchy_agent, module_agent, record_demonstrations, train_exploring_oa, train_first_layer, train_hierarchy,
     train_scm_variant, vector_modules_agent, OaRecipe, ScmVariant, Sizes, TrainedHierarchy, TrainedScm,
@@ -251,6 +252,10 @@ pub struct Results {
     pub fig5a: Vec<RunMetrics>,
     /// Fig. 5a again with the exploring OA recipe (`train_exploring_oa`), for comparison.
     pub fig5a_exploring: Vec<RunMetrics>,
+    /// Fig. 5a's collisions over the starts by what was touched (object name or `wall`).
+    pub fig5a_touched: BTreeMap<String, usize>,
+    /// The same for the exploring recipe.
+    pub fig5a_exploring_touched: BTreeMap<String, usize>,
     /// Fig. 5b: the GS network in the test room.
     pub fig5b: RunMetrics,
     /// The paper's Fig. 7 protocol in the red-period arena (seed 0).
@@ -719,6 +724,7 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
     };
     let runs = fig5a_runs(&oa.esn)?;
     let fig5a: Vec<RunMetrics> = runs.iter().map(|e| RunMetrics::of(e, "learned OA")).collect();
+    let fig5a_touched = collisions_by_solid(&oa_test, &runs);
     fig5a_scene(&mut ctx, &runs, "Fig. 5a: learned OA network, unseen room, 4000 steps from 4 starts", "fig5a_oa")?;
     note("Fig. 5a with the exploring OA recipe (wall follower, action and y_prev noise, DAgger)");
     let exploring = train_exploring_oa(
@@ -736,6 +742,7 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
     training.push(TrainingSummary::of("oa (exploring recipe)", sizes.oa_neurons as usize, &exploring.report));
     let runs = fig5a_runs(&exploring.esn)?;
     let fig5a_exploring: Vec<RunMetrics> = runs.iter().map(|e| RunMetrics::of(e, "learned OA, exploring")).collect();
+    let fig5a_exploring_touched = collisions_by_solid(&oa_test, &runs);
     fig5a_scene(&mut ctx, &runs, "Fig. 5a, exploring OA recipe (wall-follower teacher)", "fig5a_oa_exploring")?;
 
     let gs_test = arena("gs-test")?;
@@ -989,6 +996,8 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
         training,
         fig5a,
         fig5a_exploring,
+        fig5a_touched,
+        fig5a_exploring_touched,
         fig5b,
         paper_protocol,
         ablation_list: options.ablation,
