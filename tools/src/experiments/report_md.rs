@@ -1,6 +1,7 @@
 //! `report.md` of a reproduction: every result beside the paper's own figure or number, and a
 //! plain statement wherever ours differs.
 
+use std::collections::BTreeMap;
 use std::path::Path;
 
 use super::evaluate::ReachSummary;
@@ -319,9 +320,10 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
     } else {
         format!(
             "**Differs from the paper**: the vector method is not faster than the RC method in scenario 1 ({} against \
-             {}; the paper: 2m 3s against 4m 11s).",
+             {}; the paper: 2m 3s against 4m 11s). {}",
             minutes_seconds(v1),
-            minutes_seconds(rc1)
+            minutes_seconds(rc1),
+            paper_protocol_in_scenario_1(t)
         )
     });
     let v2_worse = t.vector_s2.success.fraction() < t.rc_s2.success.fraction()
@@ -570,8 +572,27 @@ fn unseen_rooms(md: &mut Markdown, r: &Results) {
 
 const FIG5A_COLUMNS: [&str; 6] = ["start", "steps", "collisions", "distance (m)", "stalled steps", "spinning steps"];
 
+/// What the paper's Fig. 7 protocol, as written, does in scenario 1 against the vector method.
+fn paper_protocol_in_scenario_1(t: &super::reproduce::Table1) -> String {
+    let (v1, p1) = (t.vector_s1.time_s.mean, t.paper_protocol_s1.time_s.mean);
+    if t.paper_protocol_s1.success.fraction() == 0.0 {
+        "The paper's Fig. 7 protocol as written does not reach the target there at all.".into()
+    } else if v1 < 0.9 * p1 {
+        format!(
+            "The paper's Fig. 7 protocol as written is slower than the vector method there, as the paper's RC method \
+             was: {} and {:.2} m against {} and {:.2} m.",
+            minutes_seconds(p1),
+            t.paper_protocol_s1.distance_m.mean,
+            minutes_seconds(v1),
+            t.vector_s1.distance_m.mean
+        )
+    } else {
+        format!("The paper's Fig. 7 protocol as written is not slower there either ({}).", minutes_seconds(p1))
+    }
+}
+
 /// `board-west 1, small-box 2`, or `none`.
-fn by_obstacle(touched: &std::collections::BTreeMap<String, usize>) -> String {
+fn by_obstacle(touched: &BTreeMap<String, usize>) -> String {
     if touched.is_empty() {
         return "none".into();
     }

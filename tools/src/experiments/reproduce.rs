@@ -537,7 +537,7 @@ const EXPLORING_DEMONSTRATED: &str = "exploring OA, demonstrated switch, module 
 /// Constructions retrained with the firmware's weights: all of the final round's, best first.
 /// Uniform Q15 weights are other random weights than the shipped N(0, 1) ones, on which the best
 /// construction can do worse: with only the best 2, paper seed 2's firmware caught nothing in the
-/// red period (0/20); its 4th construction passes everything.
+/// red period (0/20), while its third finalist passes everything.
 pub const FIRMWARE_CANDIDATES: usize = FINALISTS;
 
 /// Where `reproduce` writes the firmware's blobs, under its output directory.
