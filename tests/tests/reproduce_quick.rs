@@ -133,7 +133,7 @@ fn exploring_oa_recipe_keeps_moving_in_the_unseen_room() {
         assert_eq!(f(m, &["stalled_steps"]), 0.0, "{m}");
     }
     let distance = |k: &str| r[k].as_array().unwrap().iter().map(|m| f(m, &["distance_m"])).sum::<f64>();
-    assert!(distance("fig5a_exploring") > 2.0 * distance("fig5a"), "explores more than the default module");
+    assert!(distance("fig5a_exploring") > 2.0 * distance("fig5a"), "explores more than the paper's recipe");
 }
 
 #[test]

@@ -134,7 +134,7 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
     let distance = |runs: &[RunMetrics]| runs.iter().map(|m| m.distance_m).sum::<f64>();
     md.paragraph(&format!(
         "Over the 4 starts: {} collisions ({}), {} stalled steps and {:.1} m travelled, against {} collisions, {} \
-         stalled steps and {:.1} m for the default module.",
+         stalled steps and {:.1} m for the paper's recipe above.",
         r.fig5a_exploring.iter().map(|m| m.collisions).sum::<usize>(),
         by_obstacle(&r.fig5a_exploring_touched),
         stalled(&r.fig5a_exploring),
