@@ -140,12 +140,16 @@ fn exploring_oa_recipe_keeps_moving_in_the_unseen_room() {
 fn fig5a_collisions_are_counted_by_the_unseen_rooms_obstacles() {
     let r = &run().results;
     let oa_test = builtin::arena("oa-test").unwrap();
+    let named_in_oa_test = |name: &str| oa_test.objects.iter().any(|o| o.name == name);
+    let thin_boards = r["fig5a_thin_boards"].as_array().unwrap();
+    assert_eq!(thin_boards.len(), 2, "oa-test's two 2 cm boards: {thin_boards:?}");
+    assert!(thin_boards.iter().all(|b| named_in_oa_test(b.as_str().unwrap())), "{thin_boards:?}");
     for (runs, touched) in [("fig5a", "fig5a_touched"), ("fig5a_exploring", "fig5a_exploring_touched")] {
         let total: f64 = r[runs].as_array().unwrap().iter().map(|m| f(m, &["collisions"])).sum();
         let by_obstacle = r[touched].as_object().unwrap();
         assert_eq!(by_obstacle.values().map(|v| v.as_f64().unwrap()).sum::<f64>(), total, "{touched}");
         for name in by_obstacle.keys() {
-            assert!(name == "wall" || oa_test.objects.iter().any(|o| &o.name == name), "{touched}: {name}");
+            assert!(name == "wall" || named_in_oa_test(name), "{touched}: {name}");
         }
     }
 }

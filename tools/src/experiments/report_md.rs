@@ -8,7 +8,7 @@ use super::evaluate::ReachSummary;
 use super::metrics::RunMetrics;
 use super::pipeline::OaRecipe;
 use super::red_period::PhaseMetrics;
-use super::reproduce::{best_row, paper, time_pm, AblationRow, Results, FIRMWARE_DIR};
+use super::reproduce::{best_row, paper, time_pm, AblationRow, Results, Table1, FIRMWARE_DIR};
 use crate::report::{minutes_seconds, Markdown};
 
 fn reach_cells(r: &ReachSummary) -> Vec<String> {
@@ -109,10 +109,9 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
         "As in the paper: 4000 samples in a room never seen in training without a collision, from every start.".into()
     } else {
         format!(
-            "**Differs from the paper**: {total} collisions in total over the starts (by obstacle: {}). The room's \
-             inner walls, `board-west` and `board-north`, are 2 cm boards: seen head-on their tips fall between \
-             the eight single rays, and every OA teacher touches them there too (`docs/oa-teacher.md`).",
-            by_obstacle(&r.fig5a_touched)
+            "**Differs from the paper**: {total} collisions in total over the starts (by obstacle: {}).{}",
+            by_obstacle(&r.fig5a_touched),
+            on_thin_boards("this module", &r.fig5a_touched, &r.fig5a_thin_boards)
         )
     });
     image(&mut md, r, "fig5a_oa", "Fig. 5a");
@@ -134,7 +133,7 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
     let distance = |runs: &[RunMetrics]| runs.iter().map(|m| m.distance_m).sum::<f64>();
     md.paragraph(&format!(
         "Over the 4 starts: {} collisions ({}), {} stalled steps and {:.1} m travelled, against {} collisions, {} \
-         stalled steps and {:.1} m for the paper's recipe above.",
+         stalled steps and {:.1} m for the paper's recipe above.{}",
         r.fig5a_exploring.iter().map(|m| m.collisions).sum::<usize>(),
         by_obstacle(&r.fig5a_exploring_touched),
         stalled(&r.fig5a_exploring),
@@ -142,6 +141,7 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
         total,
         stalled(&r.fig5a),
         distance(&r.fig5a),
+        on_thin_boards("the exploring module", &r.fig5a_exploring_touched, &r.fig5a_thin_boards),
     ));
     image(&mut md, r, "fig5a_oa_exploring", "Fig. 5a, exploring recipe");
 
@@ -313,9 +313,8 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
             t.rc_s2.success.display()
         )
     });
-    // Faster means by a tenth or more: a fraction of a second on half a minute is a tie.
     let (v1, rc1) = (t.vector_s1.time_s.mean, t.rc_s1.time_s.mean);
-    notes.push(if v1 < 0.9 * rc1 {
+    notes.push(if faster(v1, rc1) {
         "As in the paper, the vector method is faster in scenario 1 (nothing between robot and target).".into()
     } else {
         format!(
@@ -573,11 +572,11 @@ fn unseen_rooms(md: &mut Markdown, r: &Results) {
 const FIG5A_COLUMNS: [&str; 6] = ["start", "steps", "collisions", "distance (m)", "stalled steps", "spinning steps"];
 
 /// What the paper's Fig. 7 protocol, as written, does in scenario 1 against the vector method.
-fn paper_protocol_in_scenario_1(t: &super::reproduce::Table1) -> String {
+fn paper_protocol_in_scenario_1(t: &Table1) -> String {
     let (v1, p1) = (t.vector_s1.time_s.mean, t.paper_protocol_s1.time_s.mean);
     if t.paper_protocol_s1.success.fraction() == 0.0 {
         "The paper's Fig. 7 protocol as written does not reach the target there at all.".into()
-    } else if v1 < 0.9 * p1 {
+    } else if faster(v1, p1) {
         format!(
             "The paper's Fig. 7 protocol as written is slower than the vector method there, as the paper's RC method \
              was: {} and {:.2} m against {} and {:.2} m.",
@@ -589,6 +588,26 @@ fn paper_protocol_in_scenario_1(t: &super::reproduce::Table1) -> String {
     } else {
         format!("The paper's Fig. 7 protocol as written is not slower there either ({}).", minutes_seconds(p1))
     }
+}
+
+/// Whether a mean time `a` is faster than `b`: by a tenth or more, since a fraction of a second on
+/// half a minute is a tie.
+fn faster(a: f64, b: f64) -> bool {
+    a < 0.9 * b
+}
+
+/// ` N of <module>'s collisions are on the thin boards (…): …`, or nothing if it touched none.
+fn on_thin_boards(module: &str, touched: &BTreeMap<String, usize>, thin_boards: &[String]) -> String {
+    let on_boards: usize = thin_boards.iter().filter_map(|b| touched.get(b)).sum();
+    if on_boards == 0 {
+        return String::new();
+    }
+    format!(
+        " {on_boards} of {module}'s collisions are on the boards thinner than {:.0} cm ({}): seen head-on, a board's \
+         tip falls between the eight single rays, and every OA teacher touches it there too (`docs/oa-teacher.md`).",
+        100.0 * modrc_sim::rooms::MIN_BOX_SIDE,
+        thin_boards.iter().map(|b| format!("`{b}`")).collect::<Vec<_>>().join(", ")
+    )
 }
 
 /// `board-west 1, small-box 2`, or `none`.

@@ -29,6 +29,7 @@ use std::time::Instant;
 
 use modrc_core::teacher::RedSwitchParams;
 use modrc_sim::builtin;
+use modrc_sim::world::Shape;
 use serde::Serialize;
 
 use super::closed_loop::{teacher_oa, teacher_switch, vector_teachers, Agent, Episode, Perturbation, Stop};
@@ -256,6 +257,9 @@ pub struct Results {
     pub fig5a_touched: BTreeMap<String, usize>,
     /// The same for the exploring recipe.
     pub fig5a_exploring_touched: BTreeMap<String, usize>,
+    /// `oa-test`'s boxes thinner than `modrc_sim::rooms::MIN_BOX_SIDE`: boards whose tips, seen
+    /// head-on, fall between the eight single rays.
+    pub fig5a_thin_boards: Vec<String>,
     /// Fig. 5b: the GS network in the test room.
     pub fig5b: RunMetrics,
     /// The paper's Fig. 7 protocol in the red-period arena (seed 0).
@@ -585,6 +589,16 @@ impl Ctx<'_> {
 
 fn arena(name: &str) -> Result<modrc_sim::Arena, ToolError> {
     builtin::arena(name).map_err(|e| ToolError::Simulation(e.to_string()))
+}
+
+/// Names of `arena`'s boxes with a side below [`modrc_sim::rooms::MIN_BOX_SIDE`].
+fn thin_boards(arena: &modrc_sim::Arena) -> Vec<String> {
+    arena
+        .objects
+        .iter()
+        .filter(|o| matches!(o.shape, Shape::Box { size, .. } if size.x.min(size.y) < modrc_sim::rooms::MIN_BOX_SIDE))
+        .map(|o| o.name.clone())
+        .collect()
 }
 
 fn finite_or(v: f64, fallback: f64) -> f64 {
@@ -998,6 +1012,7 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
         fig5a_exploring,
         fig5a_touched,
         fig5a_exploring_touched,
+        fig5a_thin_boards: thin_boards(&oa_test),
         fig5b,
         paper_protocol,
         ablation_list: options.ablation,
