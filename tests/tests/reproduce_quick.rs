@@ -155,6 +155,24 @@ fn fig5a_collisions_are_counted_by_the_unseen_rooms_obstacles() {
 }
 
 #[test]
+fn fig5a_exploring_recipe_is_run_again_with_other_seeds_and_reported() {
+    use modrc_tools::experiments::pipeline::EXPLORING_RECIPE_SEEDS_FROM;
+    use modrc_tools::experiments::reproduce::FIG5A_RECIPE_SEEDS;
+    let r = &run().results;
+    let rows = r["fig5a_exploring_over_seeds"].as_array().unwrap();
+    assert_eq!(rows.len(), FIG5A_RECIPE_SEEDS);
+    let seeds: std::collections::BTreeSet<u64> = rows.iter().map(|x| x["seed"].as_u64().unwrap()).collect();
+    assert_eq!(seeds.len(), rows.len(), "distinct seeds: {seeds:?}");
+    assert!(seeds.iter().all(|&s| s > EXPLORING_RECIPE_SEEDS_FROM), "away from the pipeline seeds: {seeds:?}");
+    let distances: Vec<f64> = rows.iter().map(|x| f(x, &["distance_m"])).collect();
+    assert!(distances.iter().all(|&d| d > 1.0), "every module drives: {distances:?}");
+    assert!(distances.windows(2).any(|w| w[0] != w[1]), "different seeds, different modules: {distances:?}");
+    let listed: Vec<String> = rows.iter().map(|x| f(x, &["collisions"]).to_string()).collect();
+    let report = std::fs::read_to_string(run().dir.join("report.md")).unwrap();
+    assert!(report.contains(&format!("collide {} times", listed.join(", "))), "report.md lists {listed:?}");
+}
+
+#[test]
 fn learned_gs_catches_the_four_successive_targets() {
     let m = &run().results["fig5b"];
     assert!(f(m, &["catches"]) >= 4.0, "{m}");

@@ -140,6 +140,17 @@ pub fn record_exploring_oa(
     crate::record::record_with(ModuleKind::ObstacleAvoidance, "oa-train", sizes.oa_rows, seed, &options, progress)
 }
 
+/// `count` seeds for recording and training the exploring OA recipe again besides `seed`:
+/// `EXPLORING_RECIPE_SEEDS_FROM + 1000·seed + 1..=count`, far from the small pipeline seeds the
+/// recipe's constants were chosen on and distinct for different `seed`s while `count` < 1000.
+pub fn exploring_recipe_seeds(seed: u64, count: usize) -> Vec<u64> {
+    let base = EXPLORING_RECIPE_SEEDS_FROM.wrapping_add(seed.wrapping_mul(1000));
+    (1..=count as u64).map(|k| base.wrapping_add(k)).collect()
+}
+
+/// Start of [`exploring_recipe_seeds`].
+pub const EXPLORING_RECIPE_SEEDS_FROM: u64 = 1_000_000;
+
 /// The exploring OA recipe of `docs/oa-teacher.md`: a memoryless `teacher` (`reproduce` uses
 /// [`EXPLORING_OA_TEACHER`]) whose demonstration `data` was recorded by [`record_exploring_oa`],
 /// trained with a bias of [`EXPLORING_OA_BIAS`] on half the neurons and noise
@@ -479,4 +490,19 @@ pub fn vector_modules_agent(oa: &DynEsn, gs: &DynEsn) -> Result<Agent, ToolError
         DynModuleController::new(oa.clone())?,
         DynModuleController::new(gs.clone())?,
     ))))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn exploring_recipe_seeds_are_distinct_within_and_across_pipeline_seeds_and_repeatable() {
+        let all: Vec<u64> = (0..20).flat_map(|seed| exploring_recipe_seeds(seed, 8)).collect();
+        let distinct: std::collections::BTreeSet<u64> = all.iter().copied().collect();
+        assert_eq!(distinct.len(), all.len());
+        assert!(all.iter().all(|&s| s > EXPLORING_RECIPE_SEEDS_FROM));
+        assert_eq!(exploring_recipe_seeds(3, 8), exploring_recipe_seeds(3, 8));
+        assert_eq!(exploring_recipe_seeds(1, 2), [1_001_001, 1_001_002]);
+    }
 }

@@ -8,7 +8,7 @@ use super::evaluate::ReachSummary;
 use super::metrics::RunMetrics;
 use super::pipeline::OaRecipe;
 use super::red_period::PhaseMetrics;
-use super::reproduce::{best_row, paper, time_pm, AblationRow, Results, Table1, FIRMWARE_DIR};
+use super::reproduce::{best_row, paper, time_pm, AblationRow, RecipeSeedFig5a, Results, Table1, FIRMWARE_DIR};
 use crate::report::{minutes_seconds, Markdown};
 
 fn reach_cells(r: &ReachSummary) -> Vec<String> {
@@ -143,6 +143,9 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
         distance(&r.fig5a),
         on_thin_boards("the exploring module", &r.fig5a_exploring_touched, &r.fig5a_thin_boards),
     ));
+    if !r.fig5a_exploring_over_seeds.is_empty() {
+        md.paragraph(&over_seeds(&r.fig5a_exploring_over_seeds));
+    }
     image(&mut md, r, "fig5a_oa_exploring", "Fig. 5a, exploring recipe");
 
     md.heading(2, "Fig. 5b — learned GS, target at 1 → 2 → 3 → 4 (paper: consistent goal seeking over 4000 samples)");
@@ -607,6 +610,30 @@ fn on_thin_boards(module: &str, touched: &BTreeMap<String, usize>, thin_boards: 
          tip falls between the eight single rays, and every OA teacher touches it there too (`docs/oa-teacher.md`).",
         100.0 * modrc_sim::rooms::MIN_BOX_SIDE,
         thin_boards.iter().map(|b| format!("`{b}`")).collect::<Vec<_>>().join(", ")
+    )
+}
+
+/// What Fig. 5a's exploring module owes to its seed: the collisions of the recipe's modules
+/// recorded and trained with other seeds, their median and how many drove without one.
+fn over_seeds(rows: &[RecipeSeedFig5a]) -> String {
+    let listed: Vec<String> = rows.iter().map(|r| r.collisions.to_string()).collect();
+    let mut sorted: Vec<usize> = rows.iter().map(|r| r.collisions).collect();
+    sorted.sort_unstable();
+    let mid = sorted.len() / 2;
+    let median = match (sorted.len() % 2, sorted.get(mid)) {
+        (1, Some(&m)) => m as f64,
+        (_, Some(&m)) => (m + sorted[mid - 1]) as f64 / 2.0,
+        (_, None) => 0.0,
+    };
+    let clean = sorted.iter().filter(|&&n| n == 0).count();
+    let stalling = rows.iter().filter(|r| r.stalled_steps > 0).count();
+    format!(
+        "**One seed, one draw.** The seed decides the demonstration, the reservoir, the `y_prev` noise and the \
+         DAgger runs. Recorded and trained again with {n} other seeds (`fig5a_exploring_over_seeds`), the recipe's \
+         modules collide {} times over the same 4 starts: median {median}, {clean} of {n} without a collision; \
+         {stalling} of {n} stall at some point.",
+        listed.join(", "),
+        n = rows.len(),
     )
 }
 

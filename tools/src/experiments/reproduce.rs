@@ -36,10 +36,11 @@ use super::closed_loop::{teacher_oa, teacher_switch, vector_teachers, Agent, Epi
 use super::evaluate::{run_seeded, sweep, sweep_map, sweep_rooms, ReachSummary};
 use super::figures::{arena_scene, behaviour_trajectories, collision_points, fig9_series, trajectory};
 use super::metrics::{collisions_by_solid, RunMetrics};
+use super::parallel::map_ordered;
 use super::pipeline::{
-    hierarchy_agent, module_agent, record_demonstrations, train_exploring_oa, train_first_layer, train_hierarchy,
-    train_scm_variant, vector_modules_agent, OaRecipe, ScmVariant, Sizes, TrainedHierarchy, TrainedScm,
-    EXPLORING_OA_TEACHER,
+    exploring_recipe_seeds, hierarchy_agent, module_agent, record_demonstrations, record_exploring_oa,
+    train_exploring_oa, train_first_layer, train_hierarchy, train_scm_variant, vector_modules_agent, OaRecipe,
+    ScmVariant, Sizes, TrainedHierarchy, TrainedScm, EXPLORING_OA_TEACHER,
 };
 use super::red_period::{red_period, PhaseMetrics};
 use super::stats::{SuccessRate, Summary};
@@ -194,6 +195,34 @@ impl TrainingSummary {
     }
 }
 
+/// Fig. 5a's 4 runs of one exploring OA module recorded and trained with `seed`, summed.
+#[derive(Clone, Debug, Serialize)]
+pub struct RecipeSeedFig5a {
+    /// The seed of the demonstration, the reservoir, the `y_prev` noise and the DAgger runs.
+    pub seed: u64,
+    /// Collisions over the 4 starts.
+    pub collisions: usize,
+    /// Stalled steps over the 4 starts.
+    pub stalled_steps: usize,
+    /// Distance travelled over the 4 starts, metres.
+    pub distance_m: f64,
+}
+
+impl RecipeSeedFig5a {
+    fn of(seed: u64, runs: &[Episode]) -> Self {
+        let metrics: Vec<RunMetrics> = runs.iter().map(|e| RunMetrics::of(e, "learned OA, exploring")).collect();
+        Self {
+            seed,
+            collisions: metrics.iter().map(|m| m.collisions).sum(),
+            stalled_steps: metrics.iter().map(|m| m.stalled_steps).sum(),
+            distance_m: metrics.iter().map(|m| m.distance_m).sum(),
+        }
+    }
+}
+
+/// Other seeds the exploring OA recipe is recorded and trained with for Fig. 5a's spread.
+pub const FIG5A_RECIPE_SEEDS: usize = 8;
+
 /// One ablation variant's closed-loop results.
 #[derive(Clone, Debug, Serialize)]
 pub struct AblationRow {
@@ -257,6 +286,9 @@ pub struct Results {
     pub fig5a_touched: BTreeMap<String, usize>,
     /// The same for the exploring recipe.
     pub fig5a_exploring_touched: BTreeMap<String, usize>,
+    /// Fig. 5a for the exploring recipe recorded and trained again with [`FIG5A_RECIPE_SEEDS`] other
+    /// seeds ([`exploring_recipe_seeds`]): how much the one module above owes to its seed.
+    pub fig5a_exploring_over_seeds: Vec<RecipeSeedFig5a>,
     /// `oa-test`'s boxes thinner than `modrc_sim::rooms::MIN_BOX_SIDE`: boards whose tips, seen
     /// head-on, fall between the eight single rays.
     pub fig5a_thin_boards: Vec<String>,
@@ -758,6 +790,16 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
     let fig5a_exploring: Vec<RunMetrics> = runs.iter().map(|e| RunMetrics::of(e, "learned OA, exploring")).collect();
     let fig5a_exploring_touched = collisions_by_solid(&oa_test, &runs);
     fig5a_scene(&mut ctx, &runs, "Fig. 5a, exploring OA recipe (wall-follower teacher)", "fig5a_oa_exploring")?;
+    let bar = progress.bar(FIG5A_RECIPE_SEEDS as u64, "Fig. 5a, exploring recipe over more seeds");
+    let fig5a_exploring_over_seeds =
+        map_ordered(&exploring_recipe_seeds(options.seed, FIG5A_RECIPE_SEEDS), &bar, |&s| {
+            let quiet = Progress::hidden();
+            let data = record_exploring_oa(EXPLORING_OA_TEACHER, &sizes, s, &quiet)?;
+            let module = train_exploring_oa(EXPLORING_OA_TEACHER, &data, &sizes, Scheme::NormalF32, s, &quiet)?;
+            Ok(RecipeSeedFig5a::of(s, &fig5a_runs(&module.esn)?))
+        })
+        .into_iter()
+        .collect::<Result<Vec<_>, ToolError>>()?;
 
     let gs_test = arena("gs-test")?;
     let fig5b_run =
@@ -1012,6 +1054,7 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
         fig5a_exploring,
         fig5a_touched,
         fig5a_exploring_touched,
+        fig5a_exploring_over_seeds,
         fig5a_thin_boards: thin_boards(&oa_test),
         fig5b,
         paper_protocol,
