@@ -619,11 +619,10 @@ fn over_seeds(rows: &[RecipeSeedFig5a]) -> String {
     let listed: Vec<String> = rows.iter().map(|r| r.collisions.to_string()).collect();
     let mut sorted: Vec<usize> = rows.iter().map(|r| r.collisions).collect();
     sorted.sort_unstable();
-    let mid = sorted.len() / 2;
-    let median = match (sorted.len() % 2, sorted.get(mid)) {
-        (1, Some(&m)) => m as f64,
-        (_, Some(&m)) => (m + sorted[mid - 1]) as f64 / 2.0,
-        (_, None) => 0.0,
+    let median = match sorted.len() {
+        0 => 0.0,
+        n if n % 2 == 1 => sorted[n / 2] as f64,
+        n => (sorted[n / 2 - 1] + sorted[n / 2]) as f64 / 2.0,
     };
     let clean = sorted.iter().filter(|&&n| n == 0).count();
     let stalling = rows.iter().filter(|r| r.stalled_steps > 0).count();
@@ -631,7 +630,7 @@ fn over_seeds(rows: &[RecipeSeedFig5a]) -> String {
         "**One seed, one draw.** The seed decides the demonstration, the reservoir, the `y_prev` noise and the \
          DAgger runs. Recorded and trained again with {n} other seeds (`fig5a_exploring_over_seeds`), the recipe's \
          modules collide {} times over the same 4 starts: median {median}, {clean} of {n} without a collision; \
-         {stalling} of {n} stall at some point.",
+         modules with stalled steps: {stalling} of {n}.",
         listed.join(", "),
         n = rows.len(),
     )
@@ -660,4 +659,31 @@ fn fig5a_rows(runs: &[RunMetrics]) -> Vec<Vec<String>> {
             ]
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rows(collisions: &[usize], stalled: &[usize]) -> Vec<RecipeSeedFig5a> {
+        (0..)
+            .zip(collisions.iter().zip(stalled))
+            .map(|(seed, (&collisions, &stalled_steps))| RecipeSeedFig5a {
+                seed,
+                collisions,
+                stalled_steps,
+                distance_m: 1.0,
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_spread_over_seeds_lists_in_seed_order_with_the_median_and_the_clean_and_stalling_counts() {
+        let even = over_seeds(&rows(&[4, 0, 7, 1], &[0, 3, 0, 0]));
+        assert!(even.contains("collide 4, 0, 7, 1 times"), "{even}");
+        assert!(even.contains("median 2.5, 1 of 4 without a collision"), "{even}");
+        assert!(even.contains("stalled steps: 1 of 4."), "{even}");
+        let odd = over_seeds(&rows(&[9, 0, 3], &[0, 0, 0]));
+        assert!(odd.contains("median 3, 1 of 3"), "{odd}");
+    }
 }
