@@ -2,7 +2,8 @@
 //!
 //! 1. record both demonstrations (§IV, Fig. 4) and train OA and GS at the paper's sizes;
 //! 2. Fig. 5a: the OA network for 4000 steps in the unseen `oa-test` room from several starts,
-//!    and the same for an OA module trained by the exploring recipe (`train_exploring_oa`);
+//!    and the same for an OA module trained by the exploring recipe (`train_exploring_oa`), and
+//!    for that recipe recorded and trained again with [`FIG5A_RECIPE_SEEDS`] other seeds;
 //!    Fig. 5b: the GS network in `gs-test`, the target shown at 1 → 2 → 3 → 4;
 //! 3. the S&CM trained by the paper's Fig. 7 protocol as written, run in the red-period arena;
 //! 4. an ablation over the choices Fig. 7 leaves open, ≥ 20 seeds per variant; the best variant
@@ -531,7 +532,7 @@ pub fn ablation_variants(neurons: u32, list: Ablation) -> Vec<ScmVariant> {
 /// neurons (seed 1: the best row caught in 17/20 red periods at 300 neurons, in 6/20 at 1200).
 pub const FINALISTS: usize = 4;
 
-/// The row that ships: the highest score, of equal scores the first listed (as [`finalists`]
+/// The row that ships: the highest score, of equal scores the first listed (as `finalists`
 /// ranks them and the final round keeps them).
 pub fn best_row(rows: &[AblationRow]) -> Option<&AblationRow> {
     rows.iter().rev().max_by(|a, b| a.score.total_cmp(&b.score))
