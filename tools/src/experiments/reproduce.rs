@@ -211,7 +211,7 @@ pub struct RecipeSeedFig5a {
 
 impl RecipeSeedFig5a {
     fn of(seed: u64, runs: &[Episode]) -> Self {
-        let metrics: Vec<RunMetrics> = runs.iter().map(|e| RunMetrics::of(e, "learned OA, exploring")).collect();
+        let metrics: Vec<RunMetrics> = runs.iter().map(|e| RunMetrics::of(e, EXPLORING_OA_LABEL)).collect();
         Self {
             seed,
             collisions: metrics.iter().map(|m| m.collisions).sum(),
@@ -220,6 +220,9 @@ impl RecipeSeedFig5a {
         }
     }
 }
+
+/// The controller name of the exploring OA module's Fig. 5a runs.
+const EXPLORING_OA_LABEL: &str = "learned OA, exploring";
 
 /// Other seeds the exploring OA recipe is recorded and trained with for Fig. 5a's spread.
 pub const FIG5A_RECIPE_SEEDS: usize = 8;
@@ -788,7 +791,7 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
     };
     training.push(TrainingSummary::of("oa (exploring recipe)", sizes.oa_neurons as usize, &exploring.report));
     let runs = fig5a_runs(&exploring.esn)?;
-    let fig5a_exploring: Vec<RunMetrics> = runs.iter().map(|e| RunMetrics::of(e, "learned OA, exploring")).collect();
+    let fig5a_exploring: Vec<RunMetrics> = runs.iter().map(|e| RunMetrics::of(e, EXPLORING_OA_LABEL)).collect();
     let fig5a_exploring_touched = collisions_by_solid(&oa_test, &runs);
     fig5a_scene(&mut ctx, &runs, "Fig. 5a, exploring OA recipe (wall-follower teacher)", "fig5a_oa_exploring")?;
     let bar = progress.bar(FIG5A_RECIPE_SEEDS as u64, "Fig. 5a, exploring recipe over more seeds");
