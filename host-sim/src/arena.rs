@@ -572,11 +572,42 @@ impl Arena {
         }
         (lo, hi)
     }
+
+    /// This arena with its only target standing at `position` (metres) for good: its route reduced
+    /// to that one position, where the target also stands at step 0. `None` if the arena has no
+    /// target route or more than one. The position is not checked against walls or obstacles.
+    pub fn with_target_at(&self, position: Vec2) -> Option<Self> {
+        let [route] = self.routes.as_slice() else {
+            return None;
+        };
+        let mut arena = self.clone();
+        arena.objects.get_mut(route.object)?.center = position;
+        arena.routes[0].positions = vec![position];
+        Some(arena)
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn with_target_at_moves_the_only_target_at_the_start_and_on_its_route() {
+        let scenario = crate::builtin::arena("scenario1").unwrap();
+        let to = Vec2::new(0.0, -0.35);
+        let moved = scenario.with_target_at(to).unwrap();
+        let object = moved.routes[0].object;
+        assert_eq!(moved.objects[object].center, to);
+        assert_eq!(moved.routes[0].positions, vec![to]);
+        assert_ne!(scenario.objects[object].center, to);
+        assert_eq!(moved.walls, scenario.walls);
+        assert!(Arena::from_toml_str(MINIMAL).unwrap().with_target_at(to).is_none());
+        let target =
+            |name: &str, x: f64| format!("[[target]]\nname = \"{name}\"\nradius = 0.05\npositions = [[{x}, 0.3]]\n");
+        let two = Arena::from_toml_str(&format!("{MINIMAL}{}{}", target("a", -0.3), target("b", 0.3))).unwrap();
+        assert_eq!(two.routes.len(), 2);
+        assert!(two.with_target_at(to).is_none());
+    }
 
     const MINIMAL: &str = r#"
 name = "tiny"

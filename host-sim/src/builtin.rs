@@ -10,7 +10,7 @@
 //! | `oa-test` | Fig. 3 right, Fig. 5a | OA test room, different from training |
 //! | `gs-test` | Fig. 5b | GS test room; red object at 1 → 2 → 3 → 4 → 1 … on each catch |
 //! | `hierarchy` | Fig. 8, 9 | red period: object placed at step 1164, moved on each catch, removed at 1880 |
-//! | `scenario1` | Fig. 10a, Table I | rectangle, camera facing the top border, red object at 1 in view |
+//! | `scenario1` | Fig. 10a, Table I | rectangle, camera facing the top border, red object at 1 just right of the view |
 //! | `scenario2` | Fig. 10a, Table I | as scenario 1 with obstacle A hiding the object |
 //! | `risky` | Fig. 10b | red object in a corner pocket among obstacles |
 //! | `scm-train` | — (ours) | the OA room with red periods, for demonstrating the S&CM's switch |

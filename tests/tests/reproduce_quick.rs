@@ -276,6 +276,36 @@ fn table_1_vector_method_faster_in_scenario_1() {
     assert!(f(t, &["vector_s1", "time_s", "mean"]) < f(t, &["rc_s1", "time_s", "mean"]));
 }
 
+#[test]
+fn scenario_1_runs_again_with_the_object_around_the_room_and_its_own_row_is_table_1s() {
+    let r = &run().results;
+    let rows = r["scenario1_placements"].as_array().expect("a list of placements");
+    assert_eq!(rows.len(), 6);
+    let t = &r["table1"];
+    let own = &rows[2];
+    for (row, table) in [("rc", "rc_s1"), ("vector", "vector_s1"), ("switch_teacher", "switch_teacher_s1")] {
+        assert_eq!(own[row], t[table], "scenario 1's own placement reruns Table I's {table}");
+    }
+    let seeds = f(r, &["seeds"]);
+    let mut places = Vec::new();
+    for p in rows {
+        for who in ["rc", "vector", "switch_teacher"] {
+            assert_eq!(f(p, &[who, "success", "trials"]), seeds, "{p}");
+        }
+        let at = p["object_m"].as_array().expect("x, y");
+        places.push((at[0].as_f64().expect("x"), at[1].as_f64().expect("y")));
+        assert!(f(p, &["bearing_deg"]).abs() <= 180.0);
+    }
+    places.sort_by(|a, b| a.partial_cmp(b).expect("finite"));
+    places.dedup();
+    assert_eq!(places.len(), 6, "six different places");
+    assert!(rows.iter().any(|p| f(p, &["bearing_deg"]).abs() > 90.0), "some placement lies behind the start");
+    assert!(rows.iter().any(|p| f(p, &["bearing_deg"]).abs() < 49.75), "and some in view");
+    let report = std::fs::read_to_string(run().dir.join("report.md")).expect("report.md");
+    assert!(report.contains("Scenario 1 with the object elsewhere"));
+    assert!(report.contains("placements and the RC method in"));
+}
+
 /// The row `reproduce` ships: the highest score, of equal scores the first (`max_by` keeps the
 /// last, hence `rev`).
 fn best_row(rows: &[Value]) -> &Value {

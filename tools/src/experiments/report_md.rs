@@ -8,7 +8,9 @@ use super::evaluate::ReachSummary;
 use super::metrics::RunMetrics;
 use super::pipeline::OaRecipe;
 use super::red_period::PhaseMetrics;
-use super::reproduce::{best_row, paper, time_pm, AblationRow, RecipeSeedFig5a, Results, Table1, FIRMWARE_DIR};
+use super::reproduce::{
+    best_row, paper, time_pm, AblationRow, RecipeSeedFig5a, Results, ScenarioOnePlacement, Table1, FIRMWARE_DIR,
+};
 use crate::report::{minutes_seconds, Markdown};
 
 fn reach_cells(r: &ReachSummary) -> Vec<String> {
@@ -339,6 +341,7 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
         "**Differs from the paper**: the vector method is not much slower than the RC method in scenario 2.".into()
     });
     md.bullets(&notes);
+    scenario1_placements(&mut md, r);
     image(&mut md, r, "fig10a_scenario1", "Fig. 10a scenario 1");
     image(&mut md, r, "fig10a_scenario2", "Fig. 10a scenario 2");
 
@@ -593,6 +596,59 @@ fn paper_protocol_in_scenario_1(t: &Table1) -> String {
     }
 }
 
+/// Scenario 1 with the object elsewhere in the room: a table, and how often each method is faster.
+fn scenario1_placements(md: &mut Markdown, r: &Results) {
+    let rows = &r.scenario1_placements;
+    if rows.is_empty() {
+        return;
+    }
+    md.paragraph(&format!(
+        "**Scenario 1 with the object elsewhere.** The paper does not give position 1's coordinates, so the same room \
+         and start (camera facing the top border) are run with the red object at {} places, {} seeds each; the third \
+         row is scenario 1 above. The camera sees ±49.75°, so an object at a larger bearing must be searched for.",
+        rows.len(),
+        r.seeds
+    ));
+    let cell = |s: &ReachSummary| format!("{} ({})", time_pm(&s.time_s), s.success.display());
+    let table: Vec<Vec<String>> = rows
+        .iter()
+        .map(|p| {
+            vec![
+                format!("({}, {})", p.object_m[0], p.object_m[1]),
+                format!("{:+.0}°", p.bearing_deg),
+                cell(&p.rc),
+                cell(&p.vector),
+                cell(&p.switch_teacher),
+            ]
+        })
+        .collect();
+    md.table(
+        &["red object at (m)", "bearing at the start", "RC method", "vector method", "switch teacher (demonstrator)"],
+        &table,
+    );
+    md.paragraph(&placements_verdict(rows));
+}
+
+/// How many placements each method wins, by [`faster`] on mean times; a method that reaches the
+/// object in fewer runs does not win.
+fn placements_verdict(rows: &[ScenarioOnePlacement]) -> String {
+    let wins = |a: &ReachSummary, b: &ReachSummary| {
+        a.success.successes >= b.success.successes && faster(a.time_s.mean, b.time_s.mean)
+    };
+    let vector = rows.iter().filter(|p| wins(&p.vector, &p.rc)).count();
+    let rc = rows.iter().filter(|p| wins(&p.rc, &p.vector)).count();
+    let shape = if vector > rc {
+        "so the paper's shape — the vector method the faster where nothing stands in between — holds over the room"
+    } else {
+        "**differs from the paper**: over the room the vector method is not the faster"
+    };
+    format!(
+        "The vector method is faster (by a tenth or more) in {vector} of the {} placements and the RC method in {rc}; \
+         {shape}.",
+        rows.len()
+    )
+}
+
 /// Whether a mean time `a` is faster than `b`: by a tenth or more, since a fraction of a second on
 /// half a minute is a tie.
 fn faster(a: f64, b: f64) -> bool {
@@ -685,5 +741,39 @@ mod tests {
         assert!(even.contains("stalled steps: 1 of 4."), "{even}");
         let odd = over_seeds(&rows(&[9, 0, 3], &[0, 0, 0]));
         assert!(odd.contains("median 3, 1 of 3"), "{odd}");
+    }
+
+    fn reach(successes: usize, time_s: f64) -> ReachSummary {
+        use crate::experiments::stats::{SuccessRate, Summary};
+        let times = vec![time_s; successes];
+        ReachSummary {
+            success: SuccessRate { successes, trials: 20 },
+            time_s: Summary::of(times.iter().copied()),
+            distance_m: Summary::of(times.iter().map(|t| t / 30.0)),
+            collisions: Summary::of([0.0; 20]),
+            stalled_runs: 0,
+            limit_s: 640.0,
+        }
+    }
+
+    fn placement(rc: ReachSummary, vector: ReachSummary) -> ScenarioOnePlacement {
+        ScenarioOnePlacement { object_m: [0.0, 0.0], bearing_deg: 0.0, rc, vector, switch_teacher: reach(20, 30.0) }
+    }
+
+    #[test]
+    fn a_placement_is_won_by_a_tenth_of_the_time_and_never_by_reaching_the_object_less_often() {
+        let rows = [
+            placement(reach(20, 30.0), reach(20, 20.0)),
+            placement(reach(20, 30.0), reach(20, 28.0)),
+            placement(reach(19, 10.0), reach(20, 30.0)),
+            placement(reach(20, 10.0), reach(20, 30.0)),
+        ];
+        let verdict = placements_verdict(&rows);
+        assert!(
+            verdict.contains("faster (by a tenth or more) in 1 of the 4 placements and the RC method in 1"),
+            "{verdict}"
+        );
+        assert!(verdict.contains("**differs from the paper**"), "{verdict}");
+        assert!(placements_verdict(&rows[..2]).contains("paper's shape"), "a win and a tie");
     }
 }

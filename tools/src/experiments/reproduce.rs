@@ -9,7 +9,8 @@
 //! 4. an ablation over the choices Fig. 7 leaves open, ≥ 20 seeds per variant; the best variant
 //!    becomes the default hierarchy (retrained at the paper's size);
 //! 5. Fig. 8/9 with the default hierarchy; Table I (scenario 1 and 2, RC vs vector method, ≥ 20
-//!    seeds); Fig. 10a/b plots; the risky configuration over seeds;
+//!    seeds), and scenario 1 again with the red object at each of [`SCENARIO1_PLACEMENTS`];
+//!    Fig. 10a/b plots; the risky configuration over seeds;
 //! 6. the firmware's hierarchy: the best constructions retrained with the uniform Q15 weights the
 //!    firmware regenerates, measured like finalists, the best one's blobs in `firmware/`;
 //! 7. unseen rooms: the shipped and the firmware's hierarchy, the switch teacher and the vector
@@ -29,8 +30,9 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use modrc_core::teacher::RedSwitchParams;
-use modrc_sim::builtin;
+use modrc_sim::geometry::Vec2;
 use modrc_sim::world::Shape;
+use modrc_sim::{builtin, Pose};
 use serde::Serialize;
 
 use super::closed_loop::{teacher_oa, teacher_switch, vector_teachers, Agent, Episode, Perturbation, Stop};
@@ -318,6 +320,8 @@ pub struct Results {
     pub switch_teacher_red_period: Vec<PhaseMetrics>,
     /// Table I.
     pub table1: Table1,
+    /// Scenario 1 with the red object at each of [`SCENARIO1_PLACEMENTS`].
+    pub scenario1_placements: Vec<ScenarioOnePlacement>,
     /// Fig. 10b over seeds.
     pub risky: Risky,
     /// Seeded random rooms, one run per room.
@@ -375,6 +379,34 @@ pub struct Table1 {
     pub switch_teacher_s1: ReachSummary,
     /// The switch teacher, scenario 2.
     pub switch_teacher_s2: ReachSummary,
+}
+
+/// Table I's scenario 1 with the red object elsewhere in the same room, from the same start.
+#[derive(Clone, Debug, Serialize)]
+pub struct ScenarioOnePlacement {
+    /// Where the object stands, metres.
+    pub object_m: [f64; 2],
+    /// Its bearing from the camera's axis at the start, degrees (positive = left; the camera sees
+    /// ±49.75°).
+    pub bearing_deg: f64,
+    /// The RC method (default hierarchy).
+    pub rc: ReachSummary,
+    /// The vector method over the teachers.
+    pub vector: ReachSummary,
+    /// The switch teacher (the S&CM's demonstrator).
+    pub switch_teacher: ReachSummary,
+}
+
+/// Where [`ScenarioOnePlacement`] puts the red object in `scenario1`'s room, metres: ahead of,
+/// beside and behind the start; the third is `scenario1`'s own.
+pub const SCENARIO1_PLACEMENTS: [[f64; 2]; 6] =
+    [[-0.6, 0.35], [0.0, 0.35], [0.6, 0.3], [0.6, 0.0], [0.6, -0.35], [0.0, -0.35]];
+
+/// Bearing of `point` from the heading of `pose`, degrees in (−180, 180], positive = left.
+fn bearing_deg(pose: Pose, point: Vec2) -> f64 {
+    let offset = point - pose.position;
+    let deg = (offset.y.atan2(offset.x) - pose.heading).to_degrees();
+    180.0 - (180.0 - deg).rem_euclid(360.0)
 }
 
 /// Fig. 10b over seeds.
@@ -946,6 +978,23 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
         switch_teacher_s1: reach(&s1, &switch_teacher, "Table I: switch teacher, s1")?,
         switch_teacher_s2: reach(&s2, &switch_teacher, "Table I: switch teacher, s2")?,
     };
+    let scenario1_placements = SCENARIO1_PLACEMENTS
+        .iter()
+        .map(|&[x, y]| {
+            let at = Vec2::new(x, y);
+            let moved = s1
+                .with_target_at(at)
+                .ok_or_else(|| ToolError::Simulation("scenario1 must hold exactly one target".into()))?;
+            let label = |who: &str| format!("scenario 1, object at ({x}, {y}): {who}");
+            Ok(ScenarioOnePlacement {
+                object_m: [x, y],
+                bearing_deg: bearing_deg(s1.start, at),
+                rc: reach(&moved, &rc, &label("RC"))?,
+                vector: reach(&moved, &vector, &label("vector"))?,
+                switch_teacher: reach(&moved, &switch_teacher, &label("switch teacher"))?,
+            })
+        })
+        .collect::<Result<Vec<_>, ToolError>>()?;
     for (a, name, title) in [
         (&s1, "fig10a_scenario1", "Fig. 10a, scenario 1: RC (gray) vs vector method (black)"),
         (&s2, "fig10a_scenario2", "Fig. 10a, scenario 2 (obstacle A): RC (gray) vs vector method (black)"),
@@ -1070,6 +1119,7 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
         red_period_over_seeds,
         switch_teacher_red_period,
         table1,
+        scenario1_placements,
         risky,
         unseen_rooms,
         plots: ctx.plots.clone(),
@@ -1098,6 +1148,23 @@ pub fn time_pm(s: &Summary) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn bearings_are_from_the_heading_positive_left_and_wrapped_into_a_half_open_turn() {
+        let facing_up = Pose::new(-0.5, -0.2, std::f64::consts::FRAC_PI_2);
+        let at = |x: f64, y: f64| bearing_deg(facing_up, Vec2::new(x, y));
+        assert!(at(-0.5, 1.0).abs() < 1e-9, "straight ahead");
+        assert!((at(-1.0, -0.2) - 90.0).abs() < 1e-9, "left");
+        assert!((at(0.5, -0.2) + 90.0).abs() < 1e-9, "right");
+        assert!((at(-0.5, -1.0) - 180.0).abs() < 1e-9, "behind is +180, not -180");
+        let scenario1 = builtin::arena("scenario1").unwrap();
+        let [x, y] = SCENARIO1_PLACEMENTS[2];
+        assert_eq!(scenario1.routes[0].positions, vec![Vec2::new(x, y)], "the third placement is scenario 1's own");
+        assert!(
+            bearing_deg(scenario1.start, Vec2::new(x, y)) < -49.75,
+            "scenario 1 starts with the object out of view"
+        );
+    }
 
     #[test]
     fn the_full_ablation_covers_every_choice_the_issue_names_and_contains_the_short_list() {
