@@ -269,8 +269,9 @@ fn table_1_vector_method_much_slower_or_failing_in_scenario_2() {
 }
 
 #[test]
-#[ignore = "known difference at quick size: the learned hierarchy is about as fast as the vector method in \
-            scenario 1 (the paper: vector 2m 3s vs RC 4m 11s); see report.md"]
+#[ignore = "known difference at quick size: at scenario 1's own position the learned hierarchy is about as fast \
+            as the vector method (the paper: vector 2m 3s vs RC 4m 11s); over the room it is slower, as \
+            table_1_vector_method_faster_over_scenario_1s_room checks; see report.md"]
 fn table_1_vector_method_faster_in_scenario_1() {
     let t = &run().results["table1"];
     assert!(f(t, &["vector_s1", "time_s", "mean"]) < f(t, &["rc_s1", "time_s", "mean"]));
@@ -304,6 +305,24 @@ fn scenario_1_runs_again_with_the_object_around_the_room_and_its_own_row_is_tabl
     let report = std::fs::read_to_string(run().dir.join("report.md")).expect("report.md");
     assert!(report.contains("Scenario 1 with the object elsewhere"));
     assert!(report.contains("placements and the RC method in"));
+}
+
+/// A reach summary's mean time, seconds; infinite if no run reached the object (JSON `null`).
+fn mean_time(summary: &Value) -> f64 {
+    summary["time_s"]["mean"].as_f64().unwrap_or(f64::INFINITY)
+}
+
+#[test]
+fn table_1_vector_method_faster_over_scenario_1s_room() {
+    // report.md's rule: faster by a tenth or more of the mean time, and reaching the object as often.
+    let rows = run().results["scenario1_placements"].as_array().expect("a list of placements").clone();
+    let wins = |p: &Value, a: &str, b: &str| {
+        f(p, &[a, "success", "successes"]) >= f(p, &[b, "success", "successes"])
+            && mean_time(&p[a]) < 0.9 * mean_time(&p[b])
+    };
+    let vector = rows.iter().filter(|p| wins(p, "vector", "rc")).count();
+    let rc = rows.iter().filter(|p| wins(p, "rc", "vector")).count();
+    assert!(vector > rc, "the vector method is the faster in {vector} placements, the RC method in {rc}");
 }
 
 /// The row `reproduce` ships: the highest score, of equal scores the first (`max_by` keeps the
