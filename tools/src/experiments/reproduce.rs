@@ -386,8 +386,8 @@ pub struct Table1 {
 pub struct ScenarioOnePlacement {
     /// Where the object stands, metres.
     pub object_m: [f64; 2],
-    /// Its bearing from the camera's axis at the start, degrees (positive = left; the camera sees
-    /// ±49.75°).
+    /// Its bearing from the robot's heading at the unperturbed start, seen from the robot's centre,
+    /// degrees (positive = left; the camera sees ±49.75°).
     pub bearing_deg: f64,
     /// The RC method (default hierarchy).
     pub rc: ReachSummary,
