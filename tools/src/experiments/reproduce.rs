@@ -30,7 +30,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use modrc_core::teacher::RedSwitchParams;
-use modrc_sim::geometry::Vec2;
+use modrc_sim::geometry::{wrap_angle, Vec2};
 use modrc_sim::world::Shape;
 use modrc_sim::{builtin, Pose};
 use serde::Serialize;
@@ -405,8 +405,7 @@ pub const SCENARIO1_PLACEMENTS: [[f64; 2]; 6] =
 /// Bearing of `point` from the heading of `pose`, degrees in (−180, 180], positive = left.
 fn bearing_deg(pose: Pose, point: Vec2) -> f64 {
     let offset = point - pose.position;
-    let deg = (offset.y.atan2(offset.x) - pose.heading).to_degrees();
-    180.0 - (180.0 - deg).rem_euclid(360.0)
+    wrap_angle(offset.y.atan2(offset.x) - pose.heading).to_degrees()
 }
 
 /// Fig. 10b over seeds.
