@@ -9,7 +9,7 @@ use super::metrics::RunMetrics;
 use super::pipeline::OaRecipe;
 use super::red_period::PhaseMetrics;
 use super::reproduce::{
-    best_row, paper, time_pm, AblationRow, RecipeSeedFig5a, Results, ScenarioOnePlacement, Table1, FIRMWARE_DIR,
+    best_row, paper, time_pm, AblationRow, RecipeSeedFig5a, Results, Scenario1Placement, Table1, FIRMWARE_DIR,
 };
 use crate::report::{minutes_seconds, Markdown};
 
@@ -631,7 +631,7 @@ fn scenario1_placements(md: &mut Markdown, r: &Results) {
 
 /// How many placements each method wins, by [`faster`] on mean times; a method that reaches the
 /// object in fewer runs does not win.
-fn placements_verdict(rows: &[ScenarioOnePlacement]) -> String {
+fn placements_verdict(rows: &[Scenario1Placement]) -> String {
     let wins = |a: &ReachSummary, b: &ReachSummary| {
         a.success.successes >= b.success.successes && faster(a.time_s.mean, b.time_s.mean)
     };
@@ -756,8 +756,8 @@ mod tests {
         }
     }
 
-    fn placement(rc: ReachSummary, vector: ReachSummary) -> ScenarioOnePlacement {
-        ScenarioOnePlacement { object_m: [0.0, 0.0], bearing_deg: 0.0, rc, vector, switch_teacher: reach(20, 30.0) }
+    fn placement(rc: ReachSummary, vector: ReachSummary) -> Scenario1Placement {
+        Scenario1Placement { object_m: [0.0, 0.0], bearing_deg: 0.0, rc, vector, switch_teacher: reach(20, 30.0) }
     }
 
     #[test]

@@ -321,7 +321,7 @@ pub struct Results {
     /// Table I.
     pub table1: Table1,
     /// Scenario 1 with the red object at each of [`SCENARIO1_PLACEMENTS`].
-    pub scenario1_placements: Vec<ScenarioOnePlacement>,
+    pub scenario1_placements: Vec<Scenario1Placement>,
     /// Fig. 10b over seeds.
     pub risky: Risky,
     /// Seeded random rooms, one run per room.
@@ -383,7 +383,7 @@ pub struct Table1 {
 
 /// Table I's scenario 1 with the red object elsewhere in the same room, from the same start.
 #[derive(Clone, Debug, Serialize)]
-pub struct ScenarioOnePlacement {
+pub struct Scenario1Placement {
     /// Where the object stands, metres.
     pub object_m: [f64; 2],
     /// Its bearing from the robot's heading at the unperturbed start, seen from the robot's centre,
@@ -397,7 +397,7 @@ pub struct ScenarioOnePlacement {
     pub switch_teacher: ReachSummary,
 }
 
-/// Where [`ScenarioOnePlacement`] puts the red object in `scenario1`'s room, metres: ahead of,
+/// Where [`Scenario1Placement`] puts the red object in `scenario1`'s room, metres: ahead of,
 /// beside and behind the start; the third is `scenario1`'s own.
 pub const SCENARIO1_PLACEMENTS: [[f64; 2]; 6] =
     [[-0.6, 0.35], [0.0, 0.35], [0.6, 0.3], [0.6, 0.0], [0.6, -0.35], [0.0, -0.35]];
@@ -985,7 +985,7 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
                 .with_target_at(at)
                 .ok_or_else(|| ToolError::Simulation("scenario1 must hold exactly one target".into()))?;
             let label = |who: &str| format!("scenario 1, object at ({x}, {y}): {who}");
-            Ok(ScenarioOnePlacement {
+            Ok(Scenario1Placement {
                 object_m: [x, y],
                 bearing_deg: bearing_deg(s1.start, at),
                 rc: reach(&moved, &rc, &label("RC"))?,
@@ -1156,6 +1156,10 @@ mod tests {
         assert!((at(-1.0, -0.2) - 90.0).abs() < 1e-9, "left");
         assert!((at(0.5, -0.2) + 90.0).abs() < 1e-9, "right");
         assert!((at(-0.5, -1.0) - 180.0).abs() < 1e-9, "behind is +180, not -180");
+    }
+
+    #[test]
+    fn the_third_placement_is_scenario_1s_own_and_out_of_view_at_the_start() {
         let scenario1 = builtin::arena("scenario1").unwrap();
         let [x, y] = SCENARIO1_PLACEMENTS[2];
         assert_eq!(scenario1.routes[0].positions, vec![Vec2::new(x, y)], "the third placement is scenario 1's own");
