@@ -2,7 +2,8 @@
 //!
 //! Each step: OA sees the 8 distance values, GS the 8 camera blocks; the S&CM sees camera (8),
 //! distances (8), the OA outputs / 300 (2) and the GS outputs / 300 (2) — the modules' outputs are
-//! already in that unit — and its output times 300 drives the wheels (Fig. 6, A–C).
+//! already in that unit, bounded to ±1 by [`speed_input`] — and its output times 300 drives the
+//! wheels (Fig. 6, A–C).
 
 use crate::controller::{ControlError, Controller, Observation, WheelSpeeds, CAMERA_BLOCKS, DISTANCE_SENSORS};
 use crate::esn::Esn;
@@ -12,10 +13,21 @@ use crate::recurrent::Recurrent;
 /// Number of S&CM inputs.
 pub const SCM_INPUTS: usize = 20;
 
-/// Builds the S&CM's raw input vector from the senses and the first layer's outputs (normalised).
+/// A first-layer module's output as the S&CM reads it: the wheel command it stands for, in the
+/// normalised unit, so clamped to ±1 as [`unit_to_speed`] clamps the wheels (NaN reads as 0).
+///
+/// A module started from rest can output ten times that for its first few steps (a bias-driven
+/// transient); unbounded, the S&CM would read it as a speed no teacher ever commanded.
+pub fn speed_input(output: &[f32; 2]) -> [f32; 2] {
+    output.map(|v| if v.is_nan() { 0.0 } else { v.clamp(-1.0, 1.0) })
+}
+
+/// Builds the S&CM's raw input vector from the senses and the first layer's outputs (normalised,
+/// bounded by [`speed_input`]).
 pub fn scm_input(observation: &Observation, oa: &[f32; 2], gs: &[f32; 2]) -> [f32; SCM_INPUTS] {
     let mut u = [0.0; SCM_INPUTS];
-    let parts = observation.camera.iter().chain(&observation.distances).chain(oa).chain(gs);
+    let (oa, gs) = (speed_input(oa), speed_input(gs));
+    let parts = observation.camera.iter().chain(&observation.distances).chain(&oa).chain(&gs);
     for (slot, &v) in u.iter_mut().zip(parts) {
         *slot = v;
     }
@@ -126,6 +138,7 @@ impl<const N: usize, W: Recurrent<N>> Controller for ModuleController<8, N, W> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::normalise::MAX_WHEEL_SPEED;
 
     #[test]
     fn senses_are_checked_with_camera_channels_after_the_distances() {
@@ -153,5 +166,16 @@ mod tests {
         assert_eq!(&u[..8], &obs.camera);
         assert_eq!(&u[8..16], &obs.distances);
         assert_eq!(&u[16..], &[0.1, 0.2, 0.3, 0.4]);
+        let u = scm_input(&obs, &[10.5, -6.7], &[f32::NAN, -1.0]);
+        assert_eq!(&u[16..], &[1.0, -1.0, 0.0, -1.0], "speed inputs are bounded like the wheels");
+    }
+
+    #[test]
+    fn speed_inputs_are_the_commands_the_wheels_would_take() {
+        for v in [-3.0f32, -1.0, -0.37, 0.0, 0.5, 1.0, 10.5, f32::INFINITY, f32::NEG_INFINITY, f32::NAN] {
+            let [bounded, _] = speed_input(&[v, 0.0]);
+            assert_eq!(bounded * MAX_WHEEL_SPEED, unit_to_speed(v), "{v}");
+        }
+        assert_eq!(speed_input(&[0.25, -0.75]), [0.25, -0.75], "in range: unchanged, bit for bit");
     }
 }

@@ -19,7 +19,8 @@
 //! * [`Fill`] — the absent module's speed inputs: a constant (the paper: 1) or that module's own
 //!   outputs on the filled data;
 //! * [`SpeedSource`] — where the present module's speed inputs come from: the teacher's recorded
-//!   speeds (what the paper implies) or the trained OA/GS module run open-loop over the part;
+//!   speeds (what the paper implies) or the trained OA/GS module run open-loop over the part,
+//!   its outputs bounded to ±1 by [`speed_input`] as in closed loop;
 //! * noise on `y_prev` and on the inputs, and whether the readout sees the inputs directly
 //!   ([`TrainOptions`]).
 //!
@@ -43,7 +44,7 @@
 use std::fmt;
 
 use modrc_core::controller::CAMERA_BLOCKS;
-use modrc_core::hierarchy::SCM_INPUTS;
+use modrc_core::hierarchy::{speed_input, SCM_INPUTS};
 use modrc_core::ModuleKind;
 
 use crate::dataset::Dataset;
@@ -184,14 +185,15 @@ pub struct FirstLayer<'a> {
     pub gs: &'a DynEsn,
 }
 
-/// Runs a module open-loop (its own outputs fed back) from rest over rows of raw inputs.
+/// Runs a module open-loop (its own outputs fed back) from rest over rows of raw inputs and gives
+/// its outputs as the S&CM's speed inputs, bounded by [`speed_input`] exactly as in closed loop.
 fn run_module(module: &DynEsn, rows: &[[f32; 8]]) -> Result<Vec<[f32; OUTPUTS]>, ToolError> {
     let mut esn = module.clone();
     esn.reset();
     rows.iter()
         .map(|raw| {
             let y = esn.step(raw).map_err(|e| ToolError::Options(format!("module {}: {e}", module.kind())))?;
-            Ok([y[0], y[1]])
+            Ok(speed_input(&[y[0], y[1]]))
         })
         .collect()
 }
@@ -447,8 +449,7 @@ fn red_gated_sequences(
         row[..CAMERA_BLOCKS].fill(0.0);
         if let Some(m) = gs_module.as_mut() {
             let y = m.step(&[0.0; CAMERA_BLOCKS]).map_err(|e| ToolError::Options(format!("GS module: {e}")))?;
-            row[SPEED_INPUTS + 2] = y[0];
-            row[SPEED_INPUTS + 3] = y[1];
+            row[SPEED_INPUTS + 2..].copy_from_slice(&speed_input(&[y[0], y[1]]));
         }
     }
     let mut gated = Sequence::default();
@@ -534,8 +535,9 @@ mod tests {
             let row = &rows.inputs[k * SCM_INPUTS..(k + 1) * SCM_INPUTS];
             assert_eq!(&row[..8], &s.camera, "row {k}: its own camera");
             assert_eq!(&row[8..16], &s.distances, "row {k}: its own distances");
-            assert_eq!(&row[16..18], oa_alone.step(&s.distances).unwrap(), "row {k}: the OA module's output");
-            assert_eq!(&row[18..20], gs_alone.step(&s.camera).unwrap(), "row {k}: the GS module's output");
+            let (oa_y, gs_y) = (oa_alone.step(&s.distances).unwrap(), gs_alone.step(&s.camera).unwrap());
+            assert_eq!(row[16..18], speed_input(&[oa_y[0], oa_y[1]]), "row {k}: the OA module's output");
+            assert_eq!(row[18..20], speed_input(&[gs_y[0], gs_y[1]]), "row {k}: the GS module's output");
             assert_eq!(rows.targets[k], s.speeds_unit(), "row {k}: the switch teacher's command");
         }
 
