@@ -564,6 +564,41 @@ mod tests {
     }
 
     #[test]
+    fn training_rows_bound_an_overshooting_module_as_the_closed_loop_does() {
+        use crate::synthetic;
+        use crate::train::train_module;
+        use modrc_core::hierarchy::scm_input;
+        use modrc_core::Observation;
+        let p = Progress::hidden();
+        let small = ReservoirOverrides { neurons: Some(20), seed: 1, ..Default::default() };
+        let fit = TrainOptions::default();
+        let oa_data = synthetic::obstacle_avoidance(300, 1);
+        let oa = train_module(ModuleKind::ObstacleAvoidance, &oa_data, &small, &fit, &p).unwrap().esn;
+        let gs_data = synthetic::goal_seeking(300, 2);
+        let gs = train_module(ModuleKind::GoalSeeking, &gs_data, &small, &fit, &p).unwrap().esn;
+        // Far past the wheels' range, like the exploring OA module's first outputs from rest.
+        let mut readout = oa.readout().clone();
+        readout.w_b = vec![10.5, -6.7];
+        let (normaliser, reservoir, record) = (oa.normaliser().clone(), oa.reservoir().clone(), oa.training().clone());
+        let oa = DynEsn::from_parts(oa.kind(), normaliser, reservoir, readout, record).unwrap();
+        let demo = tiny(0.0, 5);
+        let rows = demonstrated_sequence(&demo, FirstLayer { oa: &oa, gs: &gs }).unwrap();
+        let (mut oa_alone, mut gs_alone) = (oa.clone(), gs.clone());
+        oa_alone.reset();
+        gs_alone.reset();
+        let mut overshoots = 0;
+        for (k, s) in demo.samples.iter().enumerate() {
+            let oa_y: [f32; 2] = oa_alone.step(&s.distances).unwrap().try_into().unwrap();
+            let gs_y: [f32; 2] = gs_alone.step(&s.camera).unwrap().try_into().unwrap();
+            overshoots += oa_y.iter().filter(|v| v.abs() > 1.0).count();
+            let observation = Observation { distances: s.distances, camera: s.camera };
+            let closed_loop = scm_input(&observation, &oa_y, &gs_y);
+            assert_eq!(rows.inputs[k * SCM_INPUTS..(k + 1) * SCM_INPUTS], closed_loop, "row {k}");
+        }
+        assert!(overshoots > 0, "the biased module leaves the wheels' range");
+    }
+
+    #[test]
     fn contradictory_choices_are_rejected() {
         let (oa, gs) = (tiny(0.0, 3), tiny(100.0, 2));
         let e = build_fig7(
