@@ -198,7 +198,7 @@ fn default_hierarchy_catches_avoids_keeps_moving_and_switches() {
     assert!(caught / n >= 0.9, "caught in {caught}/{n} red periods");
     assert!(moving / n >= 0.9, "kept moving in {moving}/{n}");
     // Avoids obstacles: contacts begun (a brushed corner counts) over the red-period runs and
-    // both Table I scenarios. Over quick pipeline seeds 0–4 the default has 0.03–0.35 per run; the
+    // both Table I scenarios. Over quick pipeline seeds 0–4 the default has 0.00–0.33 per run; the
     // switch teacher it imitates brushes 0.15 per run in the same runs (a corner between two rays).
     // The red-gated default before it had 5.3 per run in scenario 2.
     let t = &r["table1"];
