@@ -269,12 +269,13 @@ fn table_1_vector_method_much_slower_or_failing_in_scenario_2() {
 }
 
 #[test]
-#[ignore = "known difference at quick size: at scenario 1's own position the learned hierarchy is about as fast \
-            as the vector method (the paper: vector 2m 3s vs RC 4m 11s); over the room it is slower, as \
-            table_1_vector_method_faster_over_scenario_1s_room checks; see report.md"]
 fn table_1_vector_method_faster_in_scenario_1() {
+    // Quick seed 1: 30.1 s against 34.1 s (quick seeds 0–4: faster on 4, a tie at 30.1 / 29.7 s on
+    // seed 3). At paper size the two tie at this position (30.1 s against 31.2 s); over the room
+    // the vector method is the faster, as table_1_vector_method_faster_over_scenario_1s_room checks.
     let t = &run().results["table1"];
-    assert!(f(t, &["vector_s1", "time_s", "mean"]) < f(t, &["rc_s1", "time_s", "mean"]));
+    let (vector, rc) = (f(t, &["vector_s1", "time_s", "mean"]), f(t, &["rc_s1", "time_s", "mean"]));
+    assert!(vector < rc, "scenario 1: the vector method in {vector:.1} s, the RC method in {rc:.1} s");
 }
 
 #[test]
