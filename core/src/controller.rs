@@ -5,7 +5,7 @@
 
 use core::fmt;
 
-use crate::normalise::InputError;
+use crate::normalise::{limit, InputError};
 
 /// Number of long-range distance sensors (an octagon, the first facing forward).
 pub const DISTANCE_SENSORS: usize = 8;
@@ -40,10 +40,9 @@ impl WheelSpeeds {
         Self { left, right }
     }
 
-    /// Each wheel limited to `±max`; NaN becomes 0.
+    /// Each wheel limited to `±|max|`; NaN becomes 0 (a NaN `max` stops both wheels).
     pub fn limited(self, max: f32) -> Self {
-        let lim = |v: f32| if v.is_nan() { 0.0 } else { v.clamp(-max, max) };
-        Self { left: lim(self.left), right: lim(self.right) }
+        Self { left: limit(self.left, max), right: limit(self.right, max) }
     }
 }
 
@@ -87,5 +86,19 @@ impl<T: Controller + ?Sized> Controller for &mut T {
 
     fn reset(&mut self) {
         (**self).reset()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn limiting_the_wheels_cannot_panic_whatever_the_bound() {
+        let speeds = WheelSpeeds::new(400.0, -50.0);
+        assert_eq!(speeds.limited(300.0), WheelSpeeds::new(300.0, -50.0));
+        assert_eq!(speeds.limited(-300.0), WheelSpeeds::new(300.0, -50.0), "a teacher's max_speed of −300");
+        assert_eq!(speeds.limited(f32::NAN), WheelSpeeds::new(0.0, 0.0), "no bound: stopped");
+        assert_eq!(WheelSpeeds::new(f32::NAN, 1.0).limited(300.0), WheelSpeeds::new(0.0, 1.0));
     }
 }

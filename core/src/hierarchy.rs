@@ -7,7 +7,7 @@
 
 use crate::controller::{ControlError, Controller, Observation, WheelSpeeds, CAMERA_BLOCKS, DISTANCE_SENSORS};
 use crate::esn::Esn;
-use crate::normalise::{check_finite, unit_to_speed, InputError};
+use crate::normalise::{check_finite, limit, unit_to_speed, InputError};
 use crate::recurrent::Recurrent;
 
 /// Number of S&CM inputs.
@@ -19,7 +19,7 @@ pub const SCM_INPUTS: usize = 20;
 /// A module started from rest can output ten times that for its first few steps (a bias-driven
 /// transient); unbounded, the S&CM would read it as a speed no teacher ever commanded.
 pub fn speed_input(output: &[f32; 2]) -> [f32; 2] {
-    output.map(|v| if v.is_nan() { 0.0 } else { v.clamp(-1.0, 1.0) })
+    output.map(|v| limit(v, 1.0))
 }
 
 /// Builds the S&CM's raw input vector from the senses and the first layer's outputs (normalised,

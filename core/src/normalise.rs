@@ -21,10 +21,18 @@ pub fn speed_to_unit(steps_per_second: f32) -> f32 {
 /// readout) becomes 0, a stopped wheel.
 #[inline]
 pub fn unit_to_speed(unit: f32) -> f32 {
-    if unit.is_nan() {
+    limit(unit * MAX_WHEEL_SPEED, MAX_WHEEL_SPEED)
+}
+
+/// `value` limited to `±|bound|`; NaN (in either) becomes 0. Unlike `f32::clamp` it cannot panic,
+/// whatever the bound.
+#[inline]
+pub fn limit(value: f32, bound: f32) -> f32 {
+    let bound = bound.abs();
+    if value.is_nan() || bound.is_nan() {
         return 0.0;
     }
-    (unit * MAX_WHEEL_SPEED).clamp(-MAX_WHEEL_SPEED, MAX_WHEEL_SPEED)
+    value.clamp(-bound, bound)
 }
 
 /// An input that cannot be fed to a network.
@@ -170,7 +178,7 @@ pub fn normalise_into(
 ) -> Result<(), InputError> {
     check_finite(raw)?;
     for (((z, &x), &m), &s) in z.iter_mut().zip(raw).zip(mean).zip(deviation) {
-        *z = ((x - m) / s).clamp(-clip, clip);
+        *z = limit((x - m) / s, clip);
     }
     Ok(())
 }
@@ -207,5 +215,27 @@ mod tests {
         assert_eq!(unit_to_speed(-2.0), -300.0);
         assert_eq!(unit_to_speed(f32::NAN), 0.0);
         assert_eq!(unit_to_speed(f32::INFINITY), 300.0);
+    }
+
+    #[test]
+    fn limit_is_clamp_where_clamp_is_defined_and_total_elsewhere() {
+        let values = [-f32::INFINITY, -301.0, -1.0, -0.0, 0.0, 0.25, 1.0, 7.5, f32::INFINITY, f32::NAN];
+        for bound in [0.0, 1.0, 300.0, f32::INFINITY] {
+            for v in values {
+                let want = if v.is_nan() { 0.0 } else { v.clamp(-bound, bound) };
+                assert_eq!(limit(v, bound).to_bits(), want.to_bits(), "{v} within ±{bound}");
+                assert_eq!(limit(v, -bound).to_bits(), want.to_bits(), "a negative bound is its magnitude");
+            }
+        }
+        assert!(values.iter().all(|&v| limit(v, f32::NAN) == 0.0), "a NaN bound gives 0");
+    }
+
+    #[test]
+    fn slice_normalisation_cannot_panic_on_an_unchecked_clip() {
+        let mut z = [9.0; 2];
+        for clip in [-2.0, f32::NAN] {
+            normalise_into(&[0.0, 0.0], &[1.0, 1.0], clip, &[5.0, -0.5], &mut z).unwrap();
+            assert!(z.iter().all(|v| v.abs() <= 2.0), "clip {clip}: {z:?}");
+        }
     }
 }

@@ -6,6 +6,7 @@
 
 use crate::definition::{ReservoirDef, WeightScheme};
 use crate::kernel;
+use crate::normalise::limit;
 use crate::recurrent::{FormError, FromDefinition, Recurrent};
 
 /// Checks `def` for a reservoir of `I` inputs and `N` neurons whose weights implement `scheme`
@@ -63,7 +64,7 @@ impl<const I: usize, const N: usize, W: Recurrent<N>> Reservoir<I, N, W> {
     /// Sets the state (e.g. to continue a run); values are clamped to `[−1, 1]`, NaN becomes 0.
     pub fn set_state(&mut self, state: &[f32; N]) {
         for (x, &v) in self.state.iter_mut().zip(state) {
-            *x = if v.is_nan() { 0.0 } else { v.clamp(-1.0, 1.0) };
+            *x = limit(v, 1.0);
         }
     }
 
