@@ -232,10 +232,10 @@ mod tests {
 
     #[test]
     fn slice_normalisation_cannot_panic_on_an_unchecked_clip() {
-        let mut z = [9.0; 2];
-        for clip in [-2.0, f32::NAN] {
+        for (clip, want) in [(-2.0, [2.0, -0.5]), (f32::NAN, [0.0, 0.0])] {
+            let mut z = [9.0; 2];
             normalise_into(&[0.0, 0.0], &[1.0, 1.0], clip, &[5.0, -0.5], &mut z).unwrap();
-            assert!(z.iter().all(|v| v.abs() <= 2.0), "clip {clip}: {z:?}");
+            assert_eq!(z, want, "clip {clip}");
         }
     }
 }

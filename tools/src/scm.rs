@@ -449,7 +449,7 @@ fn red_gated_sequences(
         row[..CAMERA_BLOCKS].fill(0.0);
         if let Some(m) = gs_module.as_mut() {
             let y = m.step(&[0.0; CAMERA_BLOCKS]).map_err(|e| ToolError::Options(format!("GS module: {e}")))?;
-            row[SPEED_INPUTS + 2..].copy_from_slice(&speed_input(&[y[0], y[1]]));
+            row[SPEED_INPUTS + 2..SCM_INPUTS].copy_from_slice(&speed_input(&[y[0], y[1]]));
         }
     }
     let mut gated = Sequence::default();
