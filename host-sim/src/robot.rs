@@ -62,9 +62,11 @@ impl RobotSpec {
         (self.wheel_radius * (wl + wr) / 2.0, self.wheel_radius * (wr - wl) / self.axle)
     }
 
-    /// Limits commanded speeds to ±`max_speed`; NaN becomes 0.
+    /// Limits commanded speeds to ±|`max_speed`|; NaN (a speed or the limit) becomes 0. Unlike
+    /// `f64::clamp` it cannot panic, whatever `max_speed` holds.
     pub fn limit(&self, speeds: WheelSpeeds) -> (f64, f64) {
-        let lim = |v: f32| if v.is_nan() { 0.0 } else { f64::from(v).clamp(-self.max_speed, self.max_speed) };
+        let bound = self.max_speed.abs();
+        let lim = |v: f32| if v.is_nan() || bound.is_nan() { 0.0 } else { f64::from(v).clamp(-bound, bound) };
         (lim(speeds.left), lim(speeds.right))
     }
 }
@@ -114,5 +116,13 @@ mod tests {
     #[test]
     fn limits_and_nan() {
         assert_eq!(RobotSpec::EPUCK.limit(WheelSpeeds::new(f32::NAN, -1e9)), (0.0, -300.0));
+    }
+
+    #[test]
+    fn a_negative_or_nan_limit_does_not_panic() {
+        let negative = RobotSpec { max_speed: -100.0, ..RobotSpec::EPUCK };
+        assert_eq!(negative.limit(WheelSpeeds::new(250.0, -250.0)), (100.0, -100.0));
+        let nan = RobotSpec { max_speed: f64::NAN, ..RobotSpec::EPUCK };
+        assert_eq!(nan.limit(WheelSpeeds::new(250.0, -3.0)), (0.0, 0.0));
     }
 }
