@@ -285,7 +285,12 @@ fn scenario_1_runs_again_with_the_object_around_the_room_and_its_own_row_is_tabl
     assert_eq!(rows.len(), 6);
     let t = &r["table1"];
     let own = &rows[2];
-    for (row, table) in [("rc", "rc_s1"), ("vector", "vector_s1"), ("switch_teacher", "switch_teacher_s1")] {
+    for (row, table) in [
+        ("rc", "rc_s1"),
+        ("vector", "vector_s1"),
+        ("switch_teacher", "switch_teacher_s1"),
+        ("vector_vs_rc", "vector_vs_rc_s1"),
+    ] {
         assert_eq!(own[row], t[table], "scenario 1's own placement reruns Table I's {table}");
     }
     let seeds = f(r, &["seeds"]);
@@ -294,6 +299,13 @@ fn scenario_1_runs_again_with_the_object_around_the_room_and_its_own_row_is_tabl
         for who in ["rc", "vector", "switch_teacher"] {
             assert_eq!(f(p, &[who, "success", "trials"]), seeds, "{p}");
         }
+        // The seed-by-seed comparison pairs the same runs the two summaries count.
+        let paired = &p["vector_vs_rc"];
+        assert_eq!(f(paired, &["seeds"]), seeds, "{p}");
+        assert!(f(paired, &["a_faster"]) + f(paired, &["b_faster"]) <= seeds, "{p}");
+        let both = f(paired, &["difference_s", "count"]);
+        assert!(both <= f(p, &["rc", "success", "successes"]).min(f(p, &["vector", "success", "successes"])), "{p}");
+        assert!((0.0..=1.0).contains(&f(paired, &["sign_test_p"])), "{p}");
         let at = p["object_m"].as_array().expect("x, y");
         places.push((at[0].as_f64().expect("x"), at[1].as_f64().expect("y")));
         assert!(f(p, &["bearing_deg"]).abs() <= 180.0);

@@ -10,7 +10,7 @@ use serde::Serialize;
 use super::closed_loop::{perturbed_start, run_episode, Agent, Episode, Perturbation, Stop};
 use super::metrics::RunMetrics;
 use super::parallel::map_ordered;
-use super::stats::{SuccessRate, Summary};
+use super::stats::{PairedTimes, SuccessRate, Summary};
 use crate::error::ToolError;
 use crate::progress::Progress;
 
@@ -117,4 +117,20 @@ impl ReachSummary {
             limit_s: stop.limit_s(),
         }
     }
+}
+
+/// `a`'s and `b`'s times to the first catch compared seed by seed ([`PairedTimes`]); both must
+/// have run the same seeds in the same order, as [`sweep`] returns them.
+pub fn paired_times(a: &[RunMetrics], b: &[RunMetrics]) -> Result<PairedTimes, ToolError> {
+    let same_seeds = a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.seed == y.seed);
+    if !same_seeds {
+        return Err(ToolError::Simulation(format!(
+            "cannot pair runs seed by seed: {} runs of {} against {} of {} on other seeds",
+            a.len(),
+            a.first().map_or("nothing", |r| r.controller.as_str()),
+            b.len(),
+            b.first().map_or("nothing", |r| r.controller.as_str())
+        )));
+    }
+    Ok(PairedTimes::of(a.iter().zip(b).map(|(x, y)| (x.time_to_first_catch_s, y.time_to_first_catch_s))))
 }

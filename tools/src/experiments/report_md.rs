@@ -11,6 +11,7 @@ use super::red_period::PhaseMetrics;
 use super::reproduce::{
     best_row, paper, time_pm, AblationRow, RecipeSeedFig5a, Results, Scenario1Placement, Table1, FIRMWARE_DIR,
 };
+use super::stats::PairedTimes;
 use crate::report::{minutes_seconds, Markdown};
 
 fn reach_cells(r: &ReachSummary) -> Vec<String> {
@@ -318,24 +319,14 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
             t.rc_s2.success.display()
         )
     });
-    let (v1, rc1) = (t.vector_s1.time_s.mean, t.rc_s1.time_s.mean);
-    notes.push(if faster(v1, rc1) {
-        "As in the paper, the vector method is faster in scenario 1 (nothing between robot and target).".into()
-    } else {
-        format!(
-            "**Differs from the paper**: the vector method is not faster than the RC method in scenario 1 ({} against \
-             {}; the paper: 2m 3s against 4m 11s). {}",
-            minutes_seconds(v1),
-            minutes_seconds(rc1),
-            paper_protocol_in_scenario_1(t)
-        )
-    });
+    notes.push(scenario_1_verdict(t));
     let v2_worse = t.vector_s2.success.fraction() < t.rc_s2.success.fraction()
         || t.vector_s2.time_s.mean > 1.5 * t.rc_s2.time_s.mean;
     notes.push(if v2_worse {
         format!(
-            "As in the paper, the vector method does much worse in scenario 2 (obstacle A hides the target): reached in {}.",
-            t.vector_s2.success.display()
+            "As in the paper, the vector method does much worse in scenario 2 (obstacle A hides the target): reached in {}. {}",
+            t.vector_s2.success.display(),
+            seed_by_seed(&t.vector_vs_rc_s2)
         )
     } else {
         "**Differs from the paper**: the vector method is not much slower than the RC method in scenario 2.".into()
@@ -577,6 +568,32 @@ fn unseen_rooms(md: &mut Markdown, r: &Results) {
 
 const FIG5A_COLUMNS: [&str; 6] = ["start", "steps", "collisions", "distance (m)", "stalled steps", "spinning steps"];
 
+/// Whether the vector method is faster in scenario 1, as in the paper: on the mean (by a tenth,
+/// [`faster`]) and seed by seed ([`faster_seed_by_seed`]), with the magnitude beside the paper's.
+fn scenario_1_verdict(t: &Table1) -> String {
+    let (v1, rc1) = (t.vector_s1.time_s.mean, t.rc_s1.time_s.mean);
+    let times = format!("{} against {}; the paper: 2m 3s against 4m 11s", minutes_seconds(v1), minutes_seconds(rc1));
+    let paired = seed_by_seed(&t.vector_vs_rc_s1);
+    match (faster(v1, rc1), faster_seed_by_seed(&t.vector_vs_rc_s1)) {
+        (true, true) => format!(
+            "As in the paper, the vector method is faster in scenario 1 (nothing between robot and target; {times}). {paired}"
+        ),
+        (true, false) => format!(
+            "As in the paper, the vector method is faster in scenario 1 on average ({times}), though not on clearly \
+             more of the seeds. {paired}"
+        ),
+        (false, true) => format!(
+            "As in the paper, the vector method is faster in scenario 1, but by far less ({times}). {paired} {}",
+            paper_protocol_in_scenario_1(t)
+        ),
+        (false, false) => format!(
+            "**Differs from the paper**: the vector method is not faster than the RC method in scenario 1 ({times}). \
+             {paired} {}",
+            paper_protocol_in_scenario_1(t)
+        ),
+    }
+}
+
 /// What the paper's Fig. 7 protocol, as written, does in scenario 1 against the vector method.
 fn paper_protocol_in_scenario_1(t: &Table1) -> String {
     let (v1, p1) = (t.vector_s1.time_s.mean, t.paper_protocol_s1.time_s.mean);
@@ -619,11 +636,19 @@ fn scenario1_placements(md: &mut Markdown, r: &Results) {
                 cell(&p.rc),
                 cell(&p.vector),
                 cell(&p.switch_teacher),
+                paired_cell(&p.vector_vs_rc),
             ]
         })
         .collect();
     md.table(
-        &["red object at (m)", "bearing at the start", "RC method", "vector method", "switch teacher (demonstrator)"],
+        &[
+            "red object at (m)",
+            "bearing at the start",
+            "RC method",
+            "vector method",
+            "switch teacher (demonstrator)",
+            "seeds the vector / RC method is the faster (sign test)",
+        ],
         &table,
     );
     md.paragraph(&placements_verdict(rows));
@@ -653,6 +678,52 @@ fn placements_verdict(rows: &[Scenario1Placement]) -> String {
 /// half a minute is a tie.
 fn faster(a: f64, b: f64) -> bool {
     a < 0.9 * b
+}
+
+/// The level below which a sign test's split counts as a real lead rather than chance.
+const SIGN_TEST_LEVEL: f64 = 0.05;
+
+/// Whether the vector method (`a` of `paired`) is the faster on clearly more seeds than the RC
+/// method: more often, and with a sign test below [`SIGN_TEST_LEVEL`].
+fn faster_seed_by_seed(paired: &PairedTimes) -> bool {
+    paired.a_faster > paired.b_faster && paired.sign_test_p < SIGN_TEST_LEVEL
+}
+
+/// `k / m (p = …)`: on how many seeds the vector and the RC method are the faster.
+fn paired_cell(paired: &PairedTimes) -> String {
+    format!("{} / {} ({})", paired.a_faster, paired.b_faster, p_value(paired.sign_test_p))
+}
+
+/// A sentence comparing the vector method with the RC method seed by seed (the same start pose and
+/// sensor noise for both).
+fn seed_by_seed(paired: &PairedTimes) -> String {
+    let lead = if paired.difference_s.count == 0 {
+        String::new()
+    } else {
+        format!(
+            "; on the {} seeds both reach the target the vector method's time minus the RC method's is {} s",
+            paired.difference_s.count,
+            paired.difference_s.display(1)
+        )
+    };
+    format!(
+        "Seed by seed (the same start pose and sensor noise for both), the vector method is the faster in {} of {} \
+         runs and the RC method in {} (two-sided sign test, {}){lead}.",
+        paired.a_faster,
+        paired.seeds,
+        paired.b_faster,
+        p_value(paired.sign_test_p)
+    )
+}
+
+/// `p = …` with two significant digits, or `p < 0.0001`.
+fn p_value(p: f64) -> String {
+    if p < 1e-4 {
+        "p < 0.0001".into()
+    } else {
+        let decimals = (1.0 - p.log10().floor()).max(1.0) as usize;
+        format!("p = {p:.decimals$}")
+    }
 }
 
 /// ` N of <module>'s collisions are on the thin boards (…): …`, or nothing if it touched none.
@@ -757,7 +828,75 @@ mod tests {
     }
 
     fn placement(rc: ReachSummary, vector: ReachSummary) -> Scenario1Placement {
-        Scenario1Placement { object_m: [0.0, 0.0], bearing_deg: 0.0, rc, vector, switch_teacher: reach(20, 30.0) }
+        let vector_vs_rc = PairedTimes::of([]);
+        Scenario1Placement {
+            object_m: [0.0, 0.0],
+            bearing_deg: 0.0,
+            rc,
+            vector,
+            switch_teacher: reach(20, 30.0),
+            vector_vs_rc,
+        }
+    }
+
+    fn split(vector_faster: usize, rc_faster: usize) -> PairedTimes {
+        let vector_first = (0..vector_faster).map(|_| (Some(1.0), Some(2.0)));
+        PairedTimes::of(vector_first.chain((0..rc_faster).map(|_| (Some(2.0), Some(1.0)))))
+    }
+
+    fn table_1(vector_s1_s: f64, rc_s1_s: f64, vector_vs_rc_s1: PairedTimes) -> Table1 {
+        Table1 {
+            rc_s1: reach(20, rc_s1_s),
+            rc_s2: reach(20, 60.0),
+            vector_s1: reach(20, vector_s1_s),
+            vector_s2: reach(1, 480.0),
+            vector_modules_s1: reach(20, 30.0),
+            vector_modules_s2: reach(0, 0.0),
+            paper_protocol_s1: reach(20, 100.0),
+            paper_protocol_s2: reach(0, 0.0),
+            switch_teacher_s1: reach(20, 30.0),
+            switch_teacher_s2: reach(20, 60.0),
+            vector_vs_rc_s1,
+            vector_vs_rc_s2: split(0, 20),
+        }
+    }
+
+    #[test]
+    fn scenario_1_is_the_vector_methods_by_the_mean_and_seed_by_seed() {
+        let verdict = |v: f64, rc: f64, paired: PairedTimes| scenario_1_verdict(&table_1(v, rc, paired));
+        let both = verdict(20.0, 30.0, split(18, 2));
+        assert!(both.starts_with("As in the paper, the vector method is faster in scenario 1 (nothing"), "{both}");
+        let mean_only = verdict(20.0, 30.0, split(11, 9));
+        assert!(mean_only.contains("on average (0m 20s against 0m 30s; the paper"), "{mean_only}");
+        assert!(mean_only.contains("not on clearly more of the seeds"), "{mean_only}");
+        let seeds_only = verdict(30.0, 31.0, split(17, 3));
+        assert!(seeds_only.contains("but by far less (0m 30s against 0m 31s"), "{seeds_only}");
+        assert!(seeds_only.contains("protocol as written is slower"), "{seeds_only}");
+        let neither = verdict(30.0, 31.0, split(12, 8));
+        assert!(neither.starts_with("**Differs from the paper**"), "{neither}");
+        assert!(verdict(30.0, 31.0, split(3, 17)).starts_with("**Differs"), "the RC method's lead");
+    }
+
+    #[test]
+    fn a_p_value_keeps_two_significant_digits() {
+        assert_eq!(p_value(1.0), "p = 1.0");
+        assert_eq!(p_value(0.5), "p = 0.50");
+        assert_eq!(p_value(0.0414), "p = 0.041");
+        assert_eq!(p_value(0.00296), "p = 0.0030");
+        assert_eq!(p_value(3e-6), "p < 0.0001");
+    }
+
+    #[test]
+    fn a_lead_seed_by_seed_needs_a_significant_split() {
+        assert!(faster_seed_by_seed(&split(15, 5)), "p = 0.041");
+        assert!(!faster_seed_by_seed(&split(14, 6)), "p = 0.12");
+        assert!(!faster_seed_by_seed(&split(5, 15)), "the RC method's lead");
+        let line = seed_by_seed(&split(15, 5));
+        assert!(
+            line.contains("faster in 15 of 20 runs and the RC method in 5 (two-sided sign test, p = 0.041)"),
+            "{line}"
+        );
+        assert!(line.contains("is -0.5 ± 0.9 s"), "{line}");
     }
 
     #[test]

@@ -36,7 +36,7 @@ use modrc_sim::{builtin, Pose};
 use serde::Serialize;
 
 use super::closed_loop::{teacher_oa, teacher_switch, vector_teachers, Agent, Episode, Perturbation, Stop};
-use super::evaluate::{run_seeded, sweep, sweep_map, sweep_rooms, ReachSummary};
+use super::evaluate::{paired_times, run_seeded, sweep, sweep_map, sweep_rooms, ReachSummary};
 use super::figures::{arena_scene, behaviour_trajectories, collision_points, fig9_series, trajectory};
 use super::metrics::{collisions_by_solid, RunMetrics};
 use super::parallel::map_ordered;
@@ -46,7 +46,7 @@ use super::pipeline::{
     ScmVariant, Sizes, TrainedHierarchy, TrainedScm, EXPLORING_OA_TEACHER,
 };
 use super::red_period::{red_period, PhaseMetrics};
-use super::stats::{SuccessRate, Summary};
+use super::stats::{PairedTimes, SuccessRate, Summary};
 use crate::dyn_esn::DynEsn;
 use crate::error::ToolError;
 use crate::plot::{write_scene, write_time_series, Shade};
@@ -379,6 +379,10 @@ pub struct Table1 {
     pub switch_teacher_s1: ReachSummary,
     /// The switch teacher, scenario 2.
     pub switch_teacher_s2: ReachSummary,
+    /// The vector method (over the teachers) against the RC method, seed by seed, scenario 1.
+    pub vector_vs_rc_s1: PairedTimes,
+    /// Likewise, scenario 2.
+    pub vector_vs_rc_s2: PairedTimes,
 }
 
 /// Table I's scenario 1 with the red object elsewhere in the same room, from the same start.
@@ -395,6 +399,8 @@ pub struct Scenario1Placement {
     pub vector: ReachSummary,
     /// The switch teacher (the S&CM's demonstrator).
     pub switch_teacher: ReachSummary,
+    /// The vector method against the RC method, seed by seed.
+    pub vector_vs_rc: PairedTimes,
 }
 
 /// Where [`Scenario1Placement`] puts the red object in `scenario1`'s room, metres: ahead of,
@@ -962,20 +968,29 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
     let vector_mod = vector_modules_agent(shipped_oa, &gs.esn)?;
     let s1 = arena("scenario1")?;
     let s2 = arena("scenario2")?;
-    let reach = |a: &modrc_sim::Arena, agent: &Agent, label: &str| -> Result<ReachSummary, ToolError> {
-        Ok(ReachSummary::of(&sweep(a, agent, &seed_list, &PERTURBATION, stop, progress, label)?, stop))
+    let runs = |a: &modrc_sim::Arena, agent: &Agent, label: &str| -> Result<Vec<RunMetrics>, ToolError> {
+        sweep(a, agent, &seed_list, &PERTURBATION, stop, progress, label)
     };
+    let reach = |a: &modrc_sim::Arena, agent: &Agent, label: &str| -> Result<ReachSummary, ToolError> {
+        Ok(ReachSummary::of(&runs(a, agent, label)?, stop))
+    };
+    let rc_s1 = runs(&s1, &rc, "Table I: RC, scenario 1")?;
+    let rc_s2 = runs(&s2, &rc, "Table I: RC, scenario 2")?;
+    let vector_s1 = runs(&s1, &vector, "Table I: vector, scenario 1")?;
+    let vector_s2 = runs(&s2, &vector, "Table I: vector, scenario 2")?;
     let table1 = Table1 {
-        rc_s1: reach(&s1, &rc, "Table I: RC, scenario 1")?,
-        rc_s2: reach(&s2, &rc, "Table I: RC, scenario 2")?,
-        vector_s1: reach(&s1, &vector, "Table I: vector, scenario 1")?,
-        vector_s2: reach(&s2, &vector, "Table I: vector, scenario 2")?,
+        rc_s1: ReachSummary::of(&rc_s1, stop),
+        rc_s2: ReachSummary::of(&rc_s2, stop),
+        vector_s1: ReachSummary::of(&vector_s1, stop),
+        vector_s2: ReachSummary::of(&vector_s2, stop),
         vector_modules_s1: reach(&s1, &vector_mod, "Table I: vector (modules), s1")?,
         vector_modules_s2: reach(&s2, &vector_mod, "Table I: vector (modules), s2")?,
         paper_protocol_s1: reach(&s1, &paper_agent, "Table I: paper protocol, s1")?,
         paper_protocol_s2: reach(&s2, &paper_agent, "Table I: paper protocol, s2")?,
         switch_teacher_s1: reach(&s1, &switch_teacher, "Table I: switch teacher, s1")?,
         switch_teacher_s2: reach(&s2, &switch_teacher, "Table I: switch teacher, s2")?,
+        vector_vs_rc_s1: paired_times(&vector_s1, &rc_s1)?,
+        vector_vs_rc_s2: paired_times(&vector_s2, &rc_s2)?,
     };
     let scenario1_placements = SCENARIO1_PLACEMENTS
         .iter()
@@ -985,12 +1000,15 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
                 .with_target_at(at)
                 .ok_or_else(|| ToolError::Simulation("scenario1 must hold exactly one target".into()))?;
             let label = |who: &str| format!("scenario 1, object at ({x}, {y}): {who}");
+            let rc_runs = runs(&moved, &rc, &label("RC"))?;
+            let vector_runs = runs(&moved, &vector, &label("vector"))?;
             Ok(Scenario1Placement {
                 object_m: [x, y],
                 bearing_deg: bearing_deg(s1.start, at),
-                rc: reach(&moved, &rc, &label("RC"))?,
-                vector: reach(&moved, &vector, &label("vector"))?,
+                rc: ReachSummary::of(&rc_runs, stop),
+                vector: ReachSummary::of(&vector_runs, stop),
                 switch_teacher: reach(&moved, &switch_teacher, &label("switch teacher"))?,
+                vector_vs_rc: paired_times(&vector_runs, &rc_runs)?,
             })
         })
         .collect::<Result<Vec<_>, ToolError>>()?;

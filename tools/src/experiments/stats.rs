@@ -1,4 +1,5 @@
-//! Summary statistics of repeated runs: mean ± sample standard deviation and success rates.
+//! Summary statistics of repeated runs: mean ± sample standard deviation, success rates, and two
+//! methods' times compared seed by seed.
 
 use serde::Serialize;
 
@@ -81,6 +82,73 @@ impl SuccessRate {
     }
 }
 
+/// Two methods' times to the target, compared run by run on the same seeds (`a` against `b`).
+///
+/// A run that reaches the target is faster than one that does not; where neither does, the seed
+/// is a tie. Unlike two means, the comparison pairs the runs that share a start pose and sensor
+/// noise, so a small but consistent lead shows.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct PairedTimes {
+    /// Seeds compared.
+    pub seeds: usize,
+    /// Seeds on which `a` was faster.
+    pub a_faster: usize,
+    /// Seeds on which `b` was faster.
+    pub b_faster: usize,
+    /// `a`'s time minus `b`'s, seconds, over the seeds on which both reached the target.
+    pub difference_s: Summary,
+    /// Two-sided exact sign test of "`a` and `b` are equally often the faster" (ties dropped):
+    /// the probability of a split at least this uneven if they were (1 when no seed differs).
+    pub sign_test_p: f64,
+}
+
+impl PairedTimes {
+    /// Compares `(a's time, b's time)` per seed, `None` for a run that did not reach the target.
+    pub fn of(pairs: impl IntoIterator<Item = (Option<f64>, Option<f64>)>) -> Self {
+        let (mut seeds, mut a_faster, mut b_faster) = (0, 0, 0);
+        let mut differences = Vec::new();
+        for (a, b) in pairs {
+            seeds += 1;
+            let (a_time, b_time) = (a.unwrap_or(f64::INFINITY), b.unwrap_or(f64::INFINITY));
+            if a_time < b_time {
+                a_faster += 1;
+            } else if b_time < a_time {
+                b_faster += 1;
+            }
+            if let (Some(a), Some(b)) = (a, b) {
+                differences.push(a - b);
+            }
+        }
+        Self {
+            seeds,
+            a_faster,
+            b_faster,
+            difference_s: Summary::of(differences),
+            sign_test_p: sign_test_p(a_faster, b_faster),
+        }
+    }
+}
+
+/// Two-sided exact sign test: `2 · P(X ≥ max(k, m))` for `X ~ Binomial(k + m, ½)`, at most 1.
+/// Summed in log space, so any number of trials is exact to rounding.
+pub fn sign_test_p(k: usize, m: usize) -> f64 {
+    let n = k + m;
+    if n == 0 {
+        return 1.0;
+    }
+    let ln_half_n = -(n as f64) * std::f64::consts::LN_2;
+    // ln C(n, i) for i = 0, 1, …, updated step by step.
+    let mut ln_choose = 0.0;
+    let mut upper_tail = 0.0;
+    for i in 0..=n {
+        if i >= k.max(m) {
+            upper_tail += (ln_choose + ln_half_n).exp();
+        }
+        ln_choose += ((n - i) as f64).ln() - ((i + 1) as f64).ln();
+    }
+    (2.0 * upper_tail).min(1.0)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -103,5 +171,35 @@ mod tests {
         assert_eq!((r.successes, r.trials), (3, 4));
         assert_eq!(r.display(), "3/4 (75%)");
         assert_eq!(SuccessRate::of([]).fraction(), 0.0);
+    }
+
+    #[test]
+    fn the_sign_test_matches_the_binomial_tail() {
+        // 15 of 20: 2 · Σ_{i ≥ 15} C(20, i) / 2^20 = 2 · 21700 / 1048576.
+        assert!((sign_test_p(15, 5) - 2.0 * 21_700.0 / 1_048_576.0).abs() < 1e-12);
+        assert!((sign_test_p(5, 15) - sign_test_p(15, 5)).abs() < 1e-15, "two-sided");
+        assert_eq!(sign_test_p(10, 10), 1.0);
+        assert_eq!(sign_test_p(0, 0), 1.0);
+        assert!((sign_test_p(1, 0) - 1.0).abs() < 1e-12);
+        assert!((sign_test_p(20, 0) - 2.0 / 1_048_576.0).abs() < 1e-15);
+        // Far past where 2^-n underflows, still a probability.
+        let p = sign_test_p(1100, 900);
+        assert!(p > 0.0 && p < 1e-5, "{p}");
+    }
+
+    #[test]
+    fn paired_times_count_a_miss_as_slower_and_difference_only_where_both_reached() {
+        let paired = PairedTimes::of([
+            (Some(10.0), Some(12.0)),
+            (Some(11.0), None),
+            (None, Some(9.0)),
+            (None, None),
+            (Some(8.0), Some(8.0)),
+            (Some(20.0), Some(16.0)),
+        ]);
+        assert_eq!((paired.seeds, paired.a_faster, paired.b_faster), (6, 2, 2));
+        assert_eq!(paired.difference_s.count, 3);
+        assert!((paired.difference_s.mean - 2.0 / 3.0).abs() < 1e-12);
+        assert_eq!(paired.sign_test_p, 1.0);
     }
 }
