@@ -306,6 +306,11 @@ fn scenario_1_runs_again_with_the_object_around_the_room_and_its_own_row_is_tabl
         let both = f(paired, &["difference_s", "count"]);
         assert!(both <= f(p, &["rc", "success", "successes"]).min(f(p, &["vector", "success", "successes"])), "{p}");
         assert!((0.0..=1.0).contains(&f(paired, &["sign_test_p"])), "{p}");
+        if both >= 2.0 {
+            let ci = paired["difference_ci95_s"].as_array().expect("low, high");
+            let (low, high) = (ci[0].as_f64().expect("low"), ci[1].as_f64().expect("high"));
+            assert!(low <= f(paired, &["difference_s", "mean"]) && f(paired, &["difference_s", "mean"]) <= high, "{p}");
+        }
         let at = p["object_m"].as_array().expect("x, y");
         places.push((at[0].as_f64().expect("x"), at[1].as_f64().expect("y")));
         assert!(f(p, &["bearing_deg"]).abs() <= 180.0);

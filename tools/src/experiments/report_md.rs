@@ -574,16 +574,18 @@ fn scenario_1_verdict(t: &Table1) -> String {
     let (v1, rc1) = (t.vector_s1.time_s.mean, t.rc_s1.time_s.mean);
     let times = format!("{} against {}; the paper: 2m 3s against 4m 11s", minutes_seconds(v1), minutes_seconds(rc1));
     let paired = seed_by_seed(&t.vector_vs_rc_s1);
-    match (faster(v1, rc1), faster_seed_by_seed(&t.vector_vs_rc_s1)) {
+    let as_often = t.vector_s1.success.successes >= t.rc_s1.success.successes;
+    match (faster(v1, rc1), as_often && faster_seed_by_seed(&t.vector_vs_rc_s1)) {
         (true, true) => format!(
             "As in the paper, the vector method is faster in scenario 1 (nothing between robot and target; {times}). {paired}"
         ),
         (true, false) => format!(
-            "As in the paper, the vector method is faster in scenario 1 on average ({times}), though not on clearly \
-             more of the seeds. {paired}"
+            "As in the paper, the vector method is faster in scenario 1 on average ({times}), though not beyond \
+             chance seed by seed. {paired}"
         ),
         (false, true) => format!(
-            "As in the paper, the vector method is faster in scenario 1, but by far less ({times}). {paired} {}",
+            "As in the paper, the vector method is faster in scenario 1 beyond chance, but by far less ({times}): \
+             by a few per cent, where the paper's took half the RC method's time. {paired} {}",
             paper_protocol_in_scenario_1(t)
         ),
         (false, false) => format!(
@@ -680,31 +682,39 @@ fn faster(a: f64, b: f64) -> bool {
     a < 0.9 * b
 }
 
-/// The level below which a sign test's split counts as a real lead rather than chance.
-const SIGN_TEST_LEVEL: f64 = 0.05;
-
-/// Whether the vector method (`a` of `paired`) is the faster on clearly more seeds than the RC
-/// method: more often, and with a sign test below [`SIGN_TEST_LEVEL`].
+/// Whether the vector method (`a` of `paired`) is the faster beyond chance: its time minus the RC
+/// method's, on the seeds both reach the target, has a 95 % confidence interval wholly below 0.
+/// (The caller checks that it reaches the target as often.)
 fn faster_seed_by_seed(paired: &PairedTimes) -> bool {
-    paired.a_faster > paired.b_faster && paired.sign_test_p < SIGN_TEST_LEVEL
+    paired.difference_ci95_s[1] < 0.0
 }
 
 /// `k / m (p = …)`: on how many seeds the vector and the RC method are the faster.
 fn paired_cell(paired: &PairedTimes) -> String {
-    format!("{} / {} ({})", paired.a_faster, paired.b_faster, p_value(paired.sign_test_p))
+    let [low, high] = paired.difference_ci95_s;
+    let ci = if low.is_nan() {
+        String::new()
+    } else {
+        format!("; {:+.1} s [{low:+.1}, {high:+.1}]", paired.difference_s.mean)
+    };
+    format!("{} / {} ({}){ci}", paired.a_faster, paired.b_faster, p_value(paired.sign_test_p))
 }
 
 /// A sentence comparing the vector method with the RC method seed by seed (the same start pose and
 /// sensor noise for both).
 fn seed_by_seed(paired: &PairedTimes) -> String {
-    let lead = if paired.difference_s.count == 0 {
-        String::new()
-    } else {
-        format!(
-            "; on the {} seeds both reach the target the vector method's time minus the RC method's is {} s",
-            paired.difference_s.count,
+    let [low, high] = paired.difference_ci95_s;
+    let lead = match paired.difference_s.count {
+        0 => String::new(),
+        1 => format!(
+            "; on the one seed both reach the target the vector method's time minus the RC method's is {:.1} s",
+            paired.difference_s.mean
+        ),
+        both => format!(
+            "; on the {both} seeds both reach the target the vector method's time minus the RC method's is {} s \
+             (95% confidence interval of the mean: {low:.1} to {high:.1} s)",
             paired.difference_s.display(1)
-        )
+        ),
     };
     format!(
         "Seed by seed (the same start pose and sensor noise for both), the vector method is the faster in {} of {} \
@@ -868,13 +878,16 @@ mod tests {
         assert!(both.starts_with("As in the paper, the vector method is faster in scenario 1 (nothing"), "{both}");
         let mean_only = verdict(20.0, 30.0, split(11, 9));
         assert!(mean_only.contains("on average (0m 20s against 0m 30s; the paper"), "{mean_only}");
-        assert!(mean_only.contains("not on clearly more of the seeds"), "{mean_only}");
+        assert!(mean_only.contains("not beyond chance seed by seed"), "{mean_only}");
         let seeds_only = verdict(30.0, 31.0, split(17, 3));
-        assert!(seeds_only.contains("but by far less (0m 30s against 0m 31s"), "{seeds_only}");
+        assert!(seeds_only.contains("beyond chance, but by far less (0m 30s against 0m 31s"), "{seeds_only}");
         assert!(seeds_only.contains("protocol as written is slower"), "{seeds_only}");
         let neither = verdict(30.0, 31.0, split(12, 8));
         assert!(neither.starts_with("**Differs from the paper**"), "{neither}");
         assert!(verdict(30.0, 31.0, split(3, 17)).starts_with("**Differs"), "the RC method's lead");
+        let mut fewer = table_1(30.0, 31.0, split(17, 3));
+        fewer.vector_s1.success.successes = 19;
+        assert!(scenario_1_verdict(&fewer).starts_with("**Differs"), "a lead in time, but the target missed once");
     }
 
     #[test]
@@ -887,16 +900,19 @@ mod tests {
     }
 
     #[test]
-    fn a_lead_seed_by_seed_needs_a_significant_split() {
-        assert!(faster_seed_by_seed(&split(15, 5)), "p = 0.041");
-        assert!(!faster_seed_by_seed(&split(14, 6)), "p = 0.12");
+    fn a_lead_seed_by_seed_needs_an_interval_below_zero() {
+        // split(k, m): differences of −1 s on k seeds and +1 s on m, so the mean is (m − k) / n.
+        assert!(faster_seed_by_seed(&split(15, 5)), "mean −0.5 s, interval −0.92 to −0.08 s");
+        assert!(!faster_seed_by_seed(&split(13, 7)), "mean −0.3 s, interval −0.75 to +0.15 s");
         assert!(!faster_seed_by_seed(&split(5, 15)), "the RC method's lead");
+        assert!(!faster_seed_by_seed(&split(1, 0)), "one seed has no interval");
         let line = seed_by_seed(&split(15, 5));
         assert!(
             line.contains("faster in 15 of 20 runs and the RC method in 5 (two-sided sign test, p = 0.041)"),
             "{line}"
         );
-        assert!(line.contains("is -0.5 ± 0.9 s"), "{line}");
+        assert!(line.contains("is -0.5 ± 0.9 s (95% confidence interval of the mean: -0.9 to -0.1 s)"), "{line}");
+        assert_eq!(paired_cell(&split(15, 5)), "15 / 5 (p = 0.041); -0.5 s [-0.9, -0.1]");
     }
 
     #[test]

@@ -2,6 +2,7 @@
 //! methods' times compared seed by seed.
 
 use serde::Serialize;
+use statrs::distribution::{Binomial, ContinuousCDF, DiscreteCDF, StudentsT};
 
 /// Mean, sample standard deviation, extremes and count of a set of measurements.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -97,6 +98,9 @@ pub struct PairedTimes {
     pub b_faster: usize,
     /// `a`'s time minus `b`'s, seconds, over the seeds on which both reached the target.
     pub difference_s: Summary,
+    /// 95 % confidence interval of the mean of [`Self::difference_s`] (Student's t), seconds;
+    /// NaN for fewer than 2 such seeds. Wholly below 0: `a` is the faster beyond chance.
+    pub difference_ci95_s: [f64; 2],
     /// Two-sided exact sign test of "`a` and `b` are equally often the faster" (ties dropped):
     /// the probability of a split at least this uneven if they were (1 when no seed differs).
     pub sign_test_p: f64,
@@ -119,34 +123,37 @@ impl PairedTimes {
                 differences.push(a - b);
             }
         }
+        let difference_s = Summary::of(differences);
         Self {
             seeds,
             a_faster,
             b_faster,
-            difference_s: Summary::of(differences),
+            difference_ci95_s: mean_ci95(&difference_s),
+            difference_s,
             sign_test_p: sign_test_p(a_faster, b_faster),
         }
     }
 }
 
+/// The 95 % confidence interval of `summary`'s mean by Student's t with `count − 1` degrees of
+/// freedom; NaN for fewer than 2 values.
+pub fn mean_ci95(summary: &Summary) -> [f64; 2] {
+    let Ok(t) = StudentsT::new(0.0, 1.0, summary.count.saturating_sub(1) as f64) else {
+        return [f64::NAN; 2];
+    };
+    let half_width = t.inverse_cdf(0.975) * summary.sd / (summary.count as f64).sqrt();
+    [summary.mean - half_width, summary.mean + half_width]
+}
+
 /// Two-sided exact sign test: `2 · P(X ≥ max(k, m))` for `X ~ Binomial(k + m, ½)`, at most 1.
-/// Summed in log space, so any number of trials is exact to rounding.
 pub fn sign_test_p(k: usize, m: usize) -> f64 {
-    let n = k + m;
-    if n == 0 {
-        return 1.0;
+    let n = (k + m) as u64;
+    let larger = k.max(m) as u64;
+    match Binomial::new(0.5, n) {
+        // P(X ≥ larger) = P(X > larger − 1); with no trials nothing differs.
+        Ok(binomial) if larger > 0 => (2.0 * binomial.sf(larger - 1)).min(1.0),
+        _ => 1.0,
     }
-    let ln_half_n = -(n as f64) * std::f64::consts::LN_2;
-    // ln C(n, i) for i = 0, 1, …, updated step by step.
-    let mut ln_choose = 0.0;
-    let mut upper_tail = 0.0;
-    for i in 0..=n {
-        if i >= k.max(m) {
-            upper_tail += (ln_choose + ln_half_n).exp();
-        }
-        ln_choose += ((n - i) as f64).ln() - ((i + 1) as f64).ln();
-    }
-    (2.0 * upper_tail).min(1.0)
 }
 
 #[cfg(test)]
@@ -176,13 +183,13 @@ mod tests {
     #[test]
     fn the_sign_test_matches_the_binomial_tail() {
         // 15 of 20: 2 · Σ_{i ≥ 15} C(20, i) / 2^20 = 2 · 21700 / 1048576.
-        assert!((sign_test_p(15, 5) - 2.0 * 21_700.0 / 1_048_576.0).abs() < 1e-12);
-        assert!((sign_test_p(5, 15) - sign_test_p(15, 5)).abs() < 1e-15, "two-sided");
+        assert!((sign_test_p(15, 5) - 2.0 * 21_700.0 / 1_048_576.0).abs() < 1e-10);
+        assert_eq!(sign_test_p(5, 15), sign_test_p(15, 5), "two-sided");
         assert_eq!(sign_test_p(10, 10), 1.0);
         assert_eq!(sign_test_p(0, 0), 1.0);
         assert!((sign_test_p(1, 0) - 1.0).abs() < 1e-12);
-        assert!((sign_test_p(20, 0) - 2.0 / 1_048_576.0).abs() < 1e-15);
-        // Far past where 2^-n underflows, still a probability.
+        assert!((sign_test_p(20, 0) / (2.0 / 1_048_576.0) - 1.0).abs() < 1e-9);
+        // Many trials: still a probability, and a small one.
         let p = sign_test_p(1100, 900);
         assert!(p > 0.0 && p < 1e-5, "{p}");
     }
@@ -201,5 +208,10 @@ mod tests {
         assert_eq!(paired.difference_s.count, 3);
         assert!((paired.difference_s.mean - 2.0 / 3.0).abs() < 1e-12);
         assert_eq!(paired.sign_test_p, 1.0);
+        // Differences −2, 0, 4: mean 2/3, sd √(28/3), t(0.975, 2) = 4.302653.
+        let half_width = 4.302_652_729_749_464 * (28.0f64 / 3.0).sqrt() / 3.0f64.sqrt();
+        let [low, high] = paired.difference_ci95_s;
+        assert!((low - (2.0 / 3.0 - half_width)).abs() < 1e-9 && (high - (2.0 / 3.0 + half_width)).abs() < 1e-9);
+        assert!(PairedTimes::of([(Some(1.0), Some(2.0))]).difference_ci95_s.iter().all(|x| x.is_nan()), "one seed");
     }
 }
