@@ -271,11 +271,16 @@ fn table_1_vector_method_much_slower_or_failing_in_scenario_2() {
 #[test]
 fn table_1_vector_method_faster_in_scenario_1() {
     // Quick seed 1: 30.1 s against 34.1 s (quick seeds 0–4: faster on 4, a tie at 30.1 / 29.7 s on
-    // seed 3). At paper size the two tie at this position (30.1 s against 31.2 s); over the room
-    // the vector method is the faster, as table_1_vector_method_faster_over_scenario_1s_room checks.
+    // seed 3). At paper size (seed 1) the vector method leads here by 1.1 s, 95% interval 0.4 to
+    // 1.8 s: beyond chance but far below the paper's factor of two. Over the room the vector method
+    // is the faster, as table_1_vector_method_faster_over_scenario_1s_room checks.
     let t = &run().results["table1"];
     let (vector, rc) = (f(t, &["vector_s1", "time_s", "mean"]), f(t, &["rc_s1", "time_s", "mean"]));
     assert!(vector < rc, "scenario 1: the vector method in {vector:.1} s, the RC method in {rc:.1} s");
+    // Beyond chance, pairing the runs that share a seed: quick seed 1's difference is −4.0 s, its
+    // 95% interval −6.8 to −1.2 s (though the RC method is the faster on 11 of the 20 seeds).
+    let high = t["vector_vs_rc_s1"]["difference_ci95_s"][1].as_f64().expect("an interval over 20 seeds");
+    assert!(high < 0.0, "the vector method's lead, seed by seed, may be chance: its interval reaches {high:+.1} s");
 }
 
 #[test]

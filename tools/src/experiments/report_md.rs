@@ -569,13 +569,13 @@ fn unseen_rooms(md: &mut Markdown, r: &Results) {
 const FIG5A_COLUMNS: [&str; 6] = ["start", "steps", "collisions", "distance (m)", "stalled steps", "spinning steps"];
 
 /// Whether the vector method is faster in scenario 1, as in the paper: on the mean (by a tenth,
-/// [`faster`]) and seed by seed ([`faster_seed_by_seed`]), with the magnitude beside the paper's.
+/// [`faster`]) and seed by seed ([`faster_beyond_chance`]), with the magnitude beside the paper's.
 fn scenario_1_verdict(t: &Table1) -> String {
     let (v1, rc1) = (t.vector_s1.time_s.mean, t.rc_s1.time_s.mean);
     let times = format!("{} against {}; the paper: 2m 3s against 4m 11s", minutes_seconds(v1), minutes_seconds(rc1));
     let paired = seed_by_seed(&t.vector_vs_rc_s1);
     let as_often = t.vector_s1.success.successes >= t.rc_s1.success.successes;
-    match (faster(v1, rc1), as_often && faster_seed_by_seed(&t.vector_vs_rc_s1)) {
+    match (faster(v1, rc1), as_often && faster_beyond_chance(&t.vector_vs_rc_s1)) {
         (true, true) => format!(
             "As in the paper, the vector method is faster in scenario 1 (nothing between robot and target; {times}). {paired}"
         ),
@@ -649,7 +649,7 @@ fn scenario1_placements(md: &mut Markdown, r: &Results) {
             "RC method",
             "vector method",
             "switch teacher (demonstrator)",
-            "seeds the vector / RC method is the faster (sign test)",
+            "seeds the vector / RC method is the faster (sign test); vector − RC time, mean [95% interval]",
         ],
         &table,
     );
@@ -685,7 +685,7 @@ fn faster(a: f64, b: f64) -> bool {
 /// Whether the vector method (`a` of `paired`) is the faster beyond chance: its time minus the RC
 /// method's, on the seeds both reach the target, has a 95 % confidence interval wholly below 0.
 /// (The caller checks that it reaches the target as often.)
-fn faster_seed_by_seed(paired: &PairedTimes) -> bool {
+fn faster_beyond_chance(paired: &PairedTimes) -> bool {
     paired.difference_ci95_s[1] < 0.0
 }
 
@@ -902,10 +902,10 @@ mod tests {
     #[test]
     fn a_lead_seed_by_seed_needs_an_interval_below_zero() {
         // split(k, m): differences of −1 s on k seeds and +1 s on m, so the mean is (m − k) / n.
-        assert!(faster_seed_by_seed(&split(15, 5)), "mean −0.5 s, interval −0.92 to −0.08 s");
-        assert!(!faster_seed_by_seed(&split(13, 7)), "mean −0.3 s, interval −0.75 to +0.15 s");
-        assert!(!faster_seed_by_seed(&split(5, 15)), "the RC method's lead");
-        assert!(!faster_seed_by_seed(&split(1, 0)), "one seed has no interval");
+        assert!(faster_beyond_chance(&split(15, 5)), "mean −0.5 s, interval −0.92 to −0.08 s");
+        assert!(!faster_beyond_chance(&split(13, 7)), "mean −0.3 s, interval −0.75 to +0.15 s");
+        assert!(!faster_beyond_chance(&split(5, 15)), "the RC method's lead");
+        assert!(!faster_beyond_chance(&split(1, 0)), "one seed has no interval");
         let line = seed_by_seed(&split(15, 5));
         assert!(
             line.contains("faster in 15 of 20 runs and the RC method in 5 (two-sided sign test, p = 0.041)"),
