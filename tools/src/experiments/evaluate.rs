@@ -134,3 +134,26 @@ pub fn paired_times(a: &[RunMetrics], b: &[RunMetrics]) -> Result<PairedTimes, T
     }
     Ok(PairedTimes::of(a.iter().zip(b).map(|(x, y)| (x.time_to_first_catch_s, y.time_to_first_catch_s))))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::experiments::closed_loop::vector_teachers;
+    use crate::record::OaTeacher;
+
+    #[test]
+    fn runs_pair_only_on_the_same_seeds_in_the_same_order() {
+        let arena = modrc_sim::builtin::arena("scenario1").expect("a built-in arena");
+        let agent = vector_teachers(OaTeacher::default());
+        let runs = |seeds: &[u64]| {
+            sweep(&arena, &agent, seeds, &Perturbation::NONE, Stop::steps(5), &Progress::hidden(), "pairing")
+                .expect("five steps run")
+        };
+        let (a, other) = (runs(&[0, 1]), runs(&[0, 2]));
+        let paired = paired_times(&a, &a).expect("the same seeds pair");
+        assert_eq!((paired.seeds, paired.a_faster, paired.b_faster), (2, 0, 0), "no run reaches the object in 5 steps");
+        assert!(paired_times(&a, &other).is_err(), "seed 1 against seed 2");
+        assert!(paired_times(&a, &a[..1]).is_err(), "two runs against one");
+        assert!(paired_times(&a, &[a[1].clone(), a[0].clone()]).is_err(), "another order");
+    }
+}

@@ -689,7 +689,8 @@ fn faster_beyond_chance(paired: &PairedTimes) -> bool {
     paired.difference_ci95_s[1] < 0.0
 }
 
-/// `k / m (p = …)`: on how many seeds the vector and the RC method are the faster.
+/// `k / m (p = …); mean s [low, high]`: on how many seeds the vector and the RC method are the
+/// faster, and the vector method's time minus the RC method's with its 95 % interval.
 fn paired_cell(paired: &PairedTimes) -> String {
     let [low, high] = paired.difference_ci95_s;
     let ci = if low.is_nan() {
