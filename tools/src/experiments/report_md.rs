@@ -541,17 +541,13 @@ fn unseen_rooms(md: &mut Markdown, r: &Results) {
     let mean = |f: &dyn Fn(&(&RunMetrics, &RunMetrics)) -> Option<f64>| {
         both.iter().filter_map(f).sum::<f64>() / both.len().max(1) as f64
     };
-    let faster = both
-        .iter()
-        .filter(|(a, b)| {
-            b.time_to_first_catch_s.unwrap_or(f64::INFINITY) < a.time_to_first_catch_s.unwrap_or(f64::INFINITY)
-        })
-        .count();
+    let vector_vs_rc = PairedTimes::of(both.iter().map(|(a, b)| (b.time_to_first_catch_s, a.time_to_first_catch_s)));
     md.paragraph(&format!(
         "The default hierarchy reached the red object in {} rooms and stalled in {}; the vector method reached it \
          in {} and stalled in {}. In the {} rooms both reach, the vector method took {} on average over \
-         {:.2} m and the hierarchy {} over {:.2} m; the vector method was the faster in {} of them. (In the \
-         paper's Table I the vector method is faster in scenario 1; see above for ours.)",
+         {:.2} m and the hierarchy {} over {:.2} m; the vector method was the faster in {} of them (its time \
+         minus the hierarchy's, room by room: {}). (In the paper's Table I the vector method is faster in \
+         scenario 1; see above for ours.)",
         u.rc.summary.success.display(),
         u.rc.summary.stalled_runs,
         u.vector.summary.success.display(),
@@ -561,7 +557,8 @@ fn unseen_rooms(md: &mut Markdown, r: &Results) {
         mean(&|(_, b)| b.distance_to_first_catch_m),
         minutes_seconds(mean(&|(a, _)| a.time_to_first_catch_s)),
         mean(&|(a, _)| a.distance_to_first_catch_m),
-        faster
+        vector_vs_rc.a_faster,
+        paired_difference(&vector_vs_rc)
     ));
     image(md, r, "unseen_room0", "An unseen room");
 }
@@ -704,17 +701,15 @@ fn paired_cell(paired: &PairedTimes) -> String {
 /// A sentence comparing the vector method with the RC method seed by seed (the same start pose and
 /// sensor noise for both).
 fn seed_by_seed(paired: &PairedTimes) -> String {
-    let [low, high] = paired.difference_ci95_s;
     let lead = match paired.difference_s.count {
         0 => String::new(),
         1 => format!(
-            "; on the one seed both reach the target the vector method's time minus the RC method's is {:.1} s",
-            paired.difference_s.mean
+            "; on the one seed both reach the target the vector method's time minus the RC method's is {}",
+            paired_difference(paired)
         ),
         both => format!(
-            "; on the {both} seeds both reach the target the vector method's time minus the RC method's is {} s \
-             (95% confidence interval of the mean: {low:.1} to {high:.1} s)",
-            paired.difference_s.display(1)
+            "; on the {both} seeds both reach the target the vector method's time minus the RC method's is {}",
+            paired_difference(paired)
         ),
     };
     format!(
@@ -725,6 +720,20 @@ fn seed_by_seed(paired: &PairedTimes) -> String {
         paired.b_faster,
         p_value(paired.sign_test_p)
     )
+}
+
+/// `mean ± sd s (95% confidence interval of the mean: low to high s)` of `paired`'s differences;
+/// `x s` for one, `—` for none.
+fn paired_difference(paired: &PairedTimes) -> String {
+    let [low, high] = paired.difference_ci95_s;
+    match paired.difference_s.count {
+        0 => "—".into(),
+        1 => format!("{:.1} s", paired.difference_s.mean),
+        _ => format!(
+            "{} s (95% confidence interval of the mean: {low:.1} to {high:.1} s)",
+            paired.difference_s.display(1)
+        ),
+    }
 }
 
 /// `p = …` with two significant digits, or `p < 0.0001`.
