@@ -337,7 +337,7 @@ fn mean_time(summary: &Value) -> f64 {
 
 #[test]
 fn table_1_vector_method_faster_over_scenario_1s_room() {
-    // report.md's rule: faster by a tenth or more of the mean time, and reaching the object as often.
+    // report.md's rules: faster by a tenth or more of the mean time, and reaching the object as often.
     let rows = run().results["scenario1_placements"].as_array().expect("a list of placements").clone();
     let wins = |p: &Value, a: &str, b: &str| {
         f(p, &[a, "success", "successes"]) >= f(p, &[b, "success", "successes"])
@@ -346,6 +346,22 @@ fn table_1_vector_method_faster_over_scenario_1s_room() {
     let vector = rows.iter().filter(|p| wins(p, "vector", "rc")).count();
     let rc = rows.iter().filter(|p| wins(p, "rc", "vector")).count();
     assert!(vector > rc, "the vector method is the faster in {vector} placements, the RC method in {rc}");
+    // And seed by seed: the paired 95% interval of (vector − RC) wholly below or above 0. At quick
+    // seed 1 the vector method leads so in 5 placements, the RC method in 1 (ahead, by 0.3 s).
+    let interval = |p: &Value, end: usize| p["vector_vs_rc"]["difference_ci95_s"][end].as_f64().unwrap_or(f64::NAN);
+    let as_often =
+        |p: &Value, a: &str, b: &str| f(p, &[a, "success", "successes"]) >= f(p, &[b, "success", "successes"]);
+    let vector = rows.iter().filter(|p| as_often(p, "vector", "rc") && interval(p, 1) < 0.0).count();
+    let rc = rows.iter().filter(|p| as_often(p, "rc", "vector") && interval(p, 0) > 0.0).count();
+    assert!(
+        vector > rc,
+        "beyond chance, the vector method is the faster in {vector} placements, the RC method in {rc}"
+    );
+    let report = std::fs::read_to_string(run().dir.join("report.md")).expect("report.md");
+    assert!(
+        report.contains(&format!("the vector method in {vector} and the RC method in {rc};")),
+        "report.md counts them"
+    );
 }
 
 /// The row `reproduce` ships: the highest score, of equal scores the first (`max_by` keeps the

@@ -656,19 +656,28 @@ fn scenario1_placements(md: &mut Markdown, r: &Results) {
 /// How many placements each method wins, by [`faster`] on mean times; a method that reaches the
 /// object in fewer runs does not win.
 fn placements_verdict(rows: &[Scenario1Placement]) -> String {
-    let wins = |a: &ReachSummary, b: &ReachSummary| {
-        a.success.successes >= b.success.successes && faster(a.time_s.mean, b.time_s.mean)
-    };
-    let vector = rows.iter().filter(|p| wins(&p.vector, &p.rc)).count();
-    let rc = rows.iter().filter(|p| wins(&p.rc, &p.vector)).count();
-    let shape = if vector > rc {
-        "so the paper's shape — the vector method the faster where nothing stands in between — holds over the room"
-    } else {
-        "**differs from the paper**: over the room the vector method is not the faster"
+    let as_often = |a: &ReachSummary, b: &ReachSummary| a.success.successes >= b.success.successes;
+    let by_tenth = |a: &ReachSummary, b: &ReachSummary| as_often(a, b) && faster(a.time_s.mean, b.time_s.mean);
+    let vector = rows.iter().filter(|p| by_tenth(&p.vector, &p.rc)).count();
+    let rc = rows.iter().filter(|p| by_tenth(&p.rc, &p.vector)).count();
+    let vector_beyond =
+        rows.iter().filter(|p| as_often(&p.vector, &p.rc) && faster_beyond_chance(&p.vector_vs_rc)).count();
+    let rc_beyond = rows.iter().filter(|p| as_often(&p.rc, &p.vector) && slower_beyond_chance(&p.vector_vs_rc)).count();
+    let shape = match (vector > rc, vector_beyond > rc_beyond) {
+        (true, true) => {
+            "so the paper's shape — the vector method the faster where nothing stands in between — holds over \
+                         the room by both counts"
+        }
+        (true, false) => {
+            "so the paper's shape — the vector method the faster where nothing stands in between — holds over \
+                          the room by the mean, though not seed by seed"
+        }
+        (false, _) => "**differs from the paper**: over the room the vector method is not the faster",
     };
     format!(
-        "The vector method is faster (by a tenth or more) in {vector} of the {} placements and the RC method in {rc}; \
-         {shape}.",
+        "The vector method is faster (by a tenth or more) in {vector} of the {} placements and the RC method in {rc}. \
+         Seed by seed, faster beyond chance (the paired 95 % interval wholly on one side of 0, reaching the object as \
+         often): the vector method in {vector_beyond} and the RC method in {rc_beyond}; {shape}.",
         rows.len()
     )
 }
@@ -684,6 +693,12 @@ fn faster(a: f64, b: f64) -> bool {
 /// (The caller checks that it reaches the target as often.)
 fn faster_beyond_chance(paired: &PairedTimes) -> bool {
     paired.difference_ci95_s[1] < 0.0
+}
+
+/// Whether the RC method (`b` of `paired`) is the faster beyond chance: the vector method's time
+/// minus the RC method's has a 95 % confidence interval wholly above 0.
+fn slower_beyond_chance(paired: &PairedTimes) -> bool {
+    paired.difference_ci95_s[0] > 0.0
 }
 
 /// `k / m (p = …); mean s [low, high]`: on how many seeds the vector and the RC method are the
@@ -848,7 +863,10 @@ mod tests {
     }
 
     fn placement(rc: ReachSummary, vector: ReachSummary) -> Scenario1Placement {
-        let vector_vs_rc = PairedTimes::of([]);
+        paired_placement(rc, vector, PairedTimes::of([]))
+    }
+
+    fn paired_placement(rc: ReachSummary, vector: ReachSummary, vector_vs_rc: PairedTimes) -> Scenario1Placement {
         Scenario1Placement {
             object_m: [0.0, 0.0],
             bearing_deg: 0.0,
@@ -940,5 +958,24 @@ mod tests {
         );
         assert!(verdict.contains("**differs from the paper**"), "{verdict}");
         assert!(placements_verdict(&rows[..2]).contains("paper's shape"), "a win and a tie");
+    }
+
+    #[test]
+    fn placements_are_also_counted_seed_by_seed_each_way() {
+        let rows = [
+            paired_placement(reach(20, 31.0), reach(20, 30.0), split(17, 3)),
+            paired_placement(reach(20, 30.0), reach(20, 20.0), split(18, 2)),
+            paired_placement(reach(20, 9.0), reach(20, 9.5), split(2, 18)),
+            paired_placement(reach(20, 9.0), reach(19, 8.0), split(17, 2)),
+            paired_placement(reach(20, 30.0), reach(20, 30.0), split(11, 9)),
+        ];
+        let verdict = placements_verdict(&rows);
+        assert!(verdict.contains("in 1 of the 5 placements and the RC method in 0."), "{verdict}");
+        assert!(verdict.contains("the vector method in 2 and the RC method in 1; so"), "{verdict}");
+        assert!(verdict.ends_with("holds over the room by both counts."), "{verdict}");
+        let against = [rows[1].clone(), rows[2].clone(), rows[2].clone()];
+        let verdict = placements_verdict(&against);
+        assert!(verdict.contains("the vector method in 1 and the RC method in 2"), "{verdict}");
+        assert!(verdict.ends_with("by the mean, though not seed by seed."), "{verdict}");
     }
 }
