@@ -7,12 +7,13 @@ use clap::{Args, ValueEnum};
 use modrc_core::teacher::RedSwitchParams;
 use modrc_core::ModuleKind;
 
+use super::ablation::Ablation;
 use super::closed_loop::{teacher_gs, teacher_oa, teacher_switch, vector_teachers, Perturbation, Stop};
 use super::evaluate::run_seeded;
 use super::figures::{arena_scene, behaviour_trajectories, collision_points, fig9_series, trajectory};
 use super::metrics::{trace_csv, RunMetrics};
 use super::pipeline::{hierarchy_agent, module_agent, vector_modules_agent};
-use super::reproduce::{reproduce, Ablation, ReproduceOptions, SELECTION_SEEDS_FROM};
+use super::reproduce::{reproduce, ReproduceOptions, SELECTION_SEEDS_FROM};
 use crate::cli::{load_blob, switch_params};
 use crate::error::ToolError;
 use crate::plot::Shade;

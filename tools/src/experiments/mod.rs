@@ -11,9 +11,11 @@
 //! | [`evaluate`] | one agent over many seeds, Table I's summaries |
 //! | [`red_period`] | Fig. 8/9 measured: before, during, after the red period |
 //! | [`figures`] | arenas and episodes as the paper's figures |
+//! | [`ablation`] | the S&CM constructions Fig. 7 leaves open: variants, runs, scores, finalists |
 //! | [`reproduce`], [`report_md`] | `modrc reproduce` and its `report.md` |
 //! | [`commands`] | the `run` and `reproduce` subcommands' arguments |
 
+pub mod ablation;
 pub mod closed_loop;
 pub mod commands;
 pub mod evaluate;

@@ -4,13 +4,12 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
+use super::ablation::{best_row, AblationRow};
 use super::evaluate::ReachSummary;
 use super::metrics::RunMetrics;
 use super::pipeline::OaRecipe;
 use super::red_period::PhaseMetrics;
-use super::reproduce::{
-    best_row, paper, time_pm, AblationRow, RecipeSeedFig5a, Results, Scenario1Placement, Table1, FIRMWARE_DIR,
-};
+use super::reproduce::{paper, time_pm, RecipeSeedFig5a, Results, Scenario1Placement, Table1, FIRMWARE_DIR};
 use super::stats::PairedTimes;
 use crate::report::{minutes_seconds, Markdown};
 

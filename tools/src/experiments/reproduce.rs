@@ -6,19 +6,23 @@
 //!    for that recipe recorded and trained again with [`FIG5A_RECIPE_SEEDS`] other seeds;
 //!    Fig. 5b: the GS network in `gs-test`, the target shown at 1 → 2 → 3 → 4;
 //! 3. the S&CM trained by the paper's Fig. 7 protocol as written, run in the red-period arena;
-//! 4. an ablation over the choices Fig. 7 leaves open, ≥ 20 seeds per variant; the best variant
-//!    becomes the default hierarchy (retrained at the paper's size);
-//! 5. Fig. 8/9 with the default hierarchy; Table I (scenario 1 and 2, RC vs vector method, ≥ 20
-//!    seeds), and scenario 1 again with the red object at each of [`SCENARIO1_PLACEMENTS`];
-//!    Fig. 10a/b plots; the risky configuration over seeds;
-//! 6. the firmware's hierarchy: the best constructions retrained with the uniform Q15 weights the
+//! 4. an ablation over the choices Fig. 7 leaves open, ≥ 20 seeds per variant
+//!    ([`super::ablation`]); the best variant becomes the default hierarchy (retrained at the
+//!    paper's size);
+//! 5. Fig. 8/9 with the default hierarchy, and its red period over seeds;
+//! 6. Table I (scenario 1 and 2, RC vs vector method, ≥ 20 seeds), scenario 1 again with the red
+//!    object at each of [`SCENARIO1_PLACEMENTS`], and the Fig. 10a plots;
+//! 7. Fig. 10b: the risky configuration over seeds;
+//! 8. the firmware's hierarchy: the best constructions retrained with the uniform Q15 weights the
 //!    firmware regenerates, measured like finalists, the best one's blobs in `firmware/`;
-//! 7. unseen rooms: the shipped and the firmware's hierarchy, the switch teacher and the vector
+//! 9. unseen rooms: the shipped and the firmware's hierarchy, the switch teacher and the vector
 //!    method, and the first layer's OA module alone, in seeded random rooms (`modrc_sim::rooms`)
 //!    that no choice saw;
-//! 8. `report.md`, `results.json`, PNG + SVG plots, all written atomically into `--out`.
 //!
-//! Every choice (steps 4 and 6) is made on selection runs, seeds from [`SELECTION_SEEDS_FROM`]
+//! then `report.md`, `results.json` and the PNG + SVG plots, all written atomically into `--out`.
+//! [`reproduce`] reads as that list: one method of its private `Reproduction` per step.
+//!
+//! Every choice (steps 4 and 8) is made on selection runs, seeds from [`SELECTION_SEEDS_FROM`]
 //! (start poses and sensor noise in the paper's arenas, and rooms `room-<seed>`); every result
 //! reported for a shipped hierarchy runs on seeds `0..`, which no choice saw.
 //!
@@ -35,6 +39,9 @@ use modrc_sim::world::Shape;
 use modrc_sim::{builtin, Pose};
 use serde::Serialize;
 
+use super::ablation::{
+    ablation_variants, evaluate_variant, finalists, keep_first_best, Ablation, AblationRow, FINALISTS,
+};
 use super::closed_loop::{teacher_oa, teacher_switch, vector_teachers, Agent, Episode, Perturbation, Stop};
 use super::evaluate::{paired_times, run_seeded, sweep, sweep_map, sweep_rooms, ReachSummary};
 use super::figures::{arena_scene, behaviour_trajectories, collision_points, fig9_series, trajectory};
@@ -42,18 +49,17 @@ use super::metrics::{collisions_by_solid, RunMetrics};
 use super::parallel::map_ordered;
 use super::pipeline::{
     exploring_recipe_seeds, hierarchy_agent, module_agent, record_demonstrations, record_exploring_oa,
-    train_exploring_oa, train_first_layer, train_hierarchy, train_scm_variant, vector_modules_agent, OaRecipe,
-    ScmVariant, Sizes, TrainedHierarchy, TrainedScm, EXPLORING_OA_TEACHER,
+    train_exploring_oa, train_first_layer, train_hierarchy, train_scm_variant, vector_modules_agent, Demonstrations,
+    OaRecipe, ScmVariant, Sizes, TrainedHierarchy, TrainedModule, TrainedScm, EXPLORING_OA_TEACHER,
 };
 use super::red_period::{red_period, PhaseMetrics};
-use super::stats::{PairedTimes, SuccessRate, Summary};
+use super::stats::{PairedTimes, Summary};
 use crate::dyn_esn::DynEsn;
 use crate::error::ToolError;
 use crate::plot::{write_scene, write_time_series, Shade};
 use crate::progress::Progress;
 use crate::record::OaTeacher;
 use crate::report::{minutes_seconds, write_json};
-use crate::scm::Construction;
 use crate::train::{Scheme, TrainReport};
 
 /// What `reproduce` is asked to do.
@@ -70,20 +76,6 @@ pub struct ReproduceOptions {
     pub seed: u64,
     /// Which ablation list to run.
     pub ablation: Ablation,
-}
-
-/// The ablation list of a reproduction.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, Serialize)]
-pub enum Ablation {
-    /// The paper's protocol, Fig. 7 with fill 0, the red-gated variants and the demonstrated
-    /// switch, and over the exploring first layer the demonstrated switch with 0, 2 and 4 DAgger
-    /// rounds and the red-gated construction (9 variants).
-    Short,
-    /// Also fill, speed source and y_prev noise one at a time, input noise, no direct inputs,
-    /// half the data, half the neurons, the Q15 weight scheme and the demonstrated switch without
-    /// y_prev noise, and the demonstrated switch with 2 DAgger rounds on the paper's first layer
-    /// (21 variants; the paper-size reproduction then takes about 27 min on 2 cores).
-    Full,
 }
 
 /// The paper's own numbers the report compares with.
@@ -189,7 +181,7 @@ impl TrainingSummary {
         }
     }
 
-    fn of_scm(t: &TrainedScm, neurons: usize) -> Self {
+    pub(super) fn of_scm(t: &TrainedScm, neurons: usize) -> Self {
         Self {
             speed_inputs_nrmse: Some(t.speed_inputs_nrmse),
             degenerate: Some(t.degenerate.is_some()),
@@ -228,45 +220,6 @@ const EXPLORING_OA_LABEL: &str = "learned OA, exploring";
 
 /// Other seeds the exploring OA recipe is recorded and trained with for Fig. 5a's spread.
 pub const FIG5A_RECIPE_SEEDS: usize = 8;
-
-/// One ablation variant's closed-loop results.
-#[derive(Clone, Debug, Serialize)]
-pub struct AblationRow {
-    /// The variant.
-    pub variant: ScmVariant,
-    /// Its training figures.
-    pub training: TrainingSummary,
-    /// Red-period arena: catches per run.
-    pub catches: Summary,
-    /// Red-period arena: runs with at least one catch.
-    pub caught: SuccessRate,
-    /// Red-period arena: steps from the object's appearance to the first catch.
-    pub steps_to_first_catch: Summary,
-    /// Collisions per run over the scored runs (red period, scenario 1, 2).
-    pub collisions: Summary,
-    /// Runs with a stall over all its runs.
-    pub stalled_runs: usize,
-    /// Red-period arena: spinning steps per run.
-    pub spinning_steps: Summary,
-    /// Red-period arena: runs that keep moving before and after the red period.
-    pub keeps_moving: SuccessRate,
-    /// Red-period arena: fraction of GS-like steps during / outside the red period.
-    pub gs_fraction_during: Summary,
-    /// Fraction of GS-like steps before the red period.
-    pub gs_fraction_before: Summary,
-    /// Scenario 1 reach.
-    pub scenario1: ReachSummary,
-    /// Scenario 2 reach.
-    pub scenario2: ReachSummary,
-    /// The risky configuration (Fig. 10b), run on after the catch: its stalled runs are scored,
-    /// its catches are not (see `report.md`).
-    pub risky: ReachSummary,
-    /// Seeded random rooms, `room-<seed>` for each run seed, to the first catch: reaching the red
-    /// object is scored, and so is not stalling.
-    pub rooms: ReachSummary,
-    /// Score used to pick the default (higher is better).
-    pub score: f64,
-}
 
 /// Everything `results.json` holds.
 #[derive(Clone, Debug, Serialize)]
@@ -454,163 +407,6 @@ pub struct RoomReach {
     pub runs: Vec<RunMetrics>,
 }
 
-/// The ablation's variants around the paper's protocol: the short list, or the full one (fill,
-/// speed source, noises, direct inputs, size, data length, weight scheme).
-pub fn ablation_variants(neurons: u32, list: Ablation) -> Vec<ScmVariant> {
-    let paper = ScmVariant::paper(neurons);
-    let v = |name: &str, f: &dyn Fn(&mut ScmVariant)| {
-        let mut x = ScmVariant { name: name.into(), ..paper.clone() };
-        f(&mut x);
-        x
-    };
-    let best_guess = |x: &mut ScmVariant| {
-        x.fill = 0.0;
-        x.speeds_from_modules = true;
-        x.feedback_noise = 0.1;
-        x.construction = Construction::RedGated;
-    };
-    let demonstrated = |x: &mut ScmVariant| {
-        x.construction = Construction::Demonstrated;
-        x.speeds_from_modules = true;
-        x.feedback_noise = 0.1;
-    };
-    // The same two constructions over the exploring first layer.
-    let exploring = [
-        v(EXPLORING_DEMONSTRATED, &|x| {
-            demonstrated(x);
-            x.oa_recipe = OaRecipe::Exploring;
-        }),
-        v("exploring OA, demonstrated switch + 2 DAgger rounds", &|x| {
-            demonstrated(x);
-            x.oa_recipe = OaRecipe::Exploring;
-            x.dagger_rounds = 2;
-        }),
-        v("exploring OA, demonstrated switch + 4 DAgger rounds", &|x| {
-            demonstrated(x);
-            x.oa_recipe = OaRecipe::Exploring;
-            x.dagger_rounds = 4;
-        }),
-        v("exploring OA, red-gated, fill 0, module speeds, y_prev noise 0.1", &|x| {
-            best_guess(x);
-            x.oa_recipe = OaRecipe::Exploring;
-        }),
-    ];
-    if list == Ablation::Short {
-        return vec![
-            paper.clone(),
-            v("fill 0, module speeds, y_prev noise 0.1 (Fig. 7)", &|x| {
-                best_guess(x);
-                x.construction = Construction::Fig7;
-            }),
-            v("red-gated, fill 0, module speeds, y_prev noise 0.1", &best_guess),
-            v("red-gated, fill 1, teacher speeds", &|x| x.construction = Construction::RedGated),
-            v(DEMONSTRATED, &demonstrated),
-        ]
-        .into_iter()
-        .chain(exploring)
-        .collect();
-    }
-    vec![
-        paper.clone(),
-        v("fill 0", &|x| x.fill = 0.0),
-        v("fill 0, y_prev noise 0.1", &|x| {
-            x.fill = 0.0;
-            x.feedback_noise = 0.1;
-        }),
-        v("fill 1, module speeds", &|x| x.speeds_from_modules = true),
-        v("fill 0, module speeds", &|x| {
-            x.fill = 0.0;
-            x.speeds_from_modules = true;
-        }),
-        v("fill 0, module speeds, y_prev noise 0.1 (Fig. 7)", &|x| {
-            best_guess(x);
-            x.construction = Construction::Fig7;
-        }),
-        v("red-gated, fill 1, teacher speeds", &|x| x.construction = Construction::RedGated),
-        v("red-gated, fill 0, teacher speeds", &|x| {
-            x.construction = Construction::RedGated;
-            x.fill = 0.0;
-        }),
-        v("red-gated, fill 0, module speeds, y_prev noise 0.1", &best_guess),
-        v("red-gated best + input noise 0.3", &|x| {
-            best_guess(x);
-            x.input_noise = 0.3;
-        }),
-        v("red-gated best, no direct inputs", &|x| {
-            best_guess(x);
-            x.direct_inputs = false;
-        }),
-        v("red-gated best, half the data", &|x| {
-            best_guess(x);
-            x.data_fraction = 0.5;
-        }),
-        v(&format!("red-gated best, {} neurons", (neurons / 2).max(20)), &|x| {
-            best_guess(x);
-            x.neurons = (neurons / 2).max(20);
-        }),
-        v("red-gated best, uniform Q15 weights", &|x| {
-            best_guess(x);
-            x.q15 = true;
-        }),
-        v(DEMONSTRATED, &demonstrated),
-        v("demonstrated switch, no y_prev noise", &|x| {
-            demonstrated(x);
-            x.feedback_noise = 0.0;
-        }),
-        v("demonstrated switch + 2 DAgger rounds", &|x| {
-            demonstrated(x);
-            x.dagger_rounds = 2;
-        }),
-    ]
-    .into_iter()
-    .chain(exploring)
-    .collect()
-}
-
-/// How many of the ablation's best constructions are rerun at the shipped S&CM size when the
-/// ablation ran below it. At paper size the 300-neuron ranking did not carry over to 1200
-/// neurons (seed 1: the best row caught in 17/20 red periods at 300 neurons, in 6/20 at 1200).
-pub const FINALISTS: usize = 4;
-
-/// The row that ships: the highest score, of equal scores the first listed (as `finalists`
-/// ranks them and the final round keeps them).
-pub fn best_row(rows: &[AblationRow]) -> Option<&AblationRow> {
-    rows.iter().rev().max_by(|a, b| a.score.total_cmp(&b.score))
-}
-
-/// Keeps `item` in `best` if its score is higher than the kept one's: of equal scores the first
-/// offered stays, as [`best_row`] ranks rows.
-fn keep_first_best<T>(best: &mut Option<(f64, T)>, score: f64, item: T) {
-    if best.as_ref().is_none_or(|(kept, _)| score > *kept) {
-        *best = Some((score, item));
-    }
-}
-
-/// The shipped forms (`at_shipped_size`) of the `count` best-scoring variants, best first, each
-/// once; of equal scores the first listed ranks first.
-fn finalists<'a>(
-    scored: impl Iterator<Item = (f64, &'a ScmVariant)>,
-    count: usize,
-    at_shipped_size: impl Fn(&ScmVariant) -> ScmVariant,
-) -> Vec<ScmVariant> {
-    let mut ranked: Vec<(f64, &ScmVariant)> = scored.collect();
-    ranked.sort_by(|a, b| b.0.total_cmp(&a.0));
-    let mut chosen: Vec<ScmVariant> = Vec::new();
-    for (_, v) in ranked {
-        let shipped = at_shipped_size(v);
-        if chosen.len() < count && !chosen.contains(&shipped) {
-            chosen.push(shipped);
-        }
-    }
-    chosen
-}
-
-/// The ablation's demonstrated-switch variant (`RedSwitch` in `scm-train`, module speeds).
-const DEMONSTRATED: &str = "demonstrated switch, module speeds, y_prev noise 0.1";
-
-/// The demonstrated switch over the exploring first layer (`RedSwitch` over the wall follower).
-const EXPLORING_DEMONSTRATED: &str = "exploring OA, demonstrated switch, module speeds, y_prev noise 0.1";
-
 /// Constructions retrained with the firmware's weights: all of the final round's, best first.
 /// Uniform Q15 weights are other random weights than the shipped N(0, 1) ones, on which the best
 /// construction can do worse: with only the best 2, paper seed 2's firmware caught nothing in the
@@ -633,12 +429,13 @@ fn seeds(from: u64, count: usize) -> Vec<u64> {
 /// The perturbation of repeated runs: ±5 cm, ±0.25 rad, σ = 2 on the distance values.
 pub const PERTURBATION: Perturbation = Perturbation { position_m: 0.05, heading_rad: 0.25, sensor_noise: 2.0 };
 
-struct Ctx<'a> {
+/// The plots written so far, relative to the output directory.
+struct Plots<'a> {
     out: &'a Path,
-    plots: Vec<String>,
+    written: Vec<String>,
 }
 
-impl Ctx<'_> {
+impl Plots<'_> {
     fn scene(&mut self, scene: &crate::plot::Scene, name: &str) -> Result<(), ToolError> {
         let [png, svg] = write_scene(scene, &self.out.join(name)).map_err(|e| ToolError::Simulation(e.to_string()))?;
         self.push(&png);
@@ -654,9 +451,34 @@ impl Ctx<'_> {
         Ok(())
     }
 
+    /// One run of the vector method (black) and one of `rc` (gray) from the unperturbed start,
+    /// or with `perturbation`'s sensor noise, on `arena`'s plan.
+    #[allow(clippy::too_many_arguments)]
+    fn versus(
+        &mut self,
+        arena: &modrc_sim::Arena,
+        rc: &Agent,
+        vector: &Agent,
+        perturbation: &Perturbation,
+        stop: Stop,
+        collisions: bool,
+        title: &str,
+        name: &str,
+    ) -> Result<(), ToolError> {
+        let mut scene = arena_scene(arena, title);
+        let e_rc = run_seeded(arena, rc, 0, perturbation, stop)?;
+        let e_v = run_seeded(arena, vector, 0, perturbation, stop)?;
+        scene.trajectories.push(trajectory(&e_v, Shade::Black, "vector method"));
+        scene.trajectories.push(trajectory(&e_rc, Shade::Gray, "RC hierarchy"));
+        if collisions {
+            scene.crosses.extend(collision_points(&e_rc));
+        }
+        self.scene(&scene, name)
+    }
+
     fn push(&mut self, p: &Path) {
         let rel = p.strip_prefix(self.out).unwrap_or(p);
-        self.plots.push(rel.to_string_lossy().into_owned());
+        self.written.push(rel.to_string_lossy().into_owned());
     }
 }
 
@@ -674,90 +496,441 @@ fn thin_boards(arena: &modrc_sim::Arena) -> Vec<String> {
         .collect()
 }
 
-fn finite_or(v: f64, fallback: f64) -> f64 {
-    if v.is_finite() {
-        v
-    } else {
-        fallback
+/// The first layer's trained modules: both OA recipes and the GS module.
+struct Modules {
+    paper_oa: TrainedModule,
+    exploring_oa: TrainedModule,
+    gs: TrainedModule,
+}
+
+impl Modules {
+    /// The OA module of `recipe`.
+    fn oa(&self, recipe: OaRecipe) -> &DynEsn {
+        match recipe {
+            OaRecipe::Paper => &self.paper_oa.esn,
+            OaRecipe::Exploring => &self.exploring_oa.esn,
+        }
     }
 }
 
-fn score(row: &AblationRow) -> f64 {
-    let runs = (row.caught.trials + row.scenario1.success.trials + row.scenario2.success.trials).max(1) as f64;
-    let collision_rate = row.collisions.mean.max(0.0);
-    row.caught.fraction() + row.scenario1.success.fraction() + row.scenario2.success.fraction() + row.keeps_moving.fraction()
-        - 0.5 * collision_rate
-        - row.stalled_runs as f64 / runs
-        // The hierarchy must not stall in the risky configuration (its catches there are not scored).
-        - row.risky.stalled_runs as f64 / row.risky.success.trials.max(1) as f64
-        // Rooms no built-in arena resembles: reach the red object, do not stall.
-        + row.rooms.success.fraction()
-        - row.rooms.stalled_runs as f64 / row.rooms.success.trials.max(1) as f64
-        // Faster is better, a small tie-breaker (at most 0.1).
-        - 0.1 * ((finite_or(row.scenario1.time_s.mean, 1000.0) + finite_or(row.scenario2.time_s.mean, 1000.0)) / 2000.0)
-            .clamp(0.0, 1.0)
+/// Fig. 5's results.
+struct Fig5 {
+    fig5a: Vec<RunMetrics>,
+    fig5a_touched: BTreeMap<String, usize>,
+    fig5a_exploring: Vec<RunMetrics>,
+    fig5a_exploring_touched: BTreeMap<String, usize>,
+    fig5a_exploring_over_seeds: Vec<RecipeSeedFig5a>,
+    fig5b: RunMetrics,
 }
 
-/// Evaluates one trained variant on `seed_list`: its ablation row, and its runs in the rooms
-/// `room-<seed>` of `seed_list` (the row keeps only their summary).
-#[allow(clippy::too_many_arguments)]
-fn evaluate_variant(
-    variant: &ScmVariant,
-    scm: &TrainedScm,
-    oa: &crate::dyn_esn::DynEsn,
-    gs: &crate::dyn_esn::DynEsn,
-    scale: &Scale,
-    seed_list: &[u64],
-    progress: &Progress,
-) -> Result<(AblationRow, Vec<RunMetrics>), ToolError> {
-    let agent = hierarchy_agent(oa, gs, &scm.esn, 0)?;
-    let red = arena("hierarchy")?;
-    let period = red_period(&red).unwrap_or((0, u64::MAX));
-    let phases = sweep_map(
-        &red,
-        &agent,
-        seed_list,
-        &PERTURBATION,
-        Stop::steps(scale.red_period_steps),
-        progress,
-        &format!("ablation {}: red period", variant.name),
-        |e| (PhaseMetrics::of(e, period), RunMetrics::of(e, "hierarchy")),
-    )?;
-    let reach = |name: &str, stop: Stop| -> Result<(Vec<RunMetrics>, ReachSummary), ToolError> {
-        let label = format!("ablation {}: {name}", variant.name);
-        let runs = sweep(&arena(name)?, &agent, seed_list, &PERTURBATION, stop, progress, &label)?;
-        let summary = ReachSummary::of(&runs, stop);
-        Ok((runs, summary))
-    };
-    let (s1_runs, s1) = reach("scenario1", scale.ablation_reach_stop())?;
-    let (s2_runs, s2) = reach("scenario2", scale.ablation_reach_stop())?;
-    let (_, risky) = reach("risky", Stop::steps(scale.risky_steps))?;
-    // The rooms run as long as the reported ones (step 9), so that the two sets compare.
-    let room_label = format!("ablation {}: rooms", variant.name);
-    let room_runs =
-        sweep_rooms(seed_list, &agent, PERTURBATION.sensor_noise, scale.reach_stop(), progress, &room_label)?;
-    let rooms = ReachSummary::of(&room_runs, scale.reach_stop());
-    let all: Vec<&RunMetrics> = phases.iter().map(|(_, r)| r).chain(&s1_runs).chain(&s2_runs).collect();
-    let mut row = AblationRow {
-        variant: variant.clone(),
-        training: TrainingSummary::of_scm(scm, variant.neurons as usize),
-        catches: Summary::of(phases.iter().map(|(p, _)| p.catches as f64)),
-        caught: SuccessRate::of(phases.iter().map(|(p, _)| p.catches > 0)),
-        steps_to_first_catch: Summary::of(phases.iter().filter_map(|(p, _)| p.steps_to_first_catch.map(|s| s as f64))),
-        collisions: Summary::of(all.iter().map(|r| r.collisions as f64)),
-        stalled_runs: all.iter().filter(|r| r.stalled).count(),
-        spinning_steps: Summary::of(phases.iter().map(|(_, r)| r.spinning_steps as f64)),
-        keeps_moving: SuccessRate::of(phases.iter().map(|(p, _)| p.keeps_moving())),
-        gs_fraction_during: Summary::of(phases.iter().map(|(p, _)| p.during.gs_fraction)),
-        gs_fraction_before: Summary::of(phases.iter().map(|(p, _)| p.before.gs_fraction)),
-        scenario1: s1,
-        scenario2: s2,
-        risky,
-        rooms,
-        score: 0.0,
-    };
-    row.score = score(&row);
-    Ok((row, room_runs))
+/// What the ablation and the final round chose.
+struct Choice {
+    /// The ablation's variants, as listed.
+    variants: Vec<ScmVariant>,
+    ablation: Vec<AblationRow>,
+    final_round: Vec<AblationRow>,
+    /// The shipped construction at the shipped size, and its S&CM.
+    variant: ScmVariant,
+    scm: TrainedScm,
+}
+
+/// The controllers compared in Table I, Fig. 10 and the rooms.
+struct Contestants {
+    /// The default hierarchy (the RC method).
+    rc: Agent,
+    /// The vector method over the teachers (the paper's baseline).
+    vector: Agent,
+    /// The vector method over the default hierarchy's first layer.
+    vector_modules: Agent,
+    /// The hierarchy of the paper's Fig. 7 protocol as written.
+    paper_protocol: Agent,
+    /// The switch teacher over the default's OA teacher (the demonstrator).
+    switch_teacher: Agent,
+}
+
+/// The firmware's round and its chosen hierarchy.
+struct Firmware {
+    round: Vec<AblationRow>,
+    /// The chosen one, run and scored again on the reported seeds.
+    row: AblationRow,
+    /// Its runs in the reported rooms.
+    room_runs: Vec<RunMetrics>,
+    blobs: Vec<String>,
+}
+
+/// The S&CM construction of `v` as it ships: at the paper's size (`sizes`), on all of the data,
+/// with the N(0, 1) weights, whichever size, data share or weights the ablation varied.
+fn shipped_construction(v: &ScmVariant, sizes: &Sizes) -> ScmVariant {
+    ScmVariant { name: String::new(), neurons: sizes.scm_neurons, data_fraction: 1.0, q15: false, ..v.clone() }
+}
+
+/// What every step of one reproduction shares.
+struct Reproduction<'a> {
+    options: &'a ReproduceOptions,
+    progress: &'a Progress,
+    scale: Scale,
+    /// Seeds of the reported runs, `0..`.
+    reported: Vec<u64>,
+    /// Seeds of the selection runs, from [`SELECTION_SEEDS_FROM`].
+    selection: Vec<u64>,
+    plots: Plots<'a>,
+}
+
+impl Reproduction<'_> {
+    fn note(&self, s: &str) {
+        self.progress.note(s);
+    }
+
+    /// `runs` of `agent` for the reported seeds, perturbed, to `stop`.
+    fn sweep(
+        &self,
+        arena: &modrc_sim::Arena,
+        agent: &Agent,
+        stop: Stop,
+        label: &str,
+    ) -> Result<Vec<RunMetrics>, ToolError> {
+        sweep(arena, agent, &self.reported, &PERTURBATION, stop, self.progress, label)
+    }
+
+    /// Step 2: Fig. 5a for both OA recipes (and the exploring one over more seeds), Fig. 5b.
+    fn fig5(
+        &mut self,
+        demos: &Demonstrations,
+        paper_oa: &TrainedModule,
+        gs: &TrainedModule,
+    ) -> Result<(Fig5, TrainedModule), ToolError> {
+        let (sizes, seed, steps) = (self.scale.sizes, self.options.seed, self.scale.fig5_steps);
+        self.note("Fig. 5a/5b");
+        let oa_test = arena("oa-test")?;
+        let starts = Perturbation { position_m: 0.45, heading_rad: std::f64::consts::PI, sensor_noise: 0.0 };
+        let fig5a_runs = |oa: &DynEsn| -> Result<Vec<Episode>, ToolError> {
+            let agent = module_agent(oa)?;
+            (0..4u64)
+                .map(|s| {
+                    let p = if s == 0 { Perturbation::NONE } else { starts };
+                    run_seeded(&oa_test, &agent, s, &p, Stop::steps(steps))
+                })
+                .collect()
+        };
+        let fig5a_scene = |plots: &mut Plots<'_>, runs: &[Episode], title: &str, stem: &str| {
+            let mut scene = arena_scene(&oa_test, title);
+            let shades = [Shade::Black, Shade::Gray, Shade::Blue, Shade::Green];
+            for (i, e) in runs.iter().enumerate() {
+                scene.trajectories.push(trajectory(e, shades[i % 4], &format!("start {}", i + 1)));
+                scene.crosses.extend(collision_points(e));
+            }
+            plots.scene(&scene, stem)
+        };
+        let runs = fig5a_runs(&paper_oa.esn)?;
+        let fig5a = runs.iter().map(|e| RunMetrics::of(e, "learned OA")).collect();
+        let fig5a_touched = collisions_by_solid(&oa_test, &runs);
+        let title = "Fig. 5a: learned OA network, unseen room, 4000 steps from 4 starts";
+        fig5a_scene(&mut self.plots, &runs, title, "fig5a_oa")?;
+
+        self.note("Fig. 5a with the exploring OA recipe (wall follower, action and y_prev noise, DAgger)");
+        let exploring = train_exploring_oa(
+            EXPLORING_OA_TEACHER,
+            &demos.exploring.oa,
+            &sizes,
+            Scheme::NormalF32,
+            seed,
+            self.progress,
+        )?;
+        let runs = fig5a_runs(&exploring.esn)?;
+        let fig5a_exploring = runs.iter().map(|e| RunMetrics::of(e, EXPLORING_OA_LABEL)).collect();
+        let fig5a_exploring_touched = collisions_by_solid(&oa_test, &runs);
+        let title = "Fig. 5a, exploring OA recipe (wall-follower teacher)";
+        fig5a_scene(&mut self.plots, &runs, title, "fig5a_oa_exploring")?;
+        let bar = self.progress.bar(FIG5A_RECIPE_SEEDS as u64, "Fig. 5a, exploring recipe over more seeds");
+        let fig5a_exploring_over_seeds = map_ordered(&exploring_recipe_seeds(seed, FIG5A_RECIPE_SEEDS), &bar, |&s| {
+            let quiet = Progress::hidden();
+            let data = record_exploring_oa(EXPLORING_OA_TEACHER, &sizes, s, &quiet)?;
+            let module = train_exploring_oa(EXPLORING_OA_TEACHER, &data, &sizes, Scheme::NormalF32, s, &quiet)?;
+            Ok(RecipeSeedFig5a::of(s, &fig5a_runs(&module.esn)?))
+        })
+        .into_iter()
+        .collect::<Result<Vec<_>, ToolError>>()?;
+
+        let gs_test = arena("gs-test")?;
+        let fig5b_run = run_seeded(&gs_test, &module_agent(&gs.esn)?, 0, &Perturbation::NONE, Stop::steps(steps))?;
+        let mut scene = arena_scene(&gs_test, "Fig. 5b: learned GS network, target at 1 → 2 → 3 → 4");
+        scene.trajectories.push(trajectory(&fig5b_run, Shade::Black, "learned GS"));
+        self.plots.scene(&scene, "fig5b_gs")?;
+        let fig5 = Fig5 {
+            fig5a,
+            fig5a_touched,
+            fig5a_exploring,
+            fig5a_exploring_touched,
+            fig5a_exploring_over_seeds,
+            fig5b: RunMetrics::of(&fig5b_run, "learned GS"),
+        };
+        Ok((fig5, exploring))
+    }
+
+    /// Step 3: the S&CM trained by the paper's Fig. 7 protocol as written, and its red-period run.
+    fn paper_protocol(
+        &mut self,
+        demos: &Demonstrations,
+        modules: &Modules,
+        red: &modrc_sim::Arena,
+    ) -> Result<(TrainedScm, Agent, PhaseMetrics), ToolError> {
+        let neurons = self.scale.sizes.scm_neurons;
+        self.note(&format!("S&CM by the paper's Fig. 7 protocol ({neurons} neurons)"));
+        let (oa, gs, seed) = (&modules.paper_oa.esn, &modules.gs.esn, self.options.seed);
+        let scm = train_scm_variant(demos, oa, gs, &ScmVariant::paper(neurons), seed, self.progress)?;
+        let agent = hierarchy_agent(oa, gs, &scm.esn, seed)?;
+        let run = run_seeded(red, &agent, 0, &Perturbation::NONE, Stop::steps(self.scale.red_period_steps))?;
+        let mut scene = arena_scene(red, "Fig. 8, paper's Fig. 7 protocol (fill 1, teacher speeds)");
+        scene.trajectories = behaviour_trajectories(&run);
+        self.plots.scene(&scene, "fig8_paper_protocol")?;
+        let metrics = PhaseMetrics::of(&run, red_period(red).unwrap_or((0, u64::MAX)));
+        Ok((scm, agent, metrics))
+    }
+
+    /// The name a shipped construction is reported under: that of the listed variant with this
+    /// construction at the ablation's own size and data, else its own.
+    fn shipped_name(&self, variants: &[ScmVariant], v: &ScmVariant) -> String {
+        let sizes = &self.scale.sizes;
+        variants
+            .iter()
+            .find(|w| {
+                w.neurons == self.scale.ablation_neurons
+                    && w.data_fraction == 1.0
+                    && !w.q15
+                    && shipped_construction(w, sizes) == shipped_construction(v, sizes)
+            })
+            .map_or_else(|| v.name.clone(), |w| w.name.clone())
+    }
+
+    /// Step 4: the ablation on the selection seeds, the final round at the shipped size when the
+    /// ablation ran below it, and the construction that ships (of equal scores the first).
+    fn choose_hierarchy(&mut self, demos: &Demonstrations, modules: &Modules) -> Result<Choice, ToolError> {
+        let (scale, seed, gs) = (self.scale, self.options.seed, &modules.gs.esn);
+        let variants = ablation_variants(scale.ablation_neurons, self.options.ablation);
+        let mut ablation = Vec::new();
+        for v in &variants {
+            self.note(&format!("ablation: {} ({})", v.name, v.describe()));
+            let oa = modules.oa(v.oa_recipe);
+            let scm = train_scm_variant(demos, oa, gs, v, seed, &Progress::hidden())?;
+            ablation.push(evaluate_variant(v, &scm, oa, gs, &scale, &self.selection, self.progress)?.0);
+        }
+        // Below the shipped size the ablation ranks the constructions but does not predict them, so
+        // the best few are rerun at the shipped size; at quick size its best row is already final.
+        let rerun = scale.ablation_neurons != scale.sizes.scm_neurons;
+        let contenders =
+            finalists(ablation.iter().map(|r| (r.score, &r.variant)), if rerun { FINALISTS } else { 1 }, |v| {
+                ScmVariant { name: self.shipped_name(&variants, v), ..shipped_construction(v, &scale.sizes) }
+            });
+        let mut final_round = Vec::new();
+        let mut shipped: Option<(f64, (ScmVariant, TrainedScm))> = None;
+        for v in contenders {
+            self.note(&format!("final round: {} at {} neurons", v.name, v.neurons));
+            let oa = modules.oa(v.oa_recipe);
+            let scm = train_scm_variant(demos, oa, gs, &v, seed, self.progress)?;
+            let score = if rerun {
+                let (row, _) = evaluate_variant(&v, &scm, oa, gs, &scale, &self.selection, self.progress)?;
+                final_round.push(row.clone());
+                row.score
+            } else {
+                0.0
+            };
+            keep_first_best(&mut shipped, score, (v, scm));
+        }
+        let (variant, scm) = match shipped {
+            Some((_, shipped)) => shipped,
+            None => {
+                let paper = ScmVariant::paper(scale.sizes.scm_neurons);
+                let v = ScmVariant { name: paper.name.clone(), ..shipped_construction(&paper, &scale.sizes) };
+                let scm = train_scm_variant(demos, &modules.paper_oa.esn, gs, &v, seed, self.progress)?;
+                (v, scm)
+            }
+        };
+        self.note(&format!("default hierarchy: {} at {} neurons", variant.name, variant.neurons));
+        Ok(Choice { variants, ablation, final_round, variant, scm })
+    }
+
+    /// Writes the blobs of `modules` (OA, GS, S&CM) atomically as `oa.blob`, `gs.blob` and
+    /// `scm.blob` under `dir` of the output directory; their paths relative to it.
+    fn write_blobs(&self, dir: &str, modules: [&DynEsn; 3]) -> Result<Vec<String>, ToolError> {
+        let mut written = Vec::new();
+        for (name, esn) in ["oa.blob", "gs.blob", "scm.blob"].into_iter().zip(modules) {
+            let file = if dir.is_empty() { name.to_owned() } else { format!("{dir}/{name}") };
+            crate::atomic::write_bytes(&self.options.out.join(&file), &esn.to_blob())?;
+            written.push(file);
+        }
+        Ok(written)
+    }
+
+    /// Step 5: Fig. 8/9 (seed 0) and the red period over the reported seeds, for the default
+    /// hierarchy and the switch teacher.
+    fn red_periods(
+        &mut self,
+        red: &modrc_sim::Arena,
+        c: &Contestants,
+    ) -> Result<(PhaseMetrics, Vec<PhaseMetrics>, Vec<PhaseMetrics>), ToolError> {
+        self.note("Fig. 8/9");
+        let period = red_period(red).unwrap_or((0, u64::MAX));
+        let stop = Stop::steps(self.scale.red_period_steps);
+        let fig8_run = run_seeded(red, &c.rc, 0, &Perturbation::NONE, stop)?;
+        let mut scene = arena_scene(red, "Fig. 8: default hierarchy with a red period (black OA, gray GS)");
+        scene.trajectories = behaviour_trajectories(&fig8_run);
+        scene.crosses = collision_points(&fig8_run);
+        self.plots.scene(&scene, "fig8_hierarchy")?;
+        let title = "Fig. 9: S&CM states (a) and coordinates (b); lines: red appears, caught, removed";
+        self.plots.series(&fig9_series(&fig8_run, title), "fig9_states")?;
+        let over_seeds = |agent: &Agent, label: &str| {
+            sweep_map(red, agent, &self.reported, &PERTURBATION, stop, self.progress, label, |e| {
+                PhaseMetrics::of(e, period)
+            })
+        };
+        let rc = over_seeds(&c.rc, "red period over seeds")?;
+        let switch_teacher = over_seeds(&c.switch_teacher, "red period: switch teacher")?;
+        Ok((PhaseMetrics::of(&fig8_run, period), rc, switch_teacher))
+    }
+
+    /// Step 6: Table I, scenario 1 with the object at each of [`SCENARIO1_PLACEMENTS`], and the
+    /// Fig. 10a plots.
+    fn table_1(&mut self, c: &Contestants) -> Result<(Table1, Vec<Scenario1Placement>), ToolError> {
+        self.note("Table I");
+        let stop = self.scale.reach_stop();
+        let s1 = arena("scenario1")?;
+        let s2 = arena("scenario2")?;
+        let reach = |a: &modrc_sim::Arena, agent: &Agent, label: &str| -> Result<ReachSummary, ToolError> {
+            Ok(ReachSummary::of(&self.sweep(a, agent, stop, label)?, stop))
+        };
+        let rc_s1 = self.sweep(&s1, &c.rc, stop, "Table I: RC, scenario 1")?;
+        let rc_s2 = self.sweep(&s2, &c.rc, stop, "Table I: RC, scenario 2")?;
+        let vector_s1 = self.sweep(&s1, &c.vector, stop, "Table I: vector, scenario 1")?;
+        let vector_s2 = self.sweep(&s2, &c.vector, stop, "Table I: vector, scenario 2")?;
+        let table1 = Table1 {
+            rc_s1: ReachSummary::of(&rc_s1, stop),
+            rc_s2: ReachSummary::of(&rc_s2, stop),
+            vector_s1: ReachSummary::of(&vector_s1, stop),
+            vector_s2: ReachSummary::of(&vector_s2, stop),
+            vector_modules_s1: reach(&s1, &c.vector_modules, "Table I: vector (modules), s1")?,
+            vector_modules_s2: reach(&s2, &c.vector_modules, "Table I: vector (modules), s2")?,
+            paper_protocol_s1: reach(&s1, &c.paper_protocol, "Table I: paper protocol, s1")?,
+            paper_protocol_s2: reach(&s2, &c.paper_protocol, "Table I: paper protocol, s2")?,
+            switch_teacher_s1: reach(&s1, &c.switch_teacher, "Table I: switch teacher, s1")?,
+            switch_teacher_s2: reach(&s2, &c.switch_teacher, "Table I: switch teacher, s2")?,
+            vector_vs_rc_s1: paired_times(&vector_s1, &rc_s1)?,
+            vector_vs_rc_s2: paired_times(&vector_s2, &rc_s2)?,
+        };
+        let placements = SCENARIO1_PLACEMENTS
+            .iter()
+            .map(|&[x, y]| {
+                let at = Vec2::new(x, y);
+                let moved = s1
+                    .with_target_at(at)
+                    .ok_or_else(|| ToolError::Simulation("scenario1 must hold exactly one target".into()))?;
+                let label = |who: &str| format!("scenario 1, object at ({x}, {y}): {who}");
+                let rc_runs = self.sweep(&moved, &c.rc, stop, &label("RC"))?;
+                let vector_runs = self.sweep(&moved, &c.vector, stop, &label("vector"))?;
+                Ok(Scenario1Placement {
+                    object_m: [x, y],
+                    bearing_deg: bearing_deg(s1.start, at),
+                    rc: ReachSummary::of(&rc_runs, stop),
+                    vector: ReachSummary::of(&vector_runs, stop),
+                    switch_teacher: reach(&moved, &c.switch_teacher, &label("switch teacher"))?,
+                    vector_vs_rc: paired_times(&vector_runs, &rc_runs)?,
+                })
+            })
+            .collect::<Result<Vec<_>, ToolError>>()?;
+        for (a, name, title) in [
+            (&s1, "fig10a_scenario1", "Fig. 10a, scenario 1: RC (gray) vs vector method (black)"),
+            (&s2, "fig10a_scenario2", "Fig. 10a, scenario 2 (obstacle A): RC (gray) vs vector method (black)"),
+        ] {
+            self.plots.versus(a, &c.rc, &c.vector, &Perturbation::NONE, stop, false, title, name)?;
+        }
+        Ok((table1, placements))
+    }
+
+    /// Step 7: Fig. 10b, the risky configuration over the reported seeds, and its plot.
+    fn fig10b(&mut self, c: &Contestants) -> Result<Risky, ToolError> {
+        self.note("Fig. 10b");
+        let risky_arena = arena("risky")?;
+        let stop = Stop::steps(self.scale.risky_steps);
+        let risky = Risky {
+            rc: self.sweep(&risky_arena, &c.rc, stop, "risky: RC")?,
+            vector: self.sweep(&risky_arena, &c.vector, stop, "risky: vector")?,
+            vector_modules: self.sweep(&risky_arena, &c.vector_modules, stop, "risky: vector (modules)")?,
+        };
+        let title = "Fig. 10b: risky configuration, RC (gray) vs vector method (black)";
+        self.plots.versus(&risky_arena, &c.rc, &c.vector, &Perturbation::NONE, stop, false, title, "fig10b_risky")?;
+        Ok(risky)
+    }
+
+    /// Step 8: the best constructions again with the uniform Q15 weights the firmware regenerates,
+    /// scored on the selection seeds; the best one run again on the reported seeds (and rooms)
+    /// and its blobs written to [`FIRMWARE_DIR`].
+    fn firmware(&mut self, demos: &Demonstrations, choice: &Choice) -> Result<Firmware, ToolError> {
+        let ranked = if choice.final_round.is_empty() { &choice.ablation } else { &choice.final_round };
+        let candidates = finalists(ranked.iter().map(|r| (r.score, &r.variant)), FIRMWARE_CANDIDATES, |v| ScmVariant {
+            name: format!("{} (uniform Q15)", self.shipped_name(&choice.variants, v)),
+            q15: true,
+            ..shipped_construction(v, &self.scale.sizes)
+        });
+        let (scale, seed) = (self.scale, self.options.seed);
+        let mut round = Vec::new();
+        let mut best: Option<(f64, (AblationRow, TrainedHierarchy))> = None;
+        for v in candidates {
+            self.note(&format!("the firmware's hierarchy: {} at {} neurons", v.name, v.neurons));
+            let net = train_hierarchy(demos, &scale.sizes, &v, seed, self.progress)?;
+            let (row, _) =
+                evaluate_variant(&v, &net.scm, &net.oa.esn, &net.gs.esn, &scale, &self.selection, self.progress)?;
+            round.push(row.clone());
+            keep_first_best(&mut best, row.score, (row, net));
+        }
+        let (_, (chosen, net)) =
+            best.ok_or_else(|| ToolError::Options("no construction for the firmware's hierarchy".into()))?;
+        self.note(&format!("the firmware's hierarchy on the reported seeds: {}", chosen.variant.name));
+        // Its rooms are the reported ones (step 9's): the reported seeds are `room-0` onwards.
+        let (row, room_runs) = evaluate_variant(
+            &chosen.variant,
+            &net.scm,
+            &net.oa.esn,
+            &net.gs.esn,
+            &scale,
+            &self.reported,
+            self.progress,
+        )?;
+        let dir = self.options.out.join(FIRMWARE_DIR);
+        std::fs::create_dir_all(&dir).map_err(|e| ToolError::io(&dir, e))?;
+        let blobs = self.write_blobs(FIRMWARE_DIR, [&net.oa.esn, &net.gs.esn, &net.scm.esn])?;
+        Ok(Firmware { round, row, room_runs, blobs })
+    }
+
+    /// Step 9: the seeded random rooms `room-0` onwards, as many as the reported seeds.
+    fn unseen_rooms(
+        &mut self,
+        c: &Contestants,
+        firmware: &Firmware,
+        oa_module: &Agent,
+        oa_teacher: &Agent,
+    ) -> Result<UnseenRooms, ToolError> {
+        self.note("unseen rooms");
+        let rooms = &self.reported;
+        let (noise, stop) = (PERTURBATION.sensor_noise, self.scale.reach_stop());
+        let room_reach = |agent: &Agent, label: &str| -> Result<RoomReach, ToolError> {
+            let runs = sweep_rooms(rooms, agent, noise, stop, self.progress, label)?;
+            Ok(RoomReach { summary: ReachSummary::of(&runs, stop), runs })
+        };
+        let alone = Stop::steps(self.scale.fig5_steps);
+        let unseen = UnseenRooms {
+            rooms: rooms.len(),
+            rc: room_reach(&c.rc, "unseen rooms: RC")?,
+            firmware: RoomReach { summary: firmware.row.rooms.clone(), runs: firmware.room_runs.clone() },
+            switch_teacher: room_reach(&c.switch_teacher, "unseen rooms: switch teacher")?,
+            vector: room_reach(&c.vector, "unseen rooms: vector")?,
+            oa_module: sweep_rooms(rooms, oa_module, noise, alone, self.progress, "unseen rooms: OA module")?,
+            oa_teacher: sweep_rooms(rooms, oa_teacher, noise, alone, self.progress, "unseen rooms: OA teacher")?,
+        };
+        let room0 = crate::record::room(0)?;
+        let title = "An unseen room (room-0): RC (gray) vs vector method (black)";
+        let room_noise = Perturbation { sensor_noise: noise, ..Perturbation::NONE };
+        self.plots.versus(&room0, &c.rc, &c.vector, &room_noise, stop, true, title, "unseen_room0")?;
+        Ok(unseen)
+    }
 }
 
 /// Runs the whole reproduction and writes its outputs; returns the results.
@@ -771,347 +944,62 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
             options.seeds
         )));
     }
-    let seed_list = seeds(0, options.seeds.max(20));
-    let selection_seeds = seeds(SELECTION_SEEDS_FROM, seed_list.len());
+    let reported = seeds(0, options.seeds.max(20));
+    let selection = seeds(SELECTION_SEEDS_FROM, reported.len());
     std::fs::create_dir_all(&options.out).map_err(|e| ToolError::io(&options.out, e))?;
-    let mut ctx = Ctx { out: &options.out, plots: Vec::new() };
-    let note = |s: &str| progress.note(s);
+    let plots = Plots { out: &options.out, written: Vec::new() };
+    let mut run = Reproduction { options, progress, scale, reported, selection, plots };
 
     // 1. Demonstrations and the first layer.
-    note(&format!("recording demonstrations ({} + {} steps)", sizes.oa_rows, sizes.gs_rows));
+    run.note(&format!("recording demonstrations ({} + {} steps)", sizes.oa_rows, sizes.gs_rows));
     let demos = record_demonstrations(&sizes, options.seed, progress)?;
-    note(&format!("training OA ({}) and GS ({})", sizes.oa_neurons, sizes.gs_neurons));
-    let (oa, gs) = train_first_layer(&demos, &sizes, Scheme::NormalF32, options.seed, progress)?;
+    run.note(&format!("training OA ({}) and GS ({})", sizes.oa_neurons, sizes.gs_neurons));
+    let (paper_oa, gs) = train_first_layer(&demos, &sizes, Scheme::NormalF32, options.seed, progress)?;
+    // 2. Fig. 5 (and the exploring OA recipe's module).
+    let (fig5, exploring_oa) = run.fig5(&demos, &paper_oa, &gs)?;
+    let modules = Modules { paper_oa, exploring_oa, gs };
     let mut training = vec![
-        TrainingSummary::of("oa", sizes.oa_neurons as usize, &oa.report),
-        TrainingSummary::of("gs", sizes.gs_neurons as usize, &gs.report),
+        TrainingSummary::of("oa", sizes.oa_neurons as usize, &modules.paper_oa.report),
+        TrainingSummary::of("gs", sizes.gs_neurons as usize, &modules.gs.report),
+        TrainingSummary::of("oa (exploring recipe)", sizes.oa_neurons as usize, &modules.exploring_oa.report),
     ];
-
-    // 2. Fig. 5.
-    note("Fig. 5a/5b");
-    let oa_test = arena("oa-test")?;
-    let starts = Perturbation { position_m: 0.45, heading_rad: std::f64::consts::PI, sensor_noise: 0.0 };
-    let fig5a_runs = |oa: &DynEsn| -> Result<Vec<Episode>, ToolError> {
-        let agent = module_agent(oa)?;
-        (0..4u64)
-            .map(|s| {
-                let p = if s == 0 { Perturbation::NONE } else { starts };
-                run_seeded(&oa_test, &agent, s, &p, Stop::steps(scale.fig5_steps))
-            })
-            .collect()
-    };
-    let fig5a_scene = |ctx: &mut Ctx<'_>, runs: &[Episode], title: &str, stem: &str| -> Result<(), ToolError> {
-        let mut scene = arena_scene(&oa_test, title);
-        let shades = [Shade::Black, Shade::Gray, Shade::Blue, Shade::Green];
-        for (i, e) in runs.iter().enumerate() {
-            scene.trajectories.push(trajectory(e, shades[i % 4], &format!("start {}", i + 1)));
-            scene.crosses.extend(collision_points(e));
-        }
-        ctx.scene(&scene, stem)
-    };
-    let runs = fig5a_runs(&oa.esn)?;
-    let fig5a: Vec<RunMetrics> = runs.iter().map(|e| RunMetrics::of(e, "learned OA")).collect();
-    let fig5a_touched = collisions_by_solid(&oa_test, &runs);
-    fig5a_scene(&mut ctx, &runs, "Fig. 5a: learned OA network, unseen room, 4000 steps from 4 starts", "fig5a_oa")?;
-    note("Fig. 5a with the exploring OA recipe (wall follower, action and y_prev noise, DAgger)");
-    let exploring = train_exploring_oa(
-        EXPLORING_OA_TEACHER,
-        &demos.exploring.oa,
-        &sizes,
-        Scheme::NormalF32,
-        options.seed,
-        progress,
-    )?;
-    let oa_of = |recipe: OaRecipe| match recipe {
-        OaRecipe::Paper => &oa.esn,
-        OaRecipe::Exploring => &exploring.esn,
-    };
-    training.push(TrainingSummary::of("oa (exploring recipe)", sizes.oa_neurons as usize, &exploring.report));
-    let runs = fig5a_runs(&exploring.esn)?;
-    let fig5a_exploring: Vec<RunMetrics> = runs.iter().map(|e| RunMetrics::of(e, EXPLORING_OA_LABEL)).collect();
-    let fig5a_exploring_touched = collisions_by_solid(&oa_test, &runs);
-    fig5a_scene(&mut ctx, &runs, "Fig. 5a, exploring OA recipe (wall-follower teacher)", "fig5a_oa_exploring")?;
-    let bar = progress.bar(FIG5A_RECIPE_SEEDS as u64, "Fig. 5a, exploring recipe over more seeds");
-    let fig5a_exploring_over_seeds =
-        map_ordered(&exploring_recipe_seeds(options.seed, FIG5A_RECIPE_SEEDS), &bar, |&s| {
-            let quiet = Progress::hidden();
-            let data = record_exploring_oa(EXPLORING_OA_TEACHER, &sizes, s, &quiet)?;
-            let module = train_exploring_oa(EXPLORING_OA_TEACHER, &data, &sizes, Scheme::NormalF32, s, &quiet)?;
-            Ok(RecipeSeedFig5a::of(s, &fig5a_runs(&module.esn)?))
-        })
-        .into_iter()
-        .collect::<Result<Vec<_>, ToolError>>()?;
-
-    let gs_test = arena("gs-test")?;
-    let fig5b_run =
-        run_seeded(&gs_test, &module_agent(&gs.esn)?, 0, &Perturbation::NONE, Stop::steps(scale.fig5_steps))?;
-    let fig5b = RunMetrics::of(&fig5b_run, "learned GS");
-    let mut scene = arena_scene(&gs_test, "Fig. 5b: learned GS network, target at 1 → 2 → 3 → 4");
-    scene.trajectories.push(trajectory(&fig5b_run, Shade::Black, "learned GS"));
-    ctx.scene(&scene, "fig5b_gs")?;
-
     // 3. The paper's protocol.
     let red = arena("hierarchy")?;
-    let period = red_period(&red).unwrap_or((0, u64::MAX));
-    note(&format!("S&CM by the paper's Fig. 7 protocol ({} neurons)", sizes.scm_neurons));
-    let paper_variant = ScmVariant::paper(sizes.scm_neurons);
-    let paper_scm = train_scm_variant(&demos, &oa.esn, &gs.esn, &paper_variant, options.seed, progress)?;
+    let (paper_scm, paper_agent, paper_protocol) = run.paper_protocol(&demos, &modules, &red)?;
     training.push(TrainingSummary {
         module: "scm (paper protocol)".into(),
         ..TrainingSummary::of_scm(&paper_scm, sizes.scm_neurons as usize)
     });
-    let paper_agent = hierarchy_agent(&oa.esn, &gs.esn, &paper_scm.esn, options.seed)?;
-    let paper_run = run_seeded(&red, &paper_agent, 0, &Perturbation::NONE, Stop::steps(scale.red_period_steps))?;
-    let paper_protocol = PhaseMetrics::of(&paper_run, period);
-    let mut scene = arena_scene(&red, "Fig. 8, paper's Fig. 7 protocol (fill 1, teacher speeds)");
-    scene.trajectories = behaviour_trajectories(&paper_run);
-    ctx.scene(&scene, "fig8_paper_protocol")?;
-
-    // 4. Ablation.
-    let variants = ablation_variants(scale.ablation_neurons, options.ablation);
-    let mut ablation = Vec::new();
-    for v in &variants {
-        note(&format!("ablation: {} ({})", v.name, v.describe()));
-        let layer_oa = oa_of(v.oa_recipe);
-        let scm = train_scm_variant(&demos, layer_oa, &gs.esn, v, options.seed, &Progress::hidden())?;
-        ablation.push(evaluate_variant(v, &scm, layer_oa, &gs.esn, &scale, &selection_seeds, progress)?.0);
-    }
-    // The ablation chooses how the S&CM is trained; the shipped hierarchy keeps the paper's size,
-    // all of the data and the paper's N(0, 1) weights, whichever of those variants scored best.
-    let construction = |v: &ScmVariant| ScmVariant {
-        name: String::new(),
-        neurons: sizes.scm_neurons,
-        data_fraction: 1.0,
-        q15: false,
-        ..v.clone()
-    };
-    // Named after the listed variant with this construction at the ablation's own size and data.
-    let shipped_name = |v: &ScmVariant| {
-        variants
-            .iter()
-            .find(|w| {
-                w.neurons == scale.ablation_neurons
-                    && w.data_fraction == 1.0
-                    && !w.q15
-                    && construction(w) == construction(v)
-            })
-            .map_or_else(|| v.name.clone(), |w| w.name.clone())
-    };
-    // Below the shipped size the ablation ranks the constructions but does not predict them, so
-    // the best few are rerun at the shipped size; at quick size its best row is already final.
-    let rerun = scale.ablation_neurons != sizes.scm_neurons;
-    let contenders =
-        finalists(ablation.iter().map(|r| (r.score, &r.variant)), if rerun { FINALISTS } else { 1 }, |v| ScmVariant {
-            name: shipped_name(v),
-            ..construction(v)
-        });
-    let mut final_round = Vec::new();
-    let mut shipped: Option<(f64, (ScmVariant, TrainedScm))> = None;
-    for v in contenders {
-        note(&format!("final round: {} at {} neurons", v.name, v.neurons));
-        let layer_oa = oa_of(v.oa_recipe);
-        let scm = train_scm_variant(&demos, layer_oa, &gs.esn, &v, options.seed, progress)?;
-        let score = if rerun {
-            let (row, _) = evaluate_variant(&v, &scm, layer_oa, &gs.esn, &scale, &selection_seeds, progress)?;
-            final_round.push(row.clone());
-            row.score
-        } else {
-            0.0
-        };
-        keep_first_best(&mut shipped, score, (v, scm));
-    }
-    let (default_variant, default_scm) = match shipped {
-        Some((_, shipped)) => shipped,
-        None => {
-            let v = ScmVariant { name: paper_variant.name.clone(), ..construction(&paper_variant) };
-            let scm = train_scm_variant(&demos, &oa.esn, &gs.esn, &v, options.seed, progress)?;
-            (v, scm)
-        }
-    };
-    note(&format!("default hierarchy: {} at {} neurons", default_variant.name, default_variant.neurons));
-    let shipped_oa = oa_of(default_variant.oa_recipe);
+    // 4. Ablation, final round, the default hierarchy.
+    let choice = run.choose_hierarchy(&demos, &modules)?;
     training.push(TrainingSummary {
         module: "scm (default)".into(),
-        ..TrainingSummary::of_scm(&default_scm, default_variant.neurons as usize)
+        ..TrainingSummary::of_scm(&choice.scm, choice.variant.neurons as usize)
     });
-    let rc = hierarchy_agent(shipped_oa, &gs.esn, &default_scm.esn, options.seed)?;
-    let mut blobs = Vec::new();
-    for (name, esn) in [("oa.blob", shipped_oa), ("gs.blob", &gs.esn), ("scm.blob", &default_scm.esn)] {
-        crate::atomic::write_bytes(&options.out.join(name), &esn.to_blob())?;
-        blobs.push(name.to_string());
-    }
-
+    let shipped_oa = modules.oa(choice.variant.oa_recipe);
+    let blobs = run.write_blobs("", [shipped_oa, &modules.gs.esn, &choice.scm.esn])?;
+    let contestants = Contestants {
+        rc: hierarchy_agent(shipped_oa, &modules.gs.esn, &choice.scm.esn, options.seed)?,
+        vector: vector_teachers(OaTeacher::default()),
+        vector_modules: vector_modules_agent(shipped_oa, &modules.gs.esn)?,
+        paper_protocol: paper_agent,
+        switch_teacher: teacher_switch(choice.variant.oa_recipe.teacher(), RedSwitchParams::DEFAULT),
+    };
     // 5. Fig. 8/9.
-    note("Fig. 8/9");
-    let fig8_run = run_seeded(&red, &rc, 0, &Perturbation::NONE, Stop::steps(scale.red_period_steps))?;
-    let fig8 = PhaseMetrics::of(&fig8_run, period);
-    let mut scene = arena_scene(&red, "Fig. 8: default hierarchy with a red period (black OA, gray GS)");
-    scene.trajectories = behaviour_trajectories(&fig8_run);
-    scene.crosses = collision_points(&fig8_run);
-    ctx.scene(&scene, "fig8_hierarchy")?;
-    ctx.series(
-        &fig9_series(&fig8_run, "Fig. 9: S&CM states (a) and coordinates (b); lines: red appears, caught, removed"),
-        "fig9_states",
-    )?;
-    let red_period_runs = |agent: &Agent, label: &str| {
-        let stop = Stop::steps(scale.red_period_steps);
-        sweep_map(&red, agent, &seed_list, &PERTURBATION, stop, progress, label, |e| PhaseMetrics::of(e, period))
-    };
-    let red_period_over_seeds = red_period_runs(&rc, "red period over seeds")?;
-    let switch_teacher = teacher_switch(default_variant.oa_recipe.teacher(), RedSwitchParams::DEFAULT);
-    let switch_teacher_red_period = red_period_runs(&switch_teacher, "red period: switch teacher")?;
-
+    let (fig8, red_period_over_seeds, switch_teacher_red_period) = run.red_periods(&red, &contestants)?;
     // 6. Table I.
-    note("Table I");
-    let stop = scale.reach_stop();
-    let vector = vector_teachers(OaTeacher::default());
-    let vector_mod = vector_modules_agent(shipped_oa, &gs.esn)?;
-    let s1 = arena("scenario1")?;
-    let s2 = arena("scenario2")?;
-    let runs = |a: &modrc_sim::Arena, agent: &Agent, label: &str| -> Result<Vec<RunMetrics>, ToolError> {
-        sweep(a, agent, &seed_list, &PERTURBATION, stop, progress, label)
-    };
-    let reach = |a: &modrc_sim::Arena, agent: &Agent, label: &str| -> Result<ReachSummary, ToolError> {
-        Ok(ReachSummary::of(&runs(a, agent, label)?, stop))
-    };
-    let rc_s1 = runs(&s1, &rc, "Table I: RC, scenario 1")?;
-    let rc_s2 = runs(&s2, &rc, "Table I: RC, scenario 2")?;
-    let vector_s1 = runs(&s1, &vector, "Table I: vector, scenario 1")?;
-    let vector_s2 = runs(&s2, &vector, "Table I: vector, scenario 2")?;
-    let table1 = Table1 {
-        rc_s1: ReachSummary::of(&rc_s1, stop),
-        rc_s2: ReachSummary::of(&rc_s2, stop),
-        vector_s1: ReachSummary::of(&vector_s1, stop),
-        vector_s2: ReachSummary::of(&vector_s2, stop),
-        vector_modules_s1: reach(&s1, &vector_mod, "Table I: vector (modules), s1")?,
-        vector_modules_s2: reach(&s2, &vector_mod, "Table I: vector (modules), s2")?,
-        paper_protocol_s1: reach(&s1, &paper_agent, "Table I: paper protocol, s1")?,
-        paper_protocol_s2: reach(&s2, &paper_agent, "Table I: paper protocol, s2")?,
-        switch_teacher_s1: reach(&s1, &switch_teacher, "Table I: switch teacher, s1")?,
-        switch_teacher_s2: reach(&s2, &switch_teacher, "Table I: switch teacher, s2")?,
-        vector_vs_rc_s1: paired_times(&vector_s1, &rc_s1)?,
-        vector_vs_rc_s2: paired_times(&vector_s2, &rc_s2)?,
-    };
-    let scenario1_placements = SCENARIO1_PLACEMENTS
-        .iter()
-        .map(|&[x, y]| {
-            let at = Vec2::new(x, y);
-            let moved = s1
-                .with_target_at(at)
-                .ok_or_else(|| ToolError::Simulation("scenario1 must hold exactly one target".into()))?;
-            let label = |who: &str| format!("scenario 1, object at ({x}, {y}): {who}");
-            let rc_runs = runs(&moved, &rc, &label("RC"))?;
-            let vector_runs = runs(&moved, &vector, &label("vector"))?;
-            Ok(Scenario1Placement {
-                object_m: [x, y],
-                bearing_deg: bearing_deg(s1.start, at),
-                rc: ReachSummary::of(&rc_runs, stop),
-                vector: ReachSummary::of(&vector_runs, stop),
-                switch_teacher: reach(&moved, &switch_teacher, &label("switch teacher"))?,
-                vector_vs_rc: paired_times(&vector_runs, &rc_runs)?,
-            })
-        })
-        .collect::<Result<Vec<_>, ToolError>>()?;
-    for (a, name, title) in [
-        (&s1, "fig10a_scenario1", "Fig. 10a, scenario 1: RC (gray) vs vector method (black)"),
-        (&s2, "fig10a_scenario2", "Fig. 10a, scenario 2 (obstacle A): RC (gray) vs vector method (black)"),
-    ] {
-        let mut scene = arena_scene(a, title);
-        let e_rc = run_seeded(a, &rc, 0, &Perturbation::NONE, stop)?;
-        let e_v = run_seeded(a, &vector, 0, &Perturbation::NONE, stop)?;
-        scene.trajectories.push(trajectory(&e_v, Shade::Black, "vector method"));
-        scene.trajectories.push(trajectory(&e_rc, Shade::Gray, "RC hierarchy"));
-        ctx.scene(&scene, name)?;
-    }
-
+    let (table1, scenario1_placements) = run.table_1(&contestants)?;
     // 7. Fig. 10b.
-    note("Fig. 10b");
-    let risky_arena = arena("risky")?;
-    let risky_stop = Stop::steps(scale.risky_steps);
-    let risky = Risky {
-        rc: sweep(&risky_arena, &rc, &seed_list, &PERTURBATION, risky_stop, progress, "risky: RC")?,
-        vector: sweep(&risky_arena, &vector, &seed_list, &PERTURBATION, risky_stop, progress, "risky: vector")?,
-        vector_modules: sweep(
-            &risky_arena,
-            &vector_mod,
-            &seed_list,
-            &PERTURBATION,
-            risky_stop,
-            progress,
-            "risky: vector (modules)",
-        )?,
-    };
-    let mut scene = arena_scene(&risky_arena, "Fig. 10b: risky configuration, RC (gray) vs vector method (black)");
-    let e_rc = run_seeded(&risky_arena, &rc, 0, &Perturbation::NONE, risky_stop)?;
-    let e_v = run_seeded(&risky_arena, &vector, 0, &Perturbation::NONE, risky_stop)?;
-    scene.trajectories.push(trajectory(&e_v, Shade::Black, "vector method"));
-    scene.trajectories.push(trajectory(&e_rc, Shade::Gray, "RC hierarchy"));
-    ctx.scene(&scene, "fig10b_risky")?;
-
-    // 8. The firmware's hierarchy: the best constructions again, with uniform Q15 weights.
-    let ranked = if final_round.is_empty() { &ablation } else { &final_round };
-    let candidates = finalists(ranked.iter().map(|r| (r.score, &r.variant)), FIRMWARE_CANDIDATES, |v| ScmVariant {
-        name: format!("{} (uniform Q15)", shipped_name(v)),
-        q15: true,
-        ..construction(v)
-    });
-    let mut firmware_round = Vec::new();
-    let mut firmware: Option<(f64, (AblationRow, TrainedHierarchy))> = None;
-    for v in candidates {
-        note(&format!("the firmware's hierarchy: {} at {} neurons", v.name, v.neurons));
-        let net = train_hierarchy(&demos, &sizes, &v, options.seed, progress)?;
-        let (row, _) = evaluate_variant(&v, &net.scm, &net.oa.esn, &net.gs.esn, &scale, &selection_seeds, progress)?;
-        firmware_round.push(row.clone());
-        keep_first_best(&mut firmware, row.score, (row, net));
-    }
-    let (_, (chosen, net)) =
-        firmware.ok_or_else(|| ToolError::Options("no construction for the firmware's hierarchy".into()))?;
-    note(&format!("the firmware's hierarchy on the reported seeds: {}", chosen.variant.name));
-    // Its rooms are the reported ones (step 9's): `seed_list` is `room-0` onwards.
-    let (firmware, firmware_room_runs) =
-        evaluate_variant(&chosen.variant, &net.scm, &net.oa.esn, &net.gs.esn, &scale, &seed_list, progress)?;
-    std::fs::create_dir_all(options.out.join(FIRMWARE_DIR))
-        .map_err(|e| ToolError::io(options.out.join(FIRMWARE_DIR), e))?;
-    let mut firmware_blobs = Vec::new();
-    for (name, esn) in [("oa.blob", &net.oa.esn), ("gs.blob", &net.gs.esn), ("scm.blob", &net.scm.esn)] {
-        let file = format!("{FIRMWARE_DIR}/{name}");
-        crate::atomic::write_bytes(&options.out.join(&file), &esn.to_blob())?;
-        firmware_blobs.push(file);
-    }
-
+    let risky = run.fig10b(&contestants)?;
+    // 8. The firmware's hierarchy.
+    let firmware = run.firmware(&demos, &choice)?;
     // 9. Unseen rooms.
-    note("unseen rooms");
-    // `room-0` onwards, as many as seeds: the firmware's evaluation above ran the same rooms.
-    let rooms = &seed_list;
-    let noise = PERTURBATION.sensor_noise;
-    let room_reach = |agent: &Agent, label: &str| -> Result<RoomReach, ToolError> {
-        let runs = sweep_rooms(rooms, agent, noise, stop, progress, label)?;
-        Ok(RoomReach { summary: ReachSummary::of(&runs, stop), runs })
-    };
-    let oa_alone =
-        |agent: &Agent, label: &str| sweep_rooms(rooms, agent, noise, Stop::steps(scale.fig5_steps), progress, label);
-    let unseen_rooms = UnseenRooms {
-        rooms: rooms.len(),
-        rc: room_reach(&rc, "unseen rooms: RC")?,
-        firmware: RoomReach { summary: firmware.rooms.clone(), runs: firmware_room_runs },
-        switch_teacher: room_reach(&switch_teacher, "unseen rooms: switch teacher")?,
-        vector: room_reach(&vector, "unseen rooms: vector")?,
-        oa_module: oa_alone(&module_agent(shipped_oa)?, "unseen rooms: OA module")?,
-        oa_teacher: oa_alone(&teacher_oa(default_variant.oa_recipe.teacher()), "unseen rooms: OA teacher")?,
-    };
-    let room0 = crate::record::room(0)?;
-    let mut scene = arena_scene(&room0, "An unseen room (room-0): RC (gray) vs vector method (black)");
-    let room_noise = Perturbation { sensor_noise: noise, ..Perturbation::NONE };
-    let e_rc = run_seeded(&room0, &rc, 0, &room_noise, stop)?;
-    let e_v = run_seeded(&room0, &vector, 0, &room_noise, stop)?;
-    scene.trajectories.push(trajectory(&e_v, Shade::Black, "vector method"));
-    scene.trajectories.push(trajectory(&e_rc, Shade::Gray, "RC hierarchy"));
-    scene.crosses.extend(collision_points(&e_rc));
-    ctx.scene(&scene, "unseen_room0")?;
+    let oa_teacher = teacher_oa(choice.variant.oa_recipe.teacher());
+    let unseen_rooms = run.unseen_rooms(&contestants, &firmware, &module_agent(shipped_oa)?, &oa_teacher)?;
 
     let results = Results {
         quick: options.quick,
-        seeds: seed_list.len(),
+        seeds: run.reported.len(),
         selection_seeds_from: SELECTION_SEEDS_FROM,
         scale,
         perturbation: PerturbationJson {
@@ -1120,18 +1008,18 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
             sensor_noise: PERTURBATION.sensor_noise,
         },
         training,
-        fig5a,
-        fig5a_exploring,
-        fig5a_touched,
-        fig5a_exploring_touched,
-        fig5a_exploring_over_seeds,
-        fig5a_thin_boards: thin_boards(&oa_test),
-        fig5b,
+        fig5a: fig5.fig5a,
+        fig5a_exploring: fig5.fig5a_exploring,
+        fig5a_touched: fig5.fig5a_touched,
+        fig5a_exploring_touched: fig5.fig5a_exploring_touched,
+        fig5a_exploring_over_seeds: fig5.fig5a_exploring_over_seeds,
+        fig5a_thin_boards: thin_boards(&arena("oa-test")?),
+        fig5b: fig5.fig5b,
         paper_protocol,
         ablation_list: options.ablation,
-        ablation,
-        final_round,
-        default_variant,
+        ablation: choice.ablation,
+        final_round: choice.final_round,
+        default_variant: choice.variant,
         fig8,
         red_period_over_seeds,
         switch_teacher_red_period,
@@ -1139,11 +1027,11 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
         scenario1_placements,
         risky,
         unseen_rooms,
-        plots: ctx.plots.clone(),
+        plots: run.plots.written,
         blobs,
-        firmware_round,
-        firmware,
-        firmware_blobs,
+        firmware_round: firmware.round,
+        firmware: firmware.row,
+        firmware_blobs: firmware.blobs,
         wall_clock_s: started.elapsed().as_secs_f64(),
     };
     write_json(&options.out.join("results.json"), &results)
@@ -1188,61 +1076,6 @@ mod tests {
     }
 
     #[test]
-    fn the_full_ablation_covers_every_choice_the_issue_names_and_contains_the_short_list() {
-        let short = ablation_variants(300, Ablation::Short);
-        let full = ablation_variants(300, Ablation::Full);
-        assert!(short.iter().all(|v| full.contains(v)), "the short list is part of the full one");
-        let paper = ScmVariant::paper(300);
-        assert_eq!(full[0], paper);
-        let differs = |f: &dyn Fn(&ScmVariant) -> bool| full.iter().any(f);
-        assert!(differs(&|v| v.fill != paper.fill));
-        assert!(differs(&|v| v.speeds_from_modules != paper.speeds_from_modules));
-        assert!(differs(&|v| v.feedback_noise != paper.feedback_noise));
-        assert!(differs(&|v| v.input_noise != paper.input_noise));
-        assert!(differs(&|v| v.direct_inputs != paper.direct_inputs));
-        assert!(differs(&|v| v.neurons != paper.neurons));
-        assert!(differs(&|v| v.data_fraction != paper.data_fraction));
-        assert!(differs(&|v| v.q15 != paper.q15));
-        assert!(differs(&|v| v.oa_recipe != paper.oa_recipe));
-        assert!(differs(&|v| v.dagger_rounds != paper.dagger_rounds));
-        let mut names: Vec<_> = full.iter().map(|v| v.name.as_str()).collect();
-        names.sort_unstable();
-        names.dedup();
-        assert_eq!(names.len(), full.len(), "variant names are unique");
-    }
-
-    #[test]
-    fn the_final_round_takes_the_best_distinct_constructions_first_of_equals_first() {
-        let full = ablation_variants(300, Ablation::Full);
-        // A size or data-length variant ships as the construction it varies.
-        let shipped = |v: &ScmVariant| ScmVariant {
-            name: String::new(),
-            neurons: 1200,
-            data_fraction: 1.0,
-            q15: false,
-            ..v.clone()
-        };
-        let score = |name: &str| match name {
-            "red-gated best, half the data" => 3.0,
-            "red-gated, fill 0, module speeds, y_prev noise 0.1" => 3.0,
-            DEMONSTRATED => 2.0,
-            EXPLORING_DEMONSTRATED => 2.0,
-            _ => 1.0,
-        };
-        let pick = |count| finalists(full.iter().map(|v| (score(&v.name), v)), count, shipped);
-        let by_name = |name: &str| shipped(full.iter().find(|v| v.name == name).unwrap());
-        let chosen = pick(3);
-        assert_eq!(chosen.len(), 3);
-        // Half the data and the red-gated best share one shipped construction: it runs once.
-        assert_eq!(chosen[0], by_name("red-gated, fill 0, module speeds, y_prev noise 0.1"));
-        assert_eq!(chosen[1], by_name(DEMONSTRATED), "of equal scores the first listed");
-        assert_eq!(chosen[2], by_name(EXPLORING_DEMONSTRATED));
-        assert_eq!(pick(1), chosen[..1]);
-        assert!(pick(0).is_empty());
-        assert!(chosen.iter().all(|v| v.neurons == 1200 && v.data_fraction == 1.0 && !v.q15));
-    }
-
-    #[test]
     fn more_seeds_than_the_selection_runs_leave_free_is_an_error_before_anything_is_written() {
         let out = std::env::temp_dir().join(format!("modrc-too-many-seeds-{}", std::process::id()));
         let options =
@@ -1250,14 +1083,5 @@ mod tests {
         let err = reproduce(&options, &Progress::hidden()).expect_err("too many seeds");
         assert!(matches!(err, ToolError::Options(_)), "{err}");
         assert!(!out.exists(), "nothing written");
-    }
-
-    #[test]
-    fn the_kept_best_is_the_first_of_the_highest_scores() {
-        let mut best = None;
-        for (score, name) in [(1.0, "a"), (3.0, "b"), (2.0, "c"), (3.0, "d")] {
-            keep_first_best(&mut best, score, name);
-        }
-        assert_eq!(best, Some((3.0, "b")));
     }
 }
