@@ -325,6 +325,72 @@ pub fn evaluate_variant(
 mod tests {
     use super::*;
 
+    fn reach(successes: usize, time_s: f64, stalled_runs: usize) -> ReachSummary {
+        let times = vec![time_s; successes];
+        ReachSummary {
+            success: SuccessRate { successes, trials: 20 },
+            time_s: Summary::of(times.iter().copied()),
+            distance_m: Summary::of(times.iter().map(|t| t / 30.0)),
+            collisions: Summary::of([0.0; 20]),
+            stalled_runs,
+            limit_s: 640.0,
+        }
+    }
+
+    /// A row that catches in every red period, reaches both scenarios in 30 s and 60 s and every
+    /// room, never collides, stalls or stops moving.
+    fn flawless() -> AblationRow {
+        let all = SuccessRate { successes: 20, trials: 20 };
+        AblationRow {
+            variant: ScmVariant::paper(100),
+            training: TrainingSummary {
+                module: "scm".into(),
+                neurons: 100,
+                nrmse_train: 0.1,
+                nrmse_validation: 0.1,
+                nrmse_free_run: 0.1,
+                ridge: 1e-6,
+                speed_inputs_nrmse: None,
+                degenerate: None,
+            },
+            catches: Summary::of([1.0; 20]),
+            caught: all,
+            steps_to_first_catch: Summary::of([100.0; 20]),
+            collisions: Summary::of([0.0; 60]),
+            stalled_runs: 0,
+            spinning_steps: Summary::of([0.0; 20]),
+            keeps_moving: all,
+            gs_fraction_during: Summary::of([0.5; 20]),
+            gs_fraction_before: Summary::of([0.0; 20]),
+            scenario1: reach(20, 30.0, 0),
+            scenario2: reach(20, 60.0, 0),
+            risky: reach(20, 50.0, 0),
+            rooms: reach(20, 40.0, 0),
+            score: 0.0,
+        }
+    }
+
+    #[test]
+    fn the_score_adds_each_success_rate_and_takes_off_collisions_stalls_and_time() {
+        let close = |a: f64, b: f64| (a - b).abs() < 1e-12;
+        let best = score(&flawless());
+        assert!(close(best, 5.0 - 0.1 * 90.0 / 2000.0), "{best}");
+        let with = |f: &dyn Fn(&mut AblationRow)| {
+            let mut row = flawless();
+            f(&mut row);
+            best - score(&row)
+        };
+        assert!(close(with(&|r| r.caught.successes = 15), 0.25), "a quarter of the red periods missed");
+        assert!(close(with(&|r| r.collisions = Summary::of([0.4; 60])), 0.2), "half the collisions per run");
+        assert!(close(with(&|r| r.stalled_runs = 6), 0.1), "a stall over the 60 scored runs");
+        assert!(close(with(&|r| r.risky.stalled_runs = 5), 0.25), "risky stalls count, risky catches do not");
+        assert!(close(with(&|r| r.risky.success.successes = 0), 0.0));
+        assert!(close(with(&|r| r.rooms = reach(10, 40.0, 4)), 0.5 + 0.2), "rooms missed and stalled in");
+        let missed = with(&|r| r.scenario2 = reach(0, f64::NAN, 0));
+        assert!(close(missed, 1.0 + 0.1 * (1030.0 - 90.0) / 2000.0), "no run reached: {missed}");
+        assert!(with(&|r| r.scenario1 = reach(20, 40.0, 0)) > 0.0, "slower is worse");
+    }
+
     #[test]
     fn the_full_ablation_covers_every_choice_the_issue_names_and_contains_the_short_list() {
         let short = ablation_variants(300, Ablation::Short);

@@ -451,31 +451,6 @@ impl Plots<'_> {
         Ok(())
     }
 
-    /// One run of the vector method (black) and one of `rc` (gray) from the unperturbed start,
-    /// or with `perturbation`'s sensor noise, on `arena`'s plan.
-    #[allow(clippy::too_many_arguments)]
-    fn versus(
-        &mut self,
-        arena: &modrc_sim::Arena,
-        rc: &Agent,
-        vector: &Agent,
-        perturbation: &Perturbation,
-        stop: Stop,
-        collisions: bool,
-        title: &str,
-        name: &str,
-    ) -> Result<(), ToolError> {
-        let mut scene = arena_scene(arena, title);
-        let e_rc = run_seeded(arena, rc, 0, perturbation, stop)?;
-        let e_v = run_seeded(arena, vector, 0, perturbation, stop)?;
-        scene.trajectories.push(trajectory(&e_v, Shade::Black, "vector method"));
-        scene.trajectories.push(trajectory(&e_rc, Shade::Gray, "RC hierarchy"));
-        if collisions {
-            scene.crosses.extend(collision_points(&e_rc));
-        }
-        self.scene(&scene, name)
-    }
-
     fn push(&mut self, p: &Path) {
         let rel = p.strip_prefix(self.out).unwrap_or(p);
         self.written.push(rel.to_string_lossy().into_owned());
@@ -546,6 +521,23 @@ struct Contestants {
     paper_protocol: Agent,
     /// The switch teacher over the default's OA teacher (the demonstrator).
     switch_teacher: Agent,
+}
+
+/// `arena`'s plan with one run of the vector method (black) and one of the RC method (gray),
+/// seed 0 with `perturbation`, to `stop`; and the RC method's run.
+fn versus_scene(
+    arena: &modrc_sim::Arena,
+    c: &Contestants,
+    perturbation: &Perturbation,
+    stop: Stop,
+    title: &str,
+) -> Result<(crate::plot::Scene, Episode), ToolError> {
+    let mut scene = arena_scene(arena, title);
+    let rc = run_seeded(arena, &c.rc, 0, perturbation, stop)?;
+    let vector = run_seeded(arena, &c.vector, 0, perturbation, stop)?;
+    scene.trajectories.push(trajectory(&vector, Shade::Black, "vector method"));
+    scene.trajectories.push(trajectory(&rc, Shade::Gray, "RC hierarchy"));
+    Ok((scene, rc))
 }
 
 /// The firmware's round and its chosen hierarchy.
@@ -840,7 +832,7 @@ impl Reproduction<'_> {
             (&s1, "fig10a_scenario1", "Fig. 10a, scenario 1: RC (gray) vs vector method (black)"),
             (&s2, "fig10a_scenario2", "Fig. 10a, scenario 2 (obstacle A): RC (gray) vs vector method (black)"),
         ] {
-            self.plots.versus(a, &c.rc, &c.vector, &Perturbation::NONE, stop, false, title, name)?;
+            self.plots.scene(&versus_scene(a, c, &Perturbation::NONE, stop, title)?.0, name)?;
         }
         Ok((table1, placements))
     }
@@ -856,7 +848,7 @@ impl Reproduction<'_> {
             vector_modules: self.sweep(&risky_arena, &c.vector_modules, stop, "risky: vector (modules)")?,
         };
         let title = "Fig. 10b: risky configuration, RC (gray) vs vector method (black)";
-        self.plots.versus(&risky_arena, &c.rc, &c.vector, &Perturbation::NONE, stop, false, title, "fig10b_risky")?;
+        self.plots.scene(&versus_scene(&risky_arena, c, &Perturbation::NONE, stop, title)?.0, "fig10b_risky")?;
         Ok(risky)
     }
 
@@ -928,7 +920,9 @@ impl Reproduction<'_> {
         let room0 = crate::record::room(0)?;
         let title = "An unseen room (room-0): RC (gray) vs vector method (black)";
         let room_noise = Perturbation { sensor_noise: noise, ..Perturbation::NONE };
-        self.plots.versus(&room0, &c.rc, &c.vector, &room_noise, stop, true, title, "unseen_room0")?;
+        let (mut scene, rc_run) = versus_scene(&room0, c, &room_noise, stop, title)?;
+        scene.crosses.extend(collision_points(&rc_run));
+        self.plots.scene(&scene, "unseen_room0")?;
         Ok(unseen)
     }
 }
