@@ -652,8 +652,10 @@ fn scenario1_placements(md: &mut Markdown, r: &Results) {
     md.paragraph(&placements_verdict(rows));
 }
 
-/// How many placements each method wins, by [`faster`] on mean times; a method that reaches the
-/// object in fewer runs does not win.
+/// How many placements each method wins, counted two ways: by [`faster`] on mean times, and
+/// beyond chance by the paired interval ([`faster_beyond_chance`], [`slower_beyond_chance`]). A
+/// method that reaches the object in fewer runs wins neither way. The paper's shape holds if the
+/// vector method wins more placements by the mean; the verdict says whether seed by seed too.
 fn placements_verdict(rows: &[Scenario1Placement]) -> String {
     let as_often = |a: &ReachSummary, b: &ReachSummary| a.success.successes >= b.success.successes;
     let by_tenth = |a: &ReachSummary, b: &ReachSummary| as_often(a, b) && faster(a.time_s.mean, b.time_s.mean);
@@ -662,20 +664,16 @@ fn placements_verdict(rows: &[Scenario1Placement]) -> String {
     let vector_beyond =
         rows.iter().filter(|p| as_often(&p.vector, &p.rc) && faster_beyond_chance(&p.vector_vs_rc)).count();
     let rc_beyond = rows.iter().filter(|p| as_often(&p.rc, &p.vector) && slower_beyond_chance(&p.vector_vs_rc)).count();
+    let holds = "so the paper's shape — the vector method the faster where nothing stands in between — holds over \
+                 the room";
     let shape = match (vector > rc, vector_beyond > rc_beyond) {
-        (true, true) => {
-            "so the paper's shape — the vector method the faster where nothing stands in between — holds over \
-                         the room by both counts"
-        }
-        (true, false) => {
-            "so the paper's shape — the vector method the faster where nothing stands in between — holds over \
-                          the room by the mean, though not seed by seed"
-        }
-        (false, _) => "**differs from the paper**: over the room the vector method is not the faster",
+        (true, true) => format!("{holds} by both counts"),
+        (true, false) => format!("{holds} by the mean, though not seed by seed"),
+        (false, _) => "**differs from the paper**: over the room the vector method is not the faster".to_owned(),
     };
     format!(
         "The vector method is faster (by a tenth or more) in {vector} of the {} placements and the RC method in {rc}. \
-         Seed by seed, faster beyond chance (the paired 95 % interval wholly on one side of 0, reaching the object as \
+         Seed by seed, faster beyond chance (the paired 95% interval wholly on one side of 0, reaching the object as \
          often): the vector method in {vector_beyond} and the RC method in {rc_beyond}; {shape}.",
         rows.len()
     )
@@ -688,20 +686,20 @@ fn faster(a: f64, b: f64) -> bool {
 }
 
 /// Whether the vector method (`a` of `paired`) is the faster beyond chance: its time minus the RC
-/// method's, on the seeds both reach the target, has a 95 % confidence interval wholly below 0.
+/// method's, on the seeds both reach the target, has a 95% confidence interval wholly below 0.
 /// (The caller checks that it reaches the target as often.)
 fn faster_beyond_chance(paired: &PairedTimes) -> bool {
     paired.difference_ci95_s[1] < 0.0
 }
 
 /// Whether the RC method (`b` of `paired`) is the faster beyond chance: the vector method's time
-/// minus the RC method's has a 95 % confidence interval wholly above 0.
+/// minus the RC method's has a 95% confidence interval wholly above 0.
 fn slower_beyond_chance(paired: &PairedTimes) -> bool {
     paired.difference_ci95_s[0] > 0.0
 }
 
 /// `k / m (p = …); mean s [low, high]`: on how many seeds the vector and the RC method are the
-/// faster, and the vector method's time minus the RC method's with its 95 % interval.
+/// faster, and the vector method's time minus the RC method's with its 95% interval.
 fn paired_cell(paired: &PairedTimes) -> String {
     let [low, high] = paired.difference_ci95_s;
     let ci = if low.is_nan() {

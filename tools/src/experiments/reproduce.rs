@@ -569,11 +569,12 @@ struct Reproduction<'a> {
 }
 
 impl Reproduction<'_> {
+    /// A line on the progress display.
     fn note(&self, s: &str) {
         self.progress.note(s);
     }
 
-    /// `runs` of `agent` for the reported seeds, perturbed, to `stop`.
+    /// The runs of `agent` on the reported seeds, perturbed by [`PERTURBATION`], to `stop`.
     fn sweep(
         &self,
         arena: &modrc_sim::Arena,
