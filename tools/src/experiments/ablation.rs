@@ -325,18 +325,6 @@ pub fn evaluate_variant(
 mod tests {
     use super::*;
 
-    fn reach(successes: usize, time_s: f64, stalled_runs: usize) -> ReachSummary {
-        let times = vec![time_s; successes];
-        ReachSummary {
-            success: SuccessRate { successes, trials: 20 },
-            time_s: Summary::of(times.iter().copied()),
-            distance_m: Summary::of(times.iter().map(|t| t / 30.0)),
-            collisions: Summary::of([0.0; 20]),
-            stalled_runs,
-            limit_s: 640.0,
-        }
-    }
-
     /// A row that catches in every red period, reaches both scenarios in 30 s and 60 s and every
     /// room, never collides, stalls or stops moving.
     fn flawless() -> AblationRow {
@@ -362,10 +350,10 @@ mod tests {
             keeps_moving: all,
             gs_fraction_during: Summary::of([0.5; 20]),
             gs_fraction_before: Summary::of([0.0; 20]),
-            scenario1: reach(20, 30.0, 0),
-            scenario2: reach(20, 60.0, 0),
-            risky: reach(20, 50.0, 0),
-            rooms: reach(20, 40.0, 0),
+            scenario1: ReachSummary::uniform(20, 30.0, 0),
+            scenario2: ReachSummary::uniform(20, 60.0, 0),
+            risky: ReachSummary::uniform(20, 50.0, 0),
+            rooms: ReachSummary::uniform(20, 40.0, 0),
             score: 0.0,
         }
     }
@@ -385,10 +373,13 @@ mod tests {
         assert!(close(with(&|r| r.stalled_runs = 6), 0.1), "a stall over the 60 scored runs");
         assert!(close(with(&|r| r.risky.stalled_runs = 5), 0.25), "risky stalls count, risky catches do not");
         assert!(close(with(&|r| r.risky.success.successes = 0), 0.0));
-        assert!(close(with(&|r| r.rooms = reach(10, 40.0, 4)), 0.5 + 0.2), "rooms missed and stalled in");
-        let missed = with(&|r| r.scenario2 = reach(0, f64::NAN, 0));
+        assert!(
+            close(with(&|r| r.rooms = ReachSummary::uniform(10, 40.0, 4)), 0.5 + 0.2),
+            "rooms missed and stalled in"
+        );
+        let missed = with(&|r| r.scenario2 = ReachSummary::uniform(0, f64::NAN, 0));
         assert!(close(missed, 1.0 + 0.1 * (1030.0 - 90.0) / 2000.0), "no run reached: {missed}");
-        assert!(with(&|r| r.scenario1 = reach(20, 40.0, 0)) > 0.0, "slower is worse");
+        assert!(with(&|r| r.scenario1 = ReachSummary::uniform(20, 40.0, 0)) > 0.0, "slower is worse");
     }
 
     #[test]

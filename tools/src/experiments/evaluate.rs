@@ -119,6 +119,23 @@ impl ReachSummary {
     }
 }
 
+#[cfg(test)]
+impl ReachSummary {
+    /// For tests: `successes` of 20 runs, each reaching the object in `time_s` over `time_s / 30`
+    /// metres, none colliding, `stalled_runs` of them with a stall, a limit of 640 s.
+    pub(crate) fn uniform(successes: usize, time_s: f64, stalled_runs: usize) -> Self {
+        let times = vec![time_s; successes];
+        Self {
+            success: SuccessRate { successes, trials: 20 },
+            time_s: Summary::of(times.iter().copied()),
+            distance_m: Summary::of(times.iter().map(|t| t / 30.0)),
+            collisions: Summary::of([0.0; 20]),
+            stalled_runs,
+            limit_s: 640.0,
+        }
+    }
+}
+
 /// `a`'s and `b`'s times to the first catch compared seed by seed ([`PairedTimes`]); both must
 /// have run the same seeds in the same order, as [`sweep`] returns them.
 pub fn paired_times(a: &[RunMetrics], b: &[RunMetrics]) -> Result<PairedTimes, ToolError> {

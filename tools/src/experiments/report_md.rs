@@ -847,16 +847,7 @@ mod tests {
     }
 
     fn reach(successes: usize, time_s: f64) -> ReachSummary {
-        use crate::experiments::stats::{SuccessRate, Summary};
-        let times = vec![time_s; successes];
-        ReachSummary {
-            success: SuccessRate { successes, trials: 20 },
-            time_s: Summary::of(times.iter().copied()),
-            distance_m: Summary::of(times.iter().map(|t| t / 30.0)),
-            collisions: Summary::of([0.0; 20]),
-            stalled_runs: 0,
-            limit_s: 640.0,
-        }
+        ReachSummary::uniform(successes, time_s, 0)
     }
 
     fn placement(rc: ReachSummary, vector: ReachSummary) -> Scenario1Placement {
