@@ -695,18 +695,35 @@ impl Reproduction<'_> {
             .map_or_else(|| v.name.clone(), |w| w.name.clone())
     }
 
+    /// Runs `train_and_score` on every variant in parallel, behind one progress bar, and returns
+    /// the results in the variants' order. Each variant's training and runs are deterministic on
+    /// their own, so the bits do not depend on the schedule; running two at a time keeps both cores
+    /// busy while a DAgger round drives its one robot.
+    fn for_each_variant<T: Send>(
+        &self,
+        label: &str,
+        variants: &[ScmVariant],
+        train_and_score: impl Fn(&ScmVariant) -> Result<T, ToolError> + Sync + Send,
+    ) -> Result<Vec<T>, ToolError> {
+        for v in variants {
+            self.note(&format!("{label}: {} at {} neurons ({})", v.name, v.neurons, v.describe()));
+        }
+        let bar = self.progress.bar(variants.len() as u64, label);
+        map_ordered(variants, &bar, train_and_score).into_iter().collect()
+    }
+
     /// Step 4: the ablation on the selection seeds, the final round at the shipped size when the
     /// ablation ran below it, and the construction that ships (of equal scores the first).
     fn choose_hierarchy(&mut self, demos: &Demonstrations, modules: &Modules) -> Result<Choice, ToolError> {
-        let (scale, seed, gs) = (self.scale, self.options.seed, &modules.gs.esn);
+        let (scale, seed, gs, selection) = (self.scale, self.options.seed, &modules.gs.esn, &self.selection);
+        let quiet = Progress::hidden();
         let variants = ablation_variants(scale.ablation_neurons, self.options.ablation);
-        let mut ablation = Vec::new();
-        for v in &variants {
-            self.note(&format!("ablation: {} ({})", v.name, v.describe()));
+        let trained = self.for_each_variant("ablation", &variants, |v| {
             let oa = modules.oa(v.oa_recipe);
-            let scm = train_scm_variant(demos, oa, gs, v, seed, &Progress::hidden())?;
-            ablation.push(evaluate_variant(v, &scm, oa, gs, &scale, &self.selection, self.progress)?.0);
-        }
+            let scm = train_scm_variant(demos, oa, gs, v, seed, &quiet)?;
+            Ok((evaluate_variant(v, &scm, oa, gs, &scale, selection, &quiet)?.0, scm))
+        })?;
+        let (ablation, ablation_scms): (Vec<AblationRow>, Vec<TrainedScm>) = trained.into_iter().unzip();
         // Below the shipped size the ablation ranks the constructions but does not predict them, so
         // the best few are rerun at the shipped size; at quick size its best row is already final.
         let rerun = scale.ablation_neurons != scale.sizes.scm_neurons;
@@ -714,19 +731,22 @@ impl Reproduction<'_> {
             finalists(ablation.iter().map(|r| (r.score, &r.variant)), if rerun { FINALISTS } else { 1 }, |v| {
                 ScmVariant { name: self.shipped_name(&variants, v), ..shipped_construction(v, &scale.sizes) }
             });
+        let unnamed = |v: &ScmVariant| ScmVariant { name: String::new(), ..v.clone() };
+        let finals = self.for_each_variant("final round", &contenders, |v| {
+            let oa = modules.oa(v.oa_recipe);
+            // A construction the ablation trained already (at quick size, all of them) is reused.
+            let scm = match variants.iter().position(|w| unnamed(w) == unnamed(v)) {
+                Some(i) => ablation_scms[i].clone(),
+                None => train_scm_variant(demos, oa, gs, v, seed, &quiet)?,
+            };
+            let row = if rerun { Some(evaluate_variant(v, &scm, oa, gs, &scale, selection, &quiet)?.0) } else { None };
+            Ok((row, scm))
+        })?;
         let mut final_round = Vec::new();
         let mut shipped: Option<(f64, (ScmVariant, TrainedScm))> = None;
-        for v in contenders {
-            self.note(&format!("final round: {} at {} neurons", v.name, v.neurons));
-            let oa = modules.oa(v.oa_recipe);
-            let scm = train_scm_variant(demos, oa, gs, &v, seed, self.progress)?;
-            let score = if rerun {
-                let (row, _) = evaluate_variant(&v, &scm, oa, gs, &scale, &self.selection, self.progress)?;
-                final_round.push(row.clone());
-                row.score
-            } else {
-                0.0
-            };
+        for (v, (row, scm)) in contenders.into_iter().zip(finals) {
+            let score = row.as_ref().map_or(0.0, |r| r.score);
+            final_round.extend(row);
             keep_first_best(&mut shipped, score, (v, scm));
         }
         let (variant, scm) = match shipped {
@@ -863,14 +883,14 @@ impl Reproduction<'_> {
             q15: true,
             ..shipped_construction(v, &self.scale.sizes)
         });
-        let (scale, seed) = (self.scale, self.options.seed);
+        let (scale, seed, selection, quiet) = (self.scale, self.options.seed, &self.selection, Progress::hidden());
+        let trained = self.for_each_variant("the firmware's hierarchy", &candidates, |v| {
+            let net = train_hierarchy(demos, &scale.sizes, v, seed, &quiet)?;
+            Ok((evaluate_variant(v, &net.scm, &net.oa.esn, &net.gs.esn, &scale, selection, &quiet)?.0, net))
+        })?;
         let mut round = Vec::new();
         let mut best: Option<(f64, (AblationRow, TrainedHierarchy))> = None;
-        for v in candidates {
-            self.note(&format!("the firmware's hierarchy: {} at {} neurons", v.name, v.neurons));
-            let net = train_hierarchy(demos, &scale.sizes, &v, seed, self.progress)?;
-            let (row, _) =
-                evaluate_variant(&v, &net.scm, &net.oa.esn, &net.gs.esn, &scale, &self.selection, self.progress)?;
+        for (row, net) in trained {
             round.push(row.clone());
             keep_first_best(&mut best, row.score, (row, net));
         }
