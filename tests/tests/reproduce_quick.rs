@@ -469,4 +469,11 @@ fn the_ablation_runs_every_variant_everywhere_and_ships_the_best_construction() 
     ] {
         assert_eq!(shipped[choice], best["variant"][choice], "the default takes the best row's {choice}");
     }
+    // At quick size the ablation runs at the shipped size, so the shipped S&CM is the best row's
+    // own trained network (reused, not trained again): the same training figures, bit for bit.
+    let trainings = r["training"].as_array().expect("training summaries");
+    let default = trainings.iter().find(|t| t["module"] == "scm (default)").expect("the default S&CM's training");
+    for figure in ["neurons", "nrmse_train", "nrmse_validation", "nrmse_free_run", "ridge", "speed_inputs_nrmse"] {
+        assert_eq!(default[figure], best["training"][figure], "the shipped S&CM is the best row's: {figure}");
+    }
 }
