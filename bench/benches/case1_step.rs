@@ -155,6 +155,10 @@ fn profile(c: &mut Criterion<ThreadCpuTime>) {
     g.bench_function("input-and-bias/1200x20", |b| {
         b.iter(|| modrc_core::kernel::add_input_and_bias(&codes, def.input_magnitude, &bias, black_box(&u), &mut out))
     });
+    let input_panels: Vec<f32> = modrc_core::kernel::input_weight_panels(&def).collect();
+    g.bench_function("input-panels-and-bias/1200x20", |b| {
+        b.iter(|| modrc_core::kernel::add_input_panels_and_bias(&input_panels, &bias, black_box(&u), &mut out))
+    });
     let mut state = x;
     g.bench_function("leaky-tanh/1200", |b| {
         b.iter(|| modrc_core::kernel::leaky_update(def.leak_rate, black_box(&x), &mut state))

@@ -80,40 +80,51 @@ pub fn panel_index(n: usize, row: usize, column: usize) -> Option<usize> {
 /// the target CPU. A `weights` slice shorter than `n²` leaves the uncovered rows at zero.
 pub fn dense_f32_product(weights: &[f32], scale: f32, x: &[f32], out: &mut [f32]) {
     let n = out.len();
-    let mut rest_w = weights;
-    let mut rest_out = &mut *out;
-    for (_, height) in panels(n) {
-        let Some((w, next_w)) = rest_w.split_at_checked(height * n) else {
-            rest_out.fill(0.0);
-            return;
-        };
-        let taken = core::mem::take(&mut rest_out);
-        let (o, next_out) = taken.split_at_mut(height.min(taken.len()));
-        match height {
-            PANEL_ROWS => panel_f32::<PANEL_ROWS>(w, scale, x, o),
-            16 => panel_f32::<16>(w, scale, x, o),
-            8 => panel_f32::<8>(w, scale, x, o),
-            4 => panel_f32::<4>(w, scale, x, o),
-            2 => panel_f32::<2>(w, scale, x, o),
-            _ => panel_f32::<1>(w, scale, x, o),
+    let covered = panel_sums(weights, n, n, x, |first, sums| {
+        for (o, a) in out.iter_mut().skip(first).zip(sums) {
+            *o = a * scale;
         }
-        rest_w = next_w;
-        rest_out = next_out;
+    });
+    if let Some(rest) = out.get_mut(covered..) {
+        rest.fill(0.0);
     }
 }
 
-/// One panel of `H` rows: `out_r = scale · Σ_j W_rj·x_j`, each row summed from `+0` in column order.
+/// The row sums of a `rows × columns` matrix in the panel layout of [`panels`] (over its rows;
+/// panel `p` with first row `s` and height `h` at `s·columns .. (s + h)·columns`, column by
+/// column) times `x`: calls `finish(s, sums)` with `sums[r] = Σ_j W_(s+r)j·x_j`, summed from `+0`
+/// in column order, for each panel in turn. Returns the rows covered: all of them, or those
+/// before the first panel a short `weights` does not hold.
 #[inline(always)]
-fn panel_f32<const H: usize>(weights: &[f32], scale: f32, x: &[f32], out: &mut [f32]) {
+fn panel_sums(weights: &[f32], rows: usize, columns: usize, x: &[f32], mut finish: impl FnMut(usize, &[f32])) -> usize {
+    let mut rest = weights;
+    for (first, height) in panels(rows) {
+        let Some((w, next)) = rest.split_at_checked(height * columns) else {
+            return first;
+        };
+        match height {
+            PANEL_ROWS => finish(first, &panel_f32::<PANEL_ROWS>(w, x)),
+            16 => finish(first, &panel_f32::<16>(w, x)),
+            8 => finish(first, &panel_f32::<8>(w, x)),
+            4 => finish(first, &panel_f32::<4>(w, x)),
+            2 => finish(first, &panel_f32::<2>(w, x)),
+            _ => finish(first, &panel_f32::<1>(w, x)),
+        }
+        rest = next;
+    }
+    rows
+}
+
+/// One panel of `H` rows: `Σ_j W_rj·x_j` for each row, summed from `+0` in column order.
+#[inline(always)]
+fn panel_f32<const H: usize>(weights: &[f32], x: &[f32]) -> [f32; H] {
     let mut acc = [0.0f32; H];
     for (column, &xj) in weights.chunks_exact(H).zip(x) {
         for (a, &w) in acc.iter_mut().zip(column) {
             *a += w * xj;
         }
     }
-    for (o, a) in out.iter_mut().zip(acc) {
-        *o = a * scale;
-    }
+    acc
 }
 
 /// Sparse f32 product with fixed in-degree `k`: row `i` holds `(indices, weights)[i·k .. i·k + k]`,
@@ -456,6 +467,28 @@ pub fn add_input_and_bias(codes: &[i8], magnitude: f32, bias: &[f32], u: &[f32],
     input_and_bias_by_row(codes_rest, magnitude, bias_rest, u, pre_rest);
 }
 
+/// [`add_input_and_bias`] with the input weights multiplied out, `W_ij = c_ij·v` in f32, and
+/// stored in the panel layout of an `n × m` matrix (see [`panel_sums`]; `n = pre.len()`,
+/// `m = u.len()`): the same bits, vectorised across rows. The host's dense form (four bytes a
+/// weight against the codes' one); rows a short `weights` does not hold get neither term.
+pub fn add_input_panels_and_bias(weights: &[f32], bias: &[f32], u: &[f32], pre: &mut [f32]) {
+    panel_sums(weights, pre.len(), u.len(), u, |first, sums| {
+        for ((p, &b), sum) in pre.iter_mut().skip(first).zip(bias.iter().skip(first)).zip(sums) {
+            *p = (*p + sum) + b;
+        }
+    });
+}
+
+/// The input weights `c_ij·v` of `def` in the panel layout of [`add_input_panels_and_bias`].
+pub fn input_weight_panels(def: &ReservoirDef) -> impl Iterator<Item = f32> + '_ {
+    let m = def.inputs;
+    panels(def.neurons as usize).flat_map(move |(first, height)| {
+        (0..m).flat_map(move |j| {
+            (first..first + height).map(move |i| f32::from(def.input_code(i as u32, j)) * def.input_magnitude)
+        })
+    })
+}
+
 /// [`add_input_and_bias`] one row at a time (`u` non-empty): the tail of the blocked version, and
 /// the whole of it on 32-bit ARM, where an in-order core gains nothing from interleaving and the
 /// blocks' extra bookkeeping costs the firmware instructions.
@@ -771,6 +804,30 @@ mod tests {
     }
 
     #[test]
+    fn input_weight_panels_follow_the_panel_layout_of_the_codes() {
+        let def = ReservoirDef::paper_oa(4);
+        let (n, m) = (def.neurons as usize, def.inputs as usize);
+        let weights: Vec<f32> = input_weight_panels(&def).collect();
+        assert_eq!(weights.len(), n * m);
+        for (first, h) in panels(n) {
+            for j in 0..m {
+                for r in 0..h {
+                    let code = def.input_code((first + r) as u32, j as u32);
+                    assert_eq!(weights[first * m + j * h + r], f32::from(code) * def.input_magnitude);
+                }
+            }
+        }
+        // A short weight slice leaves the uncovered rows alone.
+        let codes: Vec<i8> =
+            (0..n).flat_map(|i| (0..m).map(move |j| (i, j))).map(|(i, j)| def.input_code(i as u32, j as u32)).collect();
+        let (bias, u) = (vec![0.125f32; n], vec![0.75f32; m]);
+        let (mut pre, mut reference) = (vec![1.0f32; n], vec![1.0f32; n]);
+        add_input_panels_and_bias(&weights[..PANEL_ROWS * m], &bias, &u, &mut pre);
+        input_and_bias_reference(&codes, def.input_magnitude, &bias, &u, &mut reference[..PANEL_ROWS]);
+        assert_eq!(pre, reference);
+    }
+
+    #[test]
     fn input_and_bias_blocks_match_one_row_at_a_time() {
         use rand_core::RngCore;
         let mut rng = crate::rng::SplitMix64::new(5);
@@ -788,14 +845,18 @@ mod tests {
             let bias: Vec<f32> = (0..bias_len).map(|_| f(0.2)).collect();
             let u: Vec<f32> = (0..m).map(|_| f(8.0)).collect();
             let start: Vec<f32> = (0..pre_len).map(|_| f(3.0)).collect();
-            let (mut fast, mut slow) = (start.clone(), start.clone());
+            let (mut fast, mut slow, mut panelled) = (start.clone(), start.clone(), start.clone());
             add_input_and_bias(&codes, 0.37, &bias, &u, &mut fast);
             input_and_bias_reference(&codes, 0.37, &bias, &u, &mut slow);
-            assert_eq!(
-                fast.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
-                slow.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
-                "{n}x{m}"
-            );
+            let rows = n.min(pre_len);
+            let weights: Vec<f32> = panels(rows)
+                .flat_map(|(first, h)| (0..m).flat_map(move |j| (first..first + h).map(move |i| (i, j))))
+                .map(|(i, j)| f32::from(codes[i * m + j]) * 0.37)
+                .collect();
+            add_input_panels_and_bias(&weights, &bias, &u, &mut panelled[..rows]);
+            let bits = |v: &[f32]| v.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&fast), bits(&slow), "{n}x{m}");
+            assert_eq!(bits(&panelled), bits(&slow), "{n}x{m}, panels");
         }
     }
 

@@ -91,7 +91,8 @@ impl RecurrentWeights {
 pub struct DynReservoir {
     def: ReservoirDef,
     weights: Arc<RecurrentWeights>,
-    input_codes: Vec<i8>,
+    /// `c_ij·v` in the panel layout of [`kernel::add_input_panels_and_bias`].
+    input_weights: Vec<f32>,
     bias: Vec<f32>,
     state: Vec<f32>,
     pre: Vec<f32>,
@@ -107,10 +108,10 @@ impl DynReservoir {
 
     /// A reservoir at rest sharing already-materialised weights of `def`.
     pub fn with_weights(def: &ReservoirDef, weights: Arc<RecurrentWeights>) -> Self {
-        let (n, m) = (def.neurons as usize, def.inputs as usize);
-        let input_codes = (0..n).flat_map(|i| (0..m).map(move |j| def.input_code(i as u32, j as u32))).collect();
+        let n = def.neurons as usize;
+        let input_weights = kernel::input_weight_panels(def).collect();
         let bias = (0..n).map(|i| def.bias_weight(i as u32)).collect();
-        Self { def: *def, weights, input_codes, bias, state: vec![0.0; n], pre: vec![0.0; n], quantised: vec![0; n] }
+        Self { def: *def, weights, input_weights, bias, state: vec![0.0; n], pre: vec![0.0; n], quantised: vec![0; n] }
     }
 
     /// The definition.
@@ -121,11 +122,6 @@ impl DynReservoir {
     /// The shared recurrent weights.
     pub fn weights(&self) -> &Arc<RecurrentWeights> {
         &self.weights
-    }
-
-    /// The input weight codes `c_ij`, row-major (`N × I`).
-    pub fn input_codes(&self) -> &[i8] {
-        &self.input_codes
     }
 
     /// The bias weights.
@@ -155,7 +151,7 @@ impl DynReservoir {
                 kernel::dense_q15_product(rows, self.def.scale, &self.quantised, &mut self.pre)
             }
         }
-        kernel::add_input_and_bias(&self.input_codes, self.def.input_magnitude, &self.bias, u, &mut self.pre);
+        kernel::add_input_panels_and_bias(&self.input_weights, &self.bias, u, &mut self.pre);
         kernel::leaky_update(self.def.leak_rate, &self.pre, &mut self.state);
     }
 }

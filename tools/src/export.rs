@@ -59,8 +59,7 @@ pub fn export_npz(esn: &DynEsn, path: &Path) -> Result<(), ToolError> {
     let weights = esn.reservoir().weights();
     let w_raw = Array2::from_shape_fn((n, n), |(i, j)| weights.value(n, i, j));
     let w = w_raw.mapv(|v| d.scale * v);
-    let codes = esn.reservoir().input_codes();
-    let w_in = Array2::from_shape_fn((n, m), |(i, j)| f32::from(codes[i * m + j]) * d.input_magnitude);
+    let w_in = Array2::from_shape_fn((n, m), |(i, j)| f32::from(d.input_code(i as u32, j as u32)) * d.input_magnitude);
     let r = esn.readout();
     let block = |v: &[f32], cols: usize| Array2::from_shape_fn((o, cols), |(a, b)| v[a * cols + b]);
     let w_out = Array2::from_shape_fn((o, m + n + o + 1), |(a, b)| {
