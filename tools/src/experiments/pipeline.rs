@@ -437,25 +437,60 @@ pub struct TrainedHierarchy {
     pub scm: TrainedScm,
 }
 
-/// Trains all three modules by `variant`'s recipe, every reservoir in [`ScmVariant::scheme`]:
-/// the first layer of its [`OaRecipe`] at `sizes`, then its S&CM over that layer.
-pub fn train_hierarchy(
-    demos: &Demonstrations,
-    sizes: &Sizes,
-    variant: &ScmVariant,
-    seed: u64,
-    progress: &Progress,
-) -> Result<TrainedHierarchy, ToolError> {
-    let scheme = variant.scheme();
-    let oa = match variant.oa_recipe {
-        OaRecipe::Paper => train_paper_oa(demos, sizes, scheme, seed, progress)?,
-        OaRecipe::Exploring => {
-            train_exploring_oa(EXPLORING_OA_TEACHER, &demos.exploring.oa, sizes, scheme, seed, progress)?
+/// The first layer of every recipe at one size and weight scheme: both OA recipes' modules and
+/// the GS module, each trained once for all the S&CM variants built over them.
+#[derive(Clone, Debug)]
+pub struct Modules {
+    /// [`OaRecipe::Paper`]'s OA module.
+    pub paper_oa: TrainedModule,
+    /// [`OaRecipe::Exploring`]'s OA module.
+    pub exploring_oa: TrainedModule,
+    /// The GS module.
+    pub gs: TrainedModule,
+}
+
+impl Modules {
+    /// Trains the three modules at `sizes` with the weight `scheme`, side by side.
+    pub fn train(
+        demos: &Demonstrations,
+        sizes: &Sizes,
+        scheme: Scheme,
+        seed: u64,
+        progress: &Progress,
+    ) -> Result<Self, ToolError> {
+        let exploring = || train_exploring_oa(EXPLORING_OA_TEACHER, &demos.exploring.oa, sizes, scheme, seed, progress);
+        let paper_and_gs = || {
+            Ok::<_, ToolError>((
+                train_paper_oa(demos, sizes, scheme, seed, progress)?,
+                train_gs(demos, sizes, scheme, seed, progress)?,
+            ))
+        };
+        let (exploring_oa, paper_and_gs) = rayon::join(exploring, paper_and_gs);
+        let (paper_oa, gs) = paper_and_gs?;
+        Ok(Self { paper_oa, exploring_oa: exploring_oa?, gs })
+    }
+
+    /// The OA module of `recipe`.
+    pub fn oa(&self, recipe: OaRecipe) -> &TrainedModule {
+        match recipe {
+            OaRecipe::Paper => &self.paper_oa,
+            OaRecipe::Exploring => &self.exploring_oa,
         }
-    };
-    let gs = train_gs(demos, sizes, scheme, seed, progress)?;
-    let scm = train_scm_variant(demos, &oa.esn, &gs.esn, variant, seed, progress)?;
-    Ok(TrainedHierarchy { oa, gs, scm })
+    }
+
+    /// The whole hierarchy of `variant` over these modules: its S&CM trained over its recipe's OA
+    /// module and the GS module (which must be of `variant`'s size and [`ScmVariant::scheme`]).
+    pub fn hierarchy(
+        &self,
+        demos: &Demonstrations,
+        variant: &ScmVariant,
+        seed: u64,
+        progress: &Progress,
+    ) -> Result<TrainedHierarchy, ToolError> {
+        let oa = self.oa(variant.oa_recipe);
+        let scm = train_scm_variant(demos, &oa.esn, &self.gs.esn, variant, seed, progress)?;
+        Ok(TrainedHierarchy { oa: oa.clone(), gs: self.gs.clone(), scm })
+    }
 }
 
 /// Three S&CM neurons to plot (Fig. 9a: "3 randomly chosen states"), chosen from `seed`.

@@ -49,8 +49,8 @@ use super::metrics::{collisions_by_solid, RunMetrics};
 use super::parallel::map_ordered;
 use super::pipeline::{
     exploring_recipe_seeds, hierarchy_agent, module_agent, record_demonstrations, record_exploring_oa,
-    train_exploring_oa, train_first_layer, train_hierarchy, train_scm_variant, vector_modules_agent, Demonstrations,
-    OaRecipe, ScmVariant, Sizes, TrainedHierarchy, TrainedModule, TrainedScm, EXPLORING_OA_TEACHER,
+    train_exploring_oa, train_first_layer, train_scm_variant, vector_modules_agent, Demonstrations, Modules,
+    ScmVariant, Sizes, TrainedHierarchy, TrainedModule, TrainedScm, EXPLORING_OA_TEACHER,
 };
 use super::red_period::{red_period, PhaseMetrics};
 use super::stats::{PairedTimes, Summary};
@@ -471,23 +471,6 @@ fn thin_boards(arena: &modrc_sim::Arena) -> Vec<String> {
         .collect()
 }
 
-/// The first layer's trained modules: both OA recipes and the GS module.
-struct Modules {
-    paper_oa: TrainedModule,
-    exploring_oa: TrainedModule,
-    gs: TrainedModule,
-}
-
-impl Modules {
-    /// The OA module of `recipe`.
-    fn oa(&self, recipe: OaRecipe) -> &DynEsn {
-        match recipe {
-            OaRecipe::Paper => &self.paper_oa.esn,
-            OaRecipe::Exploring => &self.exploring_oa.esn,
-        }
-    }
-}
-
 /// Fig. 5's results.
 struct Fig5 {
     fig5a: Vec<RunMetrics>,
@@ -719,7 +702,7 @@ impl Reproduction<'_> {
         let quiet = Progress::hidden();
         let variants = ablation_variants(scale.ablation_neurons, self.options.ablation);
         let trained = self.for_each_variant("ablation", &variants, |v| {
-            let oa = modules.oa(v.oa_recipe);
+            let oa = &modules.oa(v.oa_recipe).esn;
             let scm = train_scm_variant(demos, oa, gs, v, seed, &quiet)?;
             Ok((evaluate_variant(v, &scm, oa, gs, &scale, selection, &quiet)?.0, scm))
         })?;
@@ -733,7 +716,7 @@ impl Reproduction<'_> {
             });
         let unnamed = |v: &ScmVariant| ScmVariant { name: String::new(), ..v.clone() };
         let finals = self.for_each_variant("final round", &contenders, |v| {
-            let oa = modules.oa(v.oa_recipe);
+            let oa = &modules.oa(v.oa_recipe).esn;
             // A construction the ablation trained already (at quick size, all of them) is reused.
             let scm = match variants.iter().position(|w| unnamed(w) == unnamed(v)) {
                 Some(i) => ablation_scms[i].clone(),
@@ -884,8 +867,10 @@ impl Reproduction<'_> {
             ..shipped_construction(v, &self.scale.sizes)
         });
         let (scale, seed, selection, quiet) = (self.scale, self.options.seed, &self.selection, Progress::hidden());
+        self.note("the firmware's first layer (uniform Q15)");
+        let modules = Modules::train(demos, &scale.sizes, Scheme::UniformQ15, seed, &quiet)?;
         let trained = self.for_each_variant("the firmware's hierarchy", &candidates, |v| {
-            let net = train_hierarchy(demos, &scale.sizes, v, seed, &quiet)?;
+            let net = modules.hierarchy(demos, v, seed, &quiet)?;
             Ok((evaluate_variant(v, &net.scm, &net.oa.esn, &net.gs.esn, &scale, selection, &quiet)?.0, net))
         })?;
         let mut round = Vec::new();
@@ -991,7 +976,7 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
         module: "scm (default)".into(),
         ..TrainingSummary::of_scm(&choice.scm, choice.variant.neurons as usize)
     });
-    let shipped_oa = modules.oa(choice.variant.oa_recipe);
+    let shipped_oa = &modules.oa(choice.variant.oa_recipe).esn;
     let blobs = run.write_blobs("", [shipped_oa, &modules.gs.esn, &choice.scm.esn])?;
     let contestants = Contestants {
         rc: hierarchy_agent(shipped_oa, &modules.gs.esn, &choice.scm.esn, options.seed)?,
