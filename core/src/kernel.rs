@@ -468,7 +468,8 @@ pub fn add_input_and_bias(codes: &[i8], magnitude: f32, bias: &[f32], u: &[f32],
 }
 
 /// [`add_input_and_bias`] with the input weights multiplied out, `W_ij = c_ij·v` in f32, and
-/// stored in the panel layout of an `n × m` matrix (see [`panel_sums`]; `n = pre.len()`,
+/// stored in the panel layout of an `n × m` matrix ([`panels`] over its `n = pre.len()` rows,
+/// panel `p` with first row `s` and height `h` at `s·m .. (s + h)·m`, column by column;
 /// `m = u.len()`): the same bits, vectorised across rows. The host's dense form (four bytes a
 /// weight against the codes' one); rows a short `weights` does not hold get neither term.
 pub fn add_input_panels_and_bias(weights: &[f32], bias: &[f32], u: &[f32], pre: &mut [f32]) {
