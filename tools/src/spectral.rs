@@ -3,10 +3,14 @@
 //! The raw matrix `W_ij = ReservoirDef::recurrent_value(i, j)` is materialised in f64 and its
 //! eigenvalues computed with nalgebra's real Schur decomposition (Hessenberg reduction + Francis
 //! QR); the spectral radius is the largest `|λ|`. At the paper's largest size (N = 1200) this takes
-//! ≈ 20 s on one core (nalgebra's dense eigensolver is unblocked); it runs once per training and
-//! the result is stored in the blob. A power iteration is kept as a cross-check only. The definition's `scale` becomes
+//! ≈ 20 s on one core (nalgebra's dense eigensolver is unblocked); it runs once per raw matrix in
+//! a process (the trainings of one reservoir share it, see [`with_scale`]) and the result is
+//! stored in the blob. A power iteration is kept as a cross-check only. The definition's `scale` becomes
 //! `spectral_radius / ρ(W_raw)`, so the matrix the core applies, `scale · W_raw`, has exactly the
 //! requested radius (up to f32 rounding of `scale`).
+
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex, OnceLock, PoisonError};
 
 use modrc_core::ReservoirDef;
 use nalgebra::DMatrix;
@@ -60,13 +64,39 @@ pub fn power_iteration_radius(m: &DMatrix<f64>, iterations: usize) -> f64 {
 }
 
 /// Computes `scale = spectral_radius / ρ(W_raw)` and returns `def` with it filled in.
+///
+/// `ρ(W_raw)` is computed once per process for each raw matrix ([`raw_radius`]), so retraining a
+/// reservoir (a DAgger round, another S&CM variant over it) does not run the eigensolver again.
 pub fn with_scale(def: &ReservoirDef) -> Result<(ReservoirDef, f64), ToolError> {
-    let rho = spectral_radius(&raw_matrix(def))?;
+    let rho = raw_radius(def)?;
     if rho <= 0.0 {
         return Err(ToolError::Spectral("the raw recurrent matrix has spectral radius 0".into()));
     }
     let scale = (f64::from(def.spectral_radius) / rho) as f32;
     Ok((ReservoirDef { scale, ..*def }, rho))
+}
+
+/// What a raw matrix depends on: seed, size, weight scheme and connection fraction (its bits).
+type MatrixKey = (u64, u32, u8, u32);
+
+/// `ρ(W_raw)` of `def`, memoised: the first caller for a raw matrix computes it, later ones (and
+/// concurrent ones, which wait) get the same `f64`. A pure function of the key, so the bits do
+/// not depend on which training asks first.
+pub fn raw_radius(def: &ReservoirDef) -> Result<f64, ToolError> {
+    type Slot = Arc<OnceLock<Result<f64, String>>>;
+    static RADII: OnceLock<Mutex<HashMap<MatrixKey, Slot>>> = OnceLock::new();
+    let key = (def.seed, def.neurons, def.scheme as u8, def.connection_fraction.to_bits());
+    let slot = {
+        let mut radii = RADII.get_or_init(Mutex::default).lock().unwrap_or_else(PoisonError::into_inner);
+        Arc::clone(radii.entry(key).or_default())
+    };
+    let radius = slot.get_or_init(|| {
+        spectral_radius(&raw_matrix(def)).map_err(|e| match e {
+            ToolError::Spectral(message) => message,
+            other => other.to_string(),
+        })
+    });
+    radius.clone().map_err(ToolError::Spectral)
 }
 
 #[cfg(test)]
@@ -85,6 +115,27 @@ mod tests {
         assert!((rho - 4.25f64.sqrt()).abs() < 1e-12, "{rho}");
         let diag = DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![0.3, -0.9, 0.1]));
         assert!((spectral_radius(&diag).unwrap() - 0.9).abs() < 1e-15);
+    }
+
+    #[test]
+    fn the_memoised_radius_is_the_eigensolvers_and_follows_every_part_of_the_matrix() {
+        let def = ReservoirDef { neurons: 60, ..ReservoirDef::paper_oa(11) };
+        let direct = spectral_radius(&raw_matrix(&def)).unwrap();
+        assert_eq!(raw_radius(&def).unwrap().to_bits(), direct.to_bits());
+        assert_eq!(raw_radius(&def).unwrap().to_bits(), direct.to_bits());
+        // Parts the raw matrix does not depend on share the entry; each part it does has its own.
+        let same = ReservoirDef { leak_rate: 0.3, inputs: 20, spectral_radius: 0.5, ..def };
+        assert_eq!(raw_radius(&same).unwrap().to_bits(), direct.to_bits());
+        for other in [
+            ReservoirDef { seed: 12, ..def },
+            ReservoirDef { neurons: 61, ..def },
+            def.with_q15(),
+            ReservoirDef { connection_fraction: def.connection_fraction / 2.0, ..def },
+        ] {
+            let radius = raw_radius(&other).unwrap();
+            assert_eq!(radius.to_bits(), spectral_radius(&raw_matrix(&other)).unwrap().to_bits());
+            assert_ne!(radius.to_bits(), direct.to_bits());
+        }
     }
 
     #[test]
