@@ -36,7 +36,7 @@ pub fn tanh(x: f32) -> f32 {
 /// the bits are `libm::tanhf`'s for every input (NaNs included) while a loop over it vectorises.
 ///
 /// Only the paths `tanhf` can take through `expm1f` are kept: `expm1f(2|x|)` for
-/// `|x| ∈ (0.2554, 10]` (reduction `k ∈ 1..=29`) and `expm1f(−2|x|)` for `|x| ∈ [2⁻¹²⁶, 0.2554]`
+/// `|x| ∈ (0.2554, 10]` (reduction `k ∈ 1..=29`, reduced argument above −0.19) and `expm1f(−2|x|)` for `|x| ∈ [2⁻¹²⁶, 0.2554]`
 /// (`k ∈ {−1, 0}`, or the argument itself below 2⁻²⁵). On an in-order core without SIMD the
 /// branches are cheaper, so 32-bit ARM calls `libm::tanhf`.
 #[inline(always)]
@@ -57,8 +57,9 @@ pub fn tanhf_select(x: f32) -> f32 {
     let positive = w > 0x3e82_c578;
     let normal = w >= 0x0080_0000;
 
-    // expm1f(a): a = 2|x| (at most 20 on the lanes that use it, which keeps k in range) or −2|x|.
-    let a = if positive { (2.0 * ax).min(20.0) } else { -(2.0 * ax) };
+    // expm1f(a): a = 2|x| ∈ (0.51, 20] or −2|x|. Lanes whose result is not selected below may
+    // compute anything (hence the wrapping integer steps), but never panic.
+    let a = if positive { 2.0 * ax } else { -(2.0 * ax) };
     let ha = a.to_bits() & 0x7fff_ffff;
     let k: i32 = if positive {
         if ha < 0x3f85_1592 {
@@ -83,12 +84,12 @@ pub fn tanhf_select(x: f32) -> f32 {
     let t3 = 3.0 - r1 * hfx;
     let e0 = hxs * ((r1 - t3) / (6.0 - r * t3));
     let e = (r * (e0 - c) - c) - hxs;
-    let two_pk = f32::from_bits(((0x7f + k) << 23) as u32);
-    let two_mk = f32::from_bits(((0x7f - k) << 23) as u32);
+    let two_pk = f32::from_bits((0x7f_i32.wrapping_add(k) << 23) as u32);
+    let two_mk = f32::from_bits((0x7f_i32.wrapping_sub(k) << 23) as u32);
     let expm1 = match k {
         0 => r - (r * e0 - hxs),
         -1 => 0.5 * (r - e) - 0.5,
-        1 if r < -0.25 => -2.0 * (e - (r + 0.5)),
+        // expm1f's `r < −0.25` case of k = 1 cannot occur here: k = 1 means a > 0.51, r > −0.19.
         1 => 1.0 + 2.0 * (r - e),
         ..=22 => (r - e + (1.0 - two_mk)) * two_pk,
         _ => (r - (e + two_mk) + 1.0) * two_pk,
