@@ -93,7 +93,7 @@ pub struct RunArgs {
 /// `modrc reproduce`.
 #[derive(Debug, Args)]
 pub struct ReproduceArgs {
-    /// Small reservoirs and short runs (about a minute on two cores).
+    /// Small reservoirs and short runs (about half a minute on two cores).
     #[arg(long)]
     pub quick: bool,
     /// Output directory.
