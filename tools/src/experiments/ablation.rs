@@ -16,11 +16,10 @@ use super::pipeline::{hierarchy_agent, OaRecipe, ScmVariant, TrainedScm};
 use super::red_period::{red_period, PhaseMetrics};
 use super::reproduce::{Scale, TrainingSummary, PERTURBATION};
 use super::stats::{SuccessRate, Summary};
-use crate::dyn_esn::DynEsn;
 use crate::error::ToolError;
 use crate::progress::Progress;
 use crate::record::resolve_arena;
-use crate::scm::Construction;
+use crate::scm::{Construction, FirstLayer};
 
 /// The ablation list of a reproduction.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, Serialize)]
@@ -261,17 +260,15 @@ fn score(row: &AblationRow) -> f64 {
 
 /// Evaluates one trained variant on `seed_list`: its ablation row, and its runs in the rooms
 /// `room-<seed>` of `seed_list` (the row keeps only their summary).
-#[allow(clippy::too_many_arguments)]
 pub fn evaluate_variant(
     variant: &ScmVariant,
     scm: &TrainedScm,
-    oa: &DynEsn,
-    gs: &DynEsn,
+    layer: FirstLayer<'_>,
     scale: &Scale,
     seed_list: &[u64],
     progress: &Progress,
 ) -> Result<(AblationRow, Vec<RunMetrics>), ToolError> {
-    let agent = hierarchy_agent(oa, gs, &scm.esn, 0)?;
+    let agent = hierarchy_agent(layer.oa, layer.gs, &scm.esn, 0)?;
     let red = resolve_arena("hierarchy")?;
     let period = red_period(&red).unwrap_or((0, u64::MAX));
     let phases = sweep_map(

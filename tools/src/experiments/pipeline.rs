@@ -437,6 +437,13 @@ pub struct TrainedHierarchy {
     pub scm: TrainedScm,
 }
 
+impl TrainedHierarchy {
+    /// Its first layer's two modules.
+    pub fn first_layer(&self) -> FirstLayer<'_> {
+        FirstLayer { oa: &self.oa.esn, gs: &self.gs.esn }
+    }
+}
+
 /// The first layer of every recipe at one size and weight scheme: both OA recipes' modules and
 /// the GS module, each trained once for all the S&CM variants built over them.
 #[derive(Clone, Debug)]

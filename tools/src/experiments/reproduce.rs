@@ -60,6 +60,7 @@ use crate::plot::{write_scene, write_time_series, Shade};
 use crate::progress::Progress;
 use crate::record::OaTeacher;
 use crate::report::{minutes_seconds, write_json};
+use crate::scm::FirstLayer;
 use crate::train::{Scheme, TrainReport};
 
 /// What `reproduce` is asked to do.
@@ -704,7 +705,7 @@ impl Reproduction<'_> {
         let trained = self.for_each_variant("ablation", &variants, |v| {
             let oa = &modules.oa(v.oa_recipe).esn;
             let scm = train_scm_variant(demos, oa, gs, v, seed, &quiet)?;
-            Ok((evaluate_variant(v, &scm, oa, gs, &scale, selection, &quiet)?.0, scm))
+            Ok((evaluate_variant(v, &scm, FirstLayer { oa, gs }, &scale, selection, &quiet)?.0, scm))
         })?;
         let (ablation, ablation_scms): (Vec<AblationRow>, Vec<TrainedScm>) = trained.into_iter().unzip();
         // Below the shipped size the ablation ranks the constructions but does not predict them, so
@@ -722,7 +723,11 @@ impl Reproduction<'_> {
                 Some(i) => ablation_scms[i].clone(),
                 None => train_scm_variant(demos, oa, gs, v, seed, &quiet)?,
             };
-            let row = if rerun { Some(evaluate_variant(v, &scm, oa, gs, &scale, selection, &quiet)?.0) } else { None };
+            let row = if rerun {
+                Some(evaluate_variant(v, &scm, FirstLayer { oa, gs }, &scale, selection, &quiet)?.0)
+            } else {
+                None
+            };
             Ok((row, scm))
         })?;
         let mut final_round = Vec::new();
@@ -871,7 +876,7 @@ impl Reproduction<'_> {
         let modules = Modules::train(demos, &scale.sizes, Scheme::UniformQ15, seed, &quiet)?;
         let trained = self.for_each_variant("the firmware's hierarchy", &candidates, |v| {
             let net = modules.hierarchy(demos, v, seed, &quiet)?;
-            Ok((evaluate_variant(v, &net.scm, &net.oa.esn, &net.gs.esn, &scale, selection, &quiet)?.0, net))
+            Ok((evaluate_variant(v, &net.scm, net.first_layer(), &scale, selection, &quiet)?.0, net))
         })?;
         let mut round = Vec::new();
         let mut best: Option<(f64, (AblationRow, TrainedHierarchy))> = None;
@@ -883,15 +888,8 @@ impl Reproduction<'_> {
             best.ok_or_else(|| ToolError::Options("no construction for the firmware's hierarchy".into()))?;
         self.note(&format!("the firmware's hierarchy on the reported seeds: {}", chosen.variant.name));
         // Its rooms are the reported ones (step 9's): the reported seeds are `room-0` onwards.
-        let (row, room_runs) = evaluate_variant(
-            &chosen.variant,
-            &net.scm,
-            &net.oa.esn,
-            &net.gs.esn,
-            &scale,
-            &self.reported,
-            self.progress,
-        )?;
+        let (row, room_runs) =
+            evaluate_variant(&chosen.variant, &net.scm, net.first_layer(), &scale, &self.reported, self.progress)?;
         let dir = self.options.out.join(FIRMWARE_DIR);
         std::fs::create_dir_all(&dir).map_err(|e| ToolError::io(&dir, e))?;
         let blobs = self.write_blobs(FIRMWARE_DIR, [&net.oa.esn, &net.gs.esn, &net.scm.esn])?;
