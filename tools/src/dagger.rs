@@ -25,8 +25,8 @@ use crate::dyn_esn::{DynHierarchy, DynModuleController};
 use crate::error::ToolError;
 use crate::progress::Progress;
 use crate::record::{resolve_arena, sample_of, OaTeacher};
-use crate::scm::{train_scm, FirstLayer, ScmData, ScmOptions, ScmTrained};
-use crate::train::{train_module, ReservoirOverrides, TrainOptions, Trained};
+use crate::scm::{demonstrated_sequence, train_scm, FirstLayer, ScmData, ScmOptions, ScmTrained};
+use crate::train::{train_module, ReservoirOverrides, Sequence, TrainOptions, Trained};
 
 /// How the learner's own runs are collected.
 #[derive(Clone, Debug, PartialEq)]
@@ -94,12 +94,19 @@ pub fn train_scm_with_dagger(
 ) -> Result<(ScmTrained, Vec<Dataset>), ToolError> {
     let (arena, mut coin) = start(dagger)?;
     let mut episodes = vec![demo.clone()];
-    let mut trained = train_scm(ScmData::Switch(&episodes), reservoir, options, scm, Some(layer), progress)?;
+    // Each episode's first-layer outputs are computed once, not again in every later round.
+    let mut sequences = vec![demonstrated_sequence(demo, layer)?];
+    let train = |sequences: &[Sequence]| {
+        train_scm(ScmData::SwitchSequences(sequences), reservoir, options, scm, Some(layer), progress)
+    };
+    let mut trained = train(&sequences)?;
     for round in 0..dagger.iterations {
         let mut learner = DynHierarchy::new(layer.oa.clone(), layer.gs.clone(), trained.trained.esn.clone())?;
         let mut teacher = RedSwitch::new(dagger.teacher.controller(), RedSeeker::default(), dagger.switch);
-        episodes.push(learner_run(&arena, dagger, round, &mut teacher, &mut learner, &mut coin)?);
-        trained = train_scm(ScmData::Switch(&episodes), reservoir, options, scm, Some(layer), progress)?;
+        let run = learner_run(&arena, dagger, round, &mut teacher, &mut learner, &mut coin)?;
+        sequences.push(demonstrated_sequence(&run, layer)?);
+        episodes.push(run);
+        trained = train(&sequences)?;
     }
     Ok((trained, episodes))
 }
@@ -221,6 +228,9 @@ mod tests {
         assert_ne!(episodes[1].samples, episodes[2].samples, "each round drives a new S&CM");
         let (again, _) = train(&dagger).unwrap();
         assert_eq!(trained.trained.esn.to_blob(), again.trained.esn.to_blob(), "seeded: the same bits");
+        // The rounds' kept first-layer outputs give the bits of training on the episodes afresh.
+        let afresh = train_scm(ScmData::Switch(&episodes), &small(40, 3), &fit, &scm, Some(layer), &p).unwrap();
+        assert_eq!(afresh.trained.esn.to_blob(), trained.trained.esn.to_blob(), "the same bits as from the episodes");
         let plain = train_scm(ScmData::Switch(std::slice::from_ref(&demo)), &small(40, 3), &fit, &scm, Some(layer), &p);
         assert_ne!(plain.unwrap().trained.esn.to_blob(), trained.trained.esn.to_blob(), "the rounds change the S&CM");
         let err = train(&DaggerOptions { teacher_share: f64::NAN, ..dagger }).unwrap_err();

@@ -41,6 +41,7 @@
 //! inputs alone linearly; if that fit's validation NRMSE is below [`DEGENERATE_NRMSE`] it reports
 //! the solution as degenerate (and records `degenerate=yes`). Judge such a module in closed loop.
 
+use std::borrow::Cow;
 use std::fmt;
 
 use modrc_core::controller::CAMERA_BLOCKS;
@@ -157,6 +158,10 @@ pub enum ScmData<'a> {
     /// the recording and, after DAgger ([`crate::dagger::train_scm_with_dagger`]), each of the
     /// learner's runs. The reservoirs start from rest at each.
     Switch(&'a [Dataset]),
+    /// [`ScmData::Switch`] with the first layer already run over each episode
+    /// ([`demonstrated_sequence`]): DAgger keeps these, so a round does not run the first layer
+    /// over the earlier episodes again. The same bits as `Switch` over the same episodes.
+    SwitchSequences(&'a [Sequence]),
 }
 
 /// The Fig. 7 choices.
@@ -304,29 +309,13 @@ pub fn train_scm(
     let def = reservoir.definition(ModuleKind::SwitchCombination)?;
     let (sequences, text) = match (scm.construction, data) {
         (Construction::Demonstrated, ScmData::Switch(demos)) => {
-            let layer = match (scm.speed_source, modules) {
-                (SpeedSource::Modules, Some(layer)) => layer,
-                (SpeedSource::Modules, None) => {
-                    return Err(ToolError::Options("--speed-source modules needs --oa-blob and --gs-blob".into()))
-                }
-                (SpeedSource::Teachers, _) => {
-                    return Err(ToolError::Options(
-                        "the demonstrated construction takes its speed inputs from the first layer: \
-                         use --speed-source modules with --oa-blob and --gs-blob"
-                            .into(),
-                    ))
-                }
-            };
+            let layer = demonstrated_layer(scm.speed_source, modules)?;
             let sequences = demos.iter().map(|d| demonstrated_sequence(d, layer)).collect::<Result<Vec<_>, _>>()?;
-            if sequences.is_empty() {
-                return Err(ToolError::DatasetContent {
-                    what: "scm".into(),
-                    message: "no switch demonstration".into(),
-                });
-            }
-            let rows: Vec<String> = sequences.iter().map(|s| s.len().to_string()).collect();
-            let text = format!("module=scm speed_source=modules construction=demonstrated rows={}", rows.join("+"));
-            (sequences, text)
+            demonstrated(Cow::Owned(sequences))?
+        }
+        (Construction::Demonstrated, ScmData::SwitchSequences(sequences)) => {
+            demonstrated_layer(scm.speed_source, modules)?;
+            demonstrated(Cow::Borrowed(sequences))?
         }
         (Construction::Demonstrated, ScmData::Primitives { .. }) => {
             return Err(ToolError::Options(
@@ -335,7 +324,7 @@ pub fn train_scm(
                     .into(),
             ))
         }
-        (Construction::Fig7 | Construction::RedGated, ScmData::Switch(_)) => {
+        (Construction::Fig7 | Construction::RedGated, ScmData::Switch(_) | ScmData::SwitchSequences(_)) => {
             return Err(ToolError::Options(format!(
                 "the {} construction needs the OA and GS demonstrations, not a switch demonstration",
                 scm.construction.name()
@@ -349,7 +338,7 @@ pub fn train_scm(
                 oa.len(),
                 gs.len()
             );
-            (Vec::from(build_fig7(oa, gs, scm, modules)?), text)
+            (Cow::Owned(Vec::from(build_fig7(oa, gs, scm, modules)?)), text)
         }
         (Construction::RedGated, ScmData::Primitives { oa, gs }) => {
             let sequences = red_gated_sequences(oa, gs, scm, modules)?;
@@ -360,7 +349,7 @@ pub fn train_scm(
                 sequences[0].len(),
                 sequences[1].len()
             );
-            (Vec::from(sequences), text)
+            (Cow::Owned(Vec::from(sequences)), text)
         }
     };
     let speed_channels: Vec<usize> = (SPEED_INPUTS..SCM_INPUTS).collect();
@@ -401,6 +390,31 @@ pub fn train_scm(
     );
     trained.esn = trained.esn.with_options(options_text);
     Ok(ScmTrained { trained, speed_inputs_nrmse, degenerate })
+}
+
+/// The first layer the demonstrated construction takes its speed inputs from (it must have one).
+fn demonstrated_layer<'a>(source: SpeedSource, modules: Option<FirstLayer<'a>>) -> Result<FirstLayer<'a>, ToolError> {
+    match (source, modules) {
+        (SpeedSource::Modules, Some(layer)) => Ok(layer),
+        (SpeedSource::Modules, None) => {
+            Err(ToolError::Options("--speed-source modules needs --oa-blob and --gs-blob".into()))
+        }
+        (SpeedSource::Teachers, _) => Err(ToolError::Options(
+            "the demonstrated construction takes its speed inputs from the first layer: \
+             use --speed-source modules with --oa-blob and --gs-blob"
+                .into(),
+        )),
+    }
+}
+
+/// The demonstrated construction's training sequences (at least one) and their description.
+fn demonstrated(sequences: Cow<'_, [Sequence]>) -> Result<(Cow<'_, [Sequence]>, String), ToolError> {
+    if sequences.is_empty() {
+        return Err(ToolError::DatasetContent { what: "scm".into(), message: "no switch demonstration".into() });
+    }
+    let rows: Vec<String> = sequences.iter().map(|s| s.len().to_string()).collect();
+    let text = format!("module=scm speed_source=modules construction=demonstrated rows={}", rows.join("+"));
+    Ok((sequences, text))
 }
 
 /// The demonstrated-switch construction: every row of `demo` with Fig. 6's 20 inputs, the first
