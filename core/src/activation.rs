@@ -36,9 +36,10 @@ pub fn tanh(x: f32) -> f32 {
 /// the bits are `libm::tanhf`'s for every input (NaNs included) while a loop over it vectorises.
 ///
 /// Only the paths `tanhf` can take through `expm1f` are kept: `expm1f(2|x|)` for
-/// `|x| ∈ (0.2554, 10]` (reduction `k ∈ 1..=29`, reduced argument above −0.19) and `expm1f(−2|x|)` for `|x| ∈ [2⁻¹²⁶, 0.2554]`
-/// (`k ∈ {−1, 0}`, or the argument itself below 2⁻²⁵). On an in-order core without SIMD the
-/// branches are cheaper, so 32-bit ARM calls `libm::tanhf`.
+/// `|x| ∈ (0.2554, 10]` (reduction `k ∈ 1..=29`, reduced argument above −0.19) and
+/// `expm1f(−2|x|)` for `|x| ∈ [2⁻¹²⁶, 0.2554]` (`k ∈ {−1, 0}`, or the argument itself below
+/// 2⁻²⁵). On an in-order core without SIMD the branches are cheaper, so 32-bit ARM calls
+/// `libm::tanhf`.
 #[inline(always)]
 pub fn tanhf_select(x: f32) -> f32 {
     // expm1f's constants, by their bits.
@@ -165,11 +166,12 @@ mod tests {
         }
     }
 
-    /// The f32s `tanhf`'s and `expm1f`'s thresholds fall between, each with its neighbours.
+    /// The f32s at `tanhf`'s and `expm1f`'s thresholds and at the half of each (where `2|x|`
+    /// meets it), each with four neighbours either side, of both signs.
     fn thresholds() -> impl Iterator<Item = f32> {
         let edges = [0x4120_0000u32, 0x3f0c_9f54, 0x3e82_c578, 0x0080_0000, 0x3f85_1592, 0x3eb1_7218, 0x3300_0000];
-        let halves = edges.into_iter().flat_map(|e| [e, e / 2 + 0x1fc0_0000, e.wrapping_sub(0x0080_0000)]);
-        halves.flat_map(|e| (e.saturating_sub(4)..=e + 4).flat_map(|b| [f32::from_bits(b), -f32::from_bits(b)]))
+        let with_halves = edges.into_iter().flat_map(|e| [e, e.saturating_sub(0x0080_0000)]);
+        with_halves.flat_map(|e| (e.saturating_sub(4)..=e + 4).flat_map(|b| [f32::from_bits(b), -f32::from_bits(b)]))
     }
 
     fn same_bits(x: f32) -> bool {
