@@ -5,9 +5,9 @@
 //! QR); the spectral radius is the largest `|λ|`. At the paper's largest size (N = 1200) this takes
 //! ≈ 20 s on one core (nalgebra's dense eigensolver is unblocked); it runs once per raw matrix in
 //! a process (the trainings of one reservoir share it, see [`with_scale`]) and the result is
-//! stored in the blob. A power iteration is kept as a cross-check only. The definition's `scale` becomes
-//! `spectral_radius / ρ(W_raw)`, so the matrix the core applies, `scale · W_raw`, has exactly the
-//! requested radius (up to f32 rounding of `scale`).
+//! stored in the blob. A power iteration is kept as a cross-check only. The definition's `scale`
+//! becomes `spectral_radius / ρ(W_raw)`, so the matrix the core applies, `scale · W_raw`, has
+//! exactly the requested radius (up to f32 rounding of `scale`).
 
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex, OnceLock, PoisonError};

@@ -448,6 +448,8 @@ impl TrainedHierarchy {
 /// the GS module, each trained once for all the S&CM variants built over them.
 #[derive(Clone, Debug)]
 pub struct Modules {
+    /// The weight scheme of all three.
+    pub scheme: Scheme,
     /// [`OaRecipe::Paper`]'s OA module.
     pub paper_oa: TrainedModule,
     /// [`OaRecipe::Exploring`]'s OA module.
@@ -474,7 +476,7 @@ impl Modules {
         };
         let (exploring_oa, paper_and_gs) = rayon::join(exploring, paper_and_gs);
         let (paper_oa, gs) = paper_and_gs?;
-        Ok(Self { paper_oa, exploring_oa: exploring_oa?, gs })
+        Ok(Self { scheme, paper_oa, exploring_oa: exploring_oa?, gs })
     }
 
     /// The OA module of `recipe`.
@@ -486,7 +488,7 @@ impl Modules {
     }
 
     /// The whole hierarchy of `variant` over these modules: its S&CM trained over its recipe's OA
-    /// module and the GS module (which must be of `variant`'s size and [`ScmVariant::scheme`]).
+    /// module and the GS module, which must be of `variant`'s [`ScmVariant::scheme`].
     pub fn hierarchy(
         &self,
         demos: &Demonstrations,
@@ -494,6 +496,14 @@ impl Modules {
         seed: u64,
         progress: &Progress,
     ) -> Result<TrainedHierarchy, ToolError> {
+        if variant.scheme() != self.scheme {
+            return Err(ToolError::Options(format!(
+                "S&CM variant {:?} is {}, its first layer {}",
+                variant.name,
+                variant.scheme().name(),
+                self.scheme.name()
+            )));
+        }
         let oa = self.oa(variant.oa_recipe);
         let scm = train_scm_variant(demos, &oa.esn, &self.gs.esn, variant, seed, progress)?;
         Ok(TrainedHierarchy { oa: oa.clone(), gs: self.gs.clone(), scm })

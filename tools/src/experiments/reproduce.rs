@@ -955,7 +955,7 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
     let (paper_oa, gs) = train_first_layer(&demos, &sizes, Scheme::NormalF32, options.seed, progress)?;
     // 2. Fig. 5 (and the exploring OA recipe's module).
     let (fig5, exploring_oa) = run.fig5(&demos, &paper_oa, &gs)?;
-    let modules = Modules { paper_oa, exploring_oa, gs };
+    let modules = Modules { scheme: Scheme::NormalF32, paper_oa, exploring_oa, gs };
     let mut training = vec![
         TrainingSummary::of("oa", sizes.oa_neurons as usize, &modules.paper_oa.report),
         TrainingSummary::of("gs", sizes.gs_neurons as usize, &modules.gs.report),
