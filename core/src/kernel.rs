@@ -212,6 +212,10 @@ pub(crate) fn pairs_are_exact(q: &[i16]) -> bool {
 /// Pair lanes of [`dot_q15_pairs`] (`2 · Q15_PAIR_LANES` products per iteration).
 const Q15_PAIR_LANES: usize = 16;
 
+/// Elements per step of the pair kernel of [`dense_q15_product`] (`2 · Q15_PAIR_LANES`): rows
+/// and states padded with zeros to a multiple of it are summed without a scalar tail.
+pub const Q15_PAIR_CHUNK: usize = 2 * Q15_PAIR_LANES;
+
 /// Pairs per block of [`dot_q15_pairs`] (all lanes together); keeps both sums exact (see there).
 const Q15_PAIR_BLOCK: usize = 1 << 16;
 
@@ -239,7 +243,7 @@ pub(crate) fn dot_q15_pairs(a: &[i16], b: &[i16]) -> i64 {
 fn dot_q15_pair_block(a: &[i16], b: &[i16]) -> i64 {
     let mut wrapped = [0i32; Q15_PAIR_LANES];
     let mut high = [0i32; Q15_PAIR_LANES];
-    let (chunks_a, chunks_b) = (a.chunks_exact(2 * Q15_PAIR_LANES), b.chunks_exact(2 * Q15_PAIR_LANES));
+    let (chunks_a, chunks_b) = (a.chunks_exact(Q15_PAIR_CHUNK), b.chunks_exact(Q15_PAIR_CHUNK));
     let (rest_a, rest_b) = (chunks_a.remainder(), chunks_b.remainder());
     for (ca, cb) in chunks_a.zip(chunks_b) {
         // Indexing (not `chunks_exact(2)`) is the shape LLVM turns into `pmaddwd`.

@@ -30,10 +30,14 @@ pub enum RecurrentWeights {
         /// The raw weights.
         weights: Vec<f32>,
     },
-    /// [`WeightScheme::UniformQ15`]: Q15 weights, row-major (`rows[i·n + j] = W_ij`).
+    /// [`WeightScheme::UniformQ15`]: Q15 weights, row-major (`rows[i·stride + j] = W_ij`), each
+    /// row padded with zeros to `stride`, a multiple of [`kernel::Q15_PAIR_CHUNK`], so the pair
+    /// kernel takes no scalar tail (the zeros add nothing to the exact sums).
     DenseQ15 {
         /// The raw Q15 weights.
         rows: Vec<i16>,
+        /// Entries per stored row (`n` rounded up to [`kernel::Q15_PAIR_CHUNK`]).
+        stride: usize,
     },
 }
 
@@ -61,17 +65,18 @@ impl RecurrentWeights {
                 Self::DenseF32 { weights }
             }
             WeightScheme::UniformQ15 => {
-                let mut rows = vec![0i16; n * n];
-                rows.par_chunks_mut(n.max(1)).enumerate().for_each(|(i, row)| {
+                let stride = n.next_multiple_of(kernel::Q15_PAIR_CHUNK);
+                let mut rows = vec![0i16; n * stride];
+                rows.par_chunks_mut(stride.max(1)).enumerate().for_each(|(i, row)| {
                     let mut lcg = RowLcg::for_row(def.seed, i as u32);
-                    for pair in row.chunks_mut(2) {
+                    for pair in row[..n].chunks_mut(2) {
                         let w = lcg.next_pair();
                         for (k, slot) in pair.iter_mut().enumerate() {
                             *slot = (w >> (16 * k)) as u16 as i16;
                         }
                     }
                 });
-                Self::DenseQ15 { rows }
+                Self::DenseQ15 { rows, stride }
             }
         }
     }
@@ -81,7 +86,7 @@ impl RecurrentWeights {
     pub fn value(&self, n: usize, row: usize, column: usize) -> f32 {
         match self {
             Self::DenseF32 { weights } => kernel::panel_index(n, row, column).map_or(0.0, |k| weights[k]),
-            Self::DenseQ15 { rows } => f32::from(rows[row * n + column]) / 32_768.0,
+            Self::DenseQ15 { rows, stride } => f32::from(rows[row * stride + column]) / 32_768.0,
         }
     }
 }
@@ -111,7 +116,9 @@ impl DynReservoir {
         let n = def.neurons as usize;
         let input_weights = kernel::input_weight_panels(def).collect();
         let bias = (0..n).map(|i| def.bias_weight(i as u32)).collect();
-        Self { def: *def, weights, input_weights, bias, state: vec![0.0; n], pre: vec![0.0; n], quantised: vec![0; n] }
+        // The Q15 product reads the quantised states over a whole padded row (the tail stays 0).
+        let quantised = vec![0; if let RecurrentWeights::DenseQ15 { stride, .. } = &*weights { *stride } else { 0 }];
+        Self { def: *def, weights, input_weights, bias, state: vec![0.0; n], pre: vec![0.0; n], quantised }
     }
 
     /// The definition.
@@ -146,7 +153,7 @@ impl DynReservoir {
             RecurrentWeights::DenseF32 { weights } => {
                 kernel::dense_f32_product(weights, self.def.scale, &self.state, &mut self.pre)
             }
-            RecurrentWeights::DenseQ15 { rows } => {
+            RecurrentWeights::DenseQ15 { rows, .. } => {
                 kernel::quantise_states(&self.state, &mut self.quantised);
                 kernel::dense_q15_product(rows, self.def.scale, &self.quantised, &mut self.pre)
             }
@@ -645,6 +652,29 @@ pub(crate) mod tests {
         assert_eq!(state_bits(core_f.reservoir().state()), state_bits(dyn_f.reservoir().state()));
         assert_eq!(state_bits(core_q.reservoir().state()), state_bits(dyn_q.reservoir().state()));
         assert!(dyn_f.reservoir().state().iter().any(|&x| x.abs() > 0.01));
+    }
+
+    #[test]
+    fn padded_q15_rows_of_an_odd_size_keep_the_core_bits_and_values() {
+        let def = ReservoirDef { neurons: 37, inputs: 8, scale: 0.33, ..ReservoirDef::paper_oa(6).with_q15() };
+        let RecurrentWeights::DenseQ15 { rows, stride } = RecurrentWeights::materialise(&def) else {
+            panic!("a Q15 definition materialises Q15 rows")
+        };
+        assert_eq!((stride, rows.len()), (64, 37 * 64));
+        assert!(rows.chunks_exact(stride).all(|row| row[37..].iter().all(|&w| w == 0)), "zero padding");
+        let weights = RecurrentWeights::DenseQ15 { rows, stride };
+        for (i, j) in [(0, 0), (5, 36), (36, 35), (36, 36), (17, 1)] {
+            assert_eq!(weights.value(37, i, j), def.recurrent_value(i as u32, j as u32), "W_{i},{j}");
+        }
+        let blob = small_blob(ModuleKind::ObstacleAvoidance, def, 4);
+        let mut core = Esn::<8, 37, 2, SeededQ15<37>>::from_blob(&blob, ModuleKind::ObstacleAvoidance).unwrap();
+        let mut dynamic = DynEsn::from_blob(&blob).unwrap();
+        for k in 0..100 {
+            let raw: [f32; 8] = inputs(k, 8).try_into().unwrap();
+            let (a, b) = (core.step(&raw).unwrap(), dynamic.step(&raw).unwrap());
+            assert_eq!(a.map(f32::to_bits).to_vec(), b.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), "step {k}");
+        }
+        assert!(dynamic.reservoir().state().iter().any(|&x| x.abs() > 0.01));
     }
 
     #[test]
