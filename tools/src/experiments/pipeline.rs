@@ -468,12 +468,7 @@ impl Modules {
         progress: &Progress,
     ) -> Result<Self, ToolError> {
         let exploring = || train_exploring_oa(EXPLORING_OA_TEACHER, &demos.exploring.oa, sizes, scheme, seed, progress);
-        let paper_and_gs = || {
-            Ok::<_, ToolError>((
-                train_paper_oa(demos, sizes, scheme, seed, progress)?,
-                train_gs(demos, sizes, scheme, seed, progress)?,
-            ))
-        };
+        let paper_and_gs = || train_first_layer(demos, sizes, scheme, seed, progress);
         let (exploring_oa, paper_and_gs) = rayon::join(exploring, paper_and_gs);
         let (paper_oa, gs) = paper_and_gs?;
         Ok(Self { scheme, paper_oa, exploring_oa: exploring_oa?, gs })
