@@ -552,4 +552,23 @@ mod tests {
         assert_eq!(exploring_recipe_seeds(3, 8), exploring_recipe_seeds(3, 8));
         assert_eq!(exploring_recipe_seeds(1, 2), [1_001_001, 1_001_002]);
     }
+
+    #[test]
+    fn hierarchy_refuses_a_variant_of_another_scheme_and_builds_one_of_its_own() {
+        let sizes = Sizes { oa_neurons: 12, gs_neurons: 10, scm_neurons: 16, oa_rows: 600, gs_rows: 400 };
+        let progress = Progress::hidden();
+        let demos = record_demonstrations(&sizes, 5, &progress).unwrap();
+        let modules = Modules::train(&demos, &sizes, Scheme::NormalF32, 5, &progress).unwrap();
+        let own = ScmVariant::paper(sizes.scm_neurons);
+        let other = ScmVariant { q15: true, ..own.clone() };
+
+        let refused = modules.hierarchy(&demos, &other, 5, &progress).unwrap_err();
+        assert!(
+            matches!(&refused, ToolError::Options(m) if m.contains("uniform-q15") && m.contains("normal-f32")),
+            "{refused}"
+        );
+        let built = modules.hierarchy(&demos, &own, 5, &progress).unwrap();
+        assert_eq!(built.oa.esn.reservoir().state().len(), 12);
+        assert_eq!(built.scm.esn.reservoir().state().len(), 16);
+    }
 }
