@@ -139,7 +139,9 @@ impl SplitModule {
         kernel::leaky_update(self.def.leak_rate, &self.pre, upper);
         self.worker.finish(&self.q, Some(u), lower);
         let mut y = [0.0f32; 2];
-        kernel::readout(&self.w_u, &self.w_x, &self.w_y, &self.w_b, u, &self.state, &self.previous, &mut y);
+        let blocks =
+            kernel::ReadoutBlocks { inputs: &self.w_u, state: &self.w_x, feedback: &self.w_y, bias: &self.w_b };
+        kernel::readout(blocks, u, &self.state, &self.previous, &mut y);
         self.previous = y;
         y
     }

@@ -549,37 +549,40 @@ fn dot_f32_two(init: (f32, f32), a: &[f32], c: &[f32], b: &[f32]) -> (f32, f32) 
     }
 }
 
-/// The readout of eq. (2) on `[u; x; y_prev; 1]`; each weight block is row-major per output.
+/// The weight blocks of eq. (2)'s readout, each row-major per output.
+#[derive(Clone, Copy, Debug)]
+pub struct ReadoutBlocks<'a> {
+    /// `W_u`: outputs × inputs.
+    pub inputs: &'a [f32],
+    /// `W_x`: outputs × neurons.
+    pub state: &'a [f32],
+    /// `W_y`: outputs × outputs (the previous output fed back).
+    pub feedback: &'a [f32],
+    /// `W_b`: one bias per output.
+    pub bias: &'a [f32],
+}
+
+/// The readout of eq. (2) on `[u; x; y_prev; 1]` with the weight blocks `w`.
 ///
 /// Outputs are computed two at a time (their sums interleaved, each in the order above), except
 /// on 32-bit ARM (an in-order core: one at a time, fewer instructions).
-#[allow(clippy::too_many_arguments)]
-pub fn readout(
-    w_u: &[f32],
-    w_x: &[f32],
-    w_y: &[f32],
-    w_b: &[f32],
-    u: &[f32],
-    x: &[f32],
-    y_prev: &[f32],
-    y: &mut [f32],
-) {
-    let bias = |o: usize| w_b.get(o).copied().unwrap_or(0.0);
+pub fn readout(w: ReadoutBlocks<'_>, u: &[f32], x: &[f32], y_prev: &[f32], y: &mut [f32]) {
+    let bias = |o: usize| w.bias.get(o).copied().unwrap_or(0.0);
     let first_single = if cfg!(target_arch = "arm") { 0 } else { y.len() - y.len() % 2 };
     for (k, out) in y[..first_single].chunks_exact_mut(2).enumerate() {
         let (o, p) = (2 * k, 2 * k + 1);
         let mut acc = (bias(o), bias(p));
-        acc = dot_f32_two(acc, block_row(w_u, u.len(), o), block_row(w_u, u.len(), p), u);
-        acc = dot_f32_two(acc, block_row(w_x, x.len(), o), block_row(w_x, x.len(), p), x);
-        acc = dot_f32_two(acc, block_row(w_y, y_prev.len(), o), block_row(w_y, y_prev.len(), p), y_prev);
+        acc = dot_f32_two(acc, block_row(w.inputs, u.len(), o), block_row(w.inputs, u.len(), p), u);
+        acc = dot_f32_two(acc, block_row(w.state, x.len(), o), block_row(w.state, x.len(), p), x);
+        acc = dot_f32_two(acc, block_row(w.feedback, y_prev.len(), o), block_row(w.feedback, y_prev.len(), p), y_prev);
         out[0] = acc.0;
         out[1] = acc.1;
     }
     for (o, out) in y.iter_mut().enumerate().skip(first_single) {
         let mut acc = bias(o);
-        acc = dot_f32(acc, block_row(w_u, u.len(), o), u);
-        acc = dot_f32(acc, block_row(w_x, x.len(), o), x);
-        acc = dot_f32(acc, block_row(w_y, y_prev.len(), o), y_prev);
+        acc = dot_f32(acc, block_row(w.inputs, u.len(), o), u);
+        acc = dot_f32(acc, block_row(w.state, x.len(), o), x);
+        acc = dot_f32(acc, block_row(w.feedback, y_prev.len(), o), y_prev);
         *out = acc;
     }
 }
@@ -880,7 +883,7 @@ mod tests {
                 (0..o).map(|k| f(k * 9)).collect(),
             );
             let mut y = vec![0.0f32; o]; // test-only
-            readout(&w_u, &w_x, &w_y, &w_b, &u, &x, &yp, &mut y);
+            readout(ReadoutBlocks { inputs: &w_u, state: &w_x, feedback: &w_y, bias: &w_b }, &u, &x, &yp, &mut y);
             for (k, &v) in y.iter().enumerate() {
                 let mut acc = w_b[k];
                 acc = dot_f32(acc, &w_u[k * i..(k + 1) * i], &u);
@@ -891,7 +894,8 @@ mod tests {
             // A short w_x leaves the later outputs' x terms out, as the shortest-slice rule says.
             if o > 1 {
                 let mut short = vec![0.0f32; o]; // test-only
-                readout(&w_u, &w_x[..n + 3], &w_y, &w_b, &u, &x, &yp, &mut short);
+                let short_state = ReadoutBlocks { inputs: &w_u, state: &w_x[..n + 3], feedback: &w_y, bias: &w_b };
+                readout(short_state, &u, &x, &yp, &mut short);
                 assert_eq!(short[0].to_bits(), y[0].to_bits());
                 let without_x = dot_f32(w_b[1], &w_u[i..2 * i], &u); // row 1 of w_x is out of range
                 assert_eq!(short[1].to_bits(), dot_f32(without_x, &w_y[o..2 * o], &yp).to_bits());
@@ -903,7 +907,8 @@ mod tests {
     fn readout_by_hand() {
         // one output: 0.5 + (1·2) + (3·4 + 5·6) + (7·8)
         let mut y = [0.0];
-        readout(&[1.0], &[3.0, 5.0], &[7.0], &[0.5], &[2.0], &[4.0, 6.0], &[8.0], &mut y);
+        let w = ReadoutBlocks { inputs: &[1.0], state: &[3.0, 5.0], feedback: &[7.0], bias: &[0.5] };
+        readout(w, &[2.0], &[4.0, 6.0], &[8.0], &mut y);
         assert_eq!(y[0], 0.5 + 2.0 + 12.0 + 30.0 + 56.0);
     }
 }

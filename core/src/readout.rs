@@ -28,16 +28,13 @@ impl<const I: usize, const N: usize, const O: usize> Readout<I, N, O> {
     /// Eq. (2).
     pub fn output(&self, u: &[f32; I], x: &[f32; N], y_prev: &[f32; O]) -> [f32; O] {
         let mut y = [0.0; O];
-        kernel::readout(
-            self.w_u.as_flattened(),
-            self.w_x.as_flattened(),
-            self.w_y.as_flattened(),
-            &self.w_b,
-            u,
-            x,
-            y_prev,
-            &mut y,
-        );
+        let blocks = kernel::ReadoutBlocks {
+            inputs: self.w_u.as_flattened(),
+            state: self.w_x.as_flattened(),
+            feedback: self.w_y.as_flattened(),
+            bias: &self.w_b,
+        };
+        kernel::readout(blocks, u, x, y_prev, &mut y);
         y
     }
 

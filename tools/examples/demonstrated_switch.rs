@@ -83,7 +83,8 @@ fn score(agent: &Agent) -> Score {
     let (seeds, quiet): (Vec<u64>, _) = ((0..SEEDS).collect(), Progress::hidden());
     let red = arena("hierarchy");
     let period = red_period(&red).expect("a red period");
-    let phases = sweep_map(&red, agent, &seeds, &PERTURBATION, Stop::steps(RED_PERIOD_STEPS), &quiet, "", |e| {
+    let hidden = quiet.bar(0, "");
+    let phases = sweep_map(&red, agent, &seeds, &PERTURBATION, Stop::steps(RED_PERIOD_STEPS), &hidden, |e| {
         PhaseMetrics::of(e, period)
     })
     .expect("finite senses");

@@ -194,7 +194,9 @@ impl DynReadout {
 
     /// Eq. (2) into `y` (length `O`).
     pub fn output(&self, u: &[f32], x: &[f32], y_prev: &[f32], y: &mut [f32]) {
-        kernel::readout(&self.w_u, &self.w_x, &self.w_y, &self.w_b, u, x, y_prev, y);
+        let blocks =
+            kernel::ReadoutBlocks { inputs: &self.w_u, state: &self.w_x, feedback: &self.w_y, bias: &self.w_b };
+        kernel::readout(blocks, u, x, y_prev, y);
     }
 }
 

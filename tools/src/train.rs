@@ -683,10 +683,12 @@ fn free_run_nrmse(driven: &[Driven], readout: &DynReadout, layout: Layout, washo
         for r in d.split..d.targets.len() {
             let x = &d.states[(r - washout) * n..(r - washout + 1) * n];
             kernel::readout(
-                &readout.w_u,
-                &readout.w_x,
-                &readout.w_y,
-                &readout.w_b,
+                kernel::ReadoutBlocks {
+                    inputs: &readout.w_u,
+                    state: &readout.w_x,
+                    feedback: &readout.w_y,
+                    bias: &readout.w_b,
+                },
                 &d.z[r * m..(r + 1) * m],
                 x,
                 &y_prev,
@@ -750,7 +752,6 @@ fn input_baseline(
 /// `def` is the reservoir definition without its scale; `options_text` is prepended to the
 /// options recorded in the blob; `extra_baselines` are further input subsets to fit linearly
 /// for comparison (e.g. the S&CM's speed inputs).
-#[allow(clippy::too_many_arguments)]
 pub fn fit(
     kind: ModuleKind,
     def: &ReservoirDef,

@@ -271,16 +271,10 @@ pub fn evaluate_variant(
     let agent = hierarchy_agent(layer.oa, layer.gs, &scm.esn, 0)?;
     let red = resolve_arena("hierarchy")?;
     let period = red_period(&red).unwrap_or((0, u64::MAX));
-    let phases = sweep_map(
-        &red,
-        &agent,
-        seed_list,
-        &PERTURBATION,
-        Stop::steps(scale.red_period_steps),
-        progress,
-        &format!("ablation {}: red period", variant.name),
-        |e| (PhaseMetrics::of(e, period), RunMetrics::of(e, "hierarchy")),
-    )?;
+    let bar = progress.bar(seed_list.len() as u64, &format!("ablation {}: red period", variant.name));
+    let phases = sweep_map(&red, &agent, seed_list, &PERTURBATION, Stop::steps(scale.red_period_steps), &bar, |e| {
+        (PhaseMetrics::of(e, period), RunMetrics::of(e, "hierarchy"))
+    })?;
     let reach = |name: &str, stop: Stop| -> Result<(Vec<RunMetrics>, ReachSummary), ToolError> {
         let label = format!("ablation {}: {name}", variant.name);
         let runs = sweep(&resolve_arena(name)?, &agent, seed_list, &PERTURBATION, stop, progress, &label)?;

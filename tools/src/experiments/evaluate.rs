@@ -4,6 +4,7 @@
 //! simulator; the agent is cloned and reset for every run, so runs are independent and the
 //! summary is a pure function of (agent, arena, seeds).
 
+use indicatif::ProgressBar;
 use modrc_sim::{Arena, SimConfig};
 use serde::Serialize;
 
@@ -40,27 +41,26 @@ pub fn sweep(
     label: &str,
 ) -> Result<Vec<RunMetrics>, ToolError> {
     let name = agent.name();
-    sweep_map(arena, agent, seeds, perturbation, stop, progress, label, |e| RunMetrics::of(e, name))
+    let bar = progress.bar(seeds.len() as u64, label);
+    sweep_map(arena, agent, seeds, perturbation, stop, &bar, |e| RunMetrics::of(e, name))
 }
 
-/// Runs `agent` for every seed and maps each episode with `measure`, on both cores, in seed order.
-#[allow(clippy::too_many_arguments)]
+/// Runs `agent` for every seed and maps each episode with `measure`, on both cores, in seed order,
+/// advancing `bar` once per run.
 pub fn sweep_map<T, F>(
     arena: &Arena,
     agent: &Agent,
     seeds: &[u64],
     perturbation: &Perturbation,
     stop: Stop,
-    progress: &Progress,
-    label: &str,
+    bar: &ProgressBar,
     measure: F,
 ) -> Result<Vec<T>, ToolError>
 where
     T: Send,
     F: Fn(&Episode) -> T + Sync + Send,
 {
-    let bar = progress.bar(seeds.len() as u64, label);
-    map_ordered(seeds, &bar, |&seed| run_seeded(arena, agent, seed, perturbation, stop).map(|e| measure(&e)))
+    map_ordered(seeds, bar, |&seed| run_seeded(arena, agent, seed, perturbation, stop).map(|e| measure(&e)))
         .into_iter()
         .collect()
 }

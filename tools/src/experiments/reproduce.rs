@@ -780,9 +780,8 @@ impl Reproduction<'_> {
         let title = "Fig. 9: S&CM states (a) and coordinates (b); lines: red appears, caught, removed";
         self.plots.series(&fig9_series(&fig8_run, title), "fig9_states")?;
         let over_seeds = |agent: &Agent, label: &str| {
-            sweep_map(red, agent, &self.reported, &PERTURBATION, stop, self.progress, label, |e| {
-                PhaseMetrics::of(e, period)
-            })
+            let bar = self.progress.bar(self.reported.len() as u64, label);
+            sweep_map(red, agent, &self.reported, &PERTURBATION, stop, &bar, |e| PhaseMetrics::of(e, period))
         };
         let rc = over_seeds(&c.rc, "red period over seeds")?;
         let switch_teacher = over_seeds(&c.switch_teacher, "red period: switch teacher")?;
