@@ -17,6 +17,11 @@
 //! Slices of mismatched length are never indexed out of bounds: the kernels iterate with `zip`,
 //! so the shortest slice wins. The typed API makes lengths agree at compile time; host callers
 //! check them once at construction.
+//!
+//! The host's reservoir loops (the dense products, the input term, the leaky update) are
+//! `inline(always)` off 32-bit ARM, so that host code compiled for wider vectors than the
+//! baseline target (`modrc_tools::dispatch`) gets them whole; the firmware's code is left as the
+//! compiler chooses it.
 
 use crate::activation::tanh;
 use crate::definition::ReservoirDef;
@@ -78,6 +83,7 @@ pub fn panel_index(n: usize, row: usize, column: usize) -> Option<usize> {
 /// form) while the arithmetic runs across rows in SIMD lanes. Whatever the SIMD width the compiler
 /// picks, every lane performs the same sequence of f32 operations, so the bits do not depend on
 /// the target CPU. A `weights` slice shorter than `n²` leaves the uncovered rows at zero.
+#[cfg_attr(not(target_arch = "arm"), inline(always))]
 pub fn dense_f32_product(weights: &[f32], scale: f32, x: &[f32], out: &mut [f32]) {
     let n = out.len();
     let covered = panel_sums(weights, n, n, x, |first, sums| {
@@ -158,6 +164,7 @@ pub fn seeded_f32_product(def: &ReservoirDef, x: &[f32], out: &mut [f32]) {
 }
 
 /// Quantises every state to Q15 into `q` (the shorter length wins).
+#[cfg_attr(not(target_arch = "arm"), inline(always))]
 pub fn quantise_states(x: &[f32], q: &mut [i16]) {
     for (q, &x) in q.iter_mut().zip(x) {
         *q = quantise_q15(x);
@@ -174,16 +181,24 @@ fn q15_to_pre(acc: i64, scale: f32) -> f32 {
 /// Each row's exact sum is formed two products per 32-bit lane (the shape of x86's `pmaddwd`, see
 /// `dot_q15_pairs`) unless `q` holds an `i16::MIN`, which no quantised state in `[−1, 1]` does
 /// (see [`quantise_q15`]), or the target is 32-bit ARM; then it is [`dot_q15`]
-/// (`exact_dot_against`). Both are exact, so the bits agree.
+/// (`pairs_pay_against`). Both are exact, so the bits agree.
+#[cfg_attr(not(target_arch = "arm"), inline(always))]
 pub fn dense_q15_product(rows: &[i16], scale: f32, q: &[i16], out: &mut [f32]) {
     let n = q.len();
     if n == 0 {
         out.fill(0.0);
         return;
     }
-    let dot = exact_dot_against(q);
-    for (acc, row) in out.iter_mut().zip(rows.chunks_exact(n)) {
-        *acc = q15_to_pre(dot(row, q), scale);
+    // Two loops rather than `exact_dot_against`'s function pointer, so that a caller compiled for
+    // wider vectors (`modrc_tools::dispatch`) inlines the dot product as well.
+    if pairs_pay_against(q) {
+        for (acc, row) in out.iter_mut().zip(rows.chunks_exact(n)) {
+            *acc = q15_to_pre(dot_q15_pairs(row, q), scale);
+        }
+    } else {
+        for (acc, row) in out.iter_mut().zip(rows.chunks_exact(n)) {
+            *acc = q15_to_pre(dot_q15(row, q), scale);
+        }
     }
 }
 
@@ -193,11 +208,18 @@ pub fn dense_q15_product(rows: &[i16], scale: f32, q: &[i16], out: &mut [f32]) {
 /// never used there. Both are exact, so the choice never changes a bit.
 #[inline]
 pub(crate) fn exact_dot_against(q: &[i16]) -> fn(&[i16], &[i16]) -> i64 {
-    if !cfg!(target_arch = "arm") && pairs_are_exact(q) {
+    if pairs_pay_against(q) {
         dot_q15_pairs
     } else {
         dot_q15
     }
+}
+
+/// Whether [`dot_q15_pairs`] is the one to use against `q`: it is exact there, and this is not
+/// 32-bit ARM (see [`exact_dot_against`]).
+#[inline]
+fn pairs_pay_against(q: &[i16]) -> bool {
+    !cfg!(target_arch = "arm") && pairs_are_exact(q)
 }
 
 /// Whether [`dot_q15_pairs`] is exact against `q` whatever the other vector: `q` has no `i16::MIN`.
@@ -230,7 +252,7 @@ const Q15_PAIR_BLOCK: usize = 1 << 16;
 /// block's true sum `T` satisfies `0 ≤ T − E = Σ (p mod 2¹⁶) ≤ 2¹⁶·(2¹⁶ − 1) < 2³²`, so
 /// `T = E + ((wrapped − E) mod 2³²)` exactly. Lanes are summed in `i32` before that step (both
 /// bounds hold for the whole block). Tests compare it with [`dot_q15`] on random and extreme rows.
-#[inline]
+#[cfg_attr(not(target_arch = "arm"), inline(always))]
 pub(crate) fn dot_q15_pairs(a: &[i16], b: &[i16]) -> i64 {
     if a.len().min(b.len()) <= 2 * Q15_PAIR_BLOCK {
         return dot_q15_pair_block(a, b);
@@ -476,6 +498,7 @@ pub fn add_input_and_bias(codes: &[i8], magnitude: f32, bias: &[f32], u: &[f32],
 /// panel `p` with first row `s` and height `h` at `s·m .. (s + h)·m`, column by column;
 /// `m = u.len()`): the same bits, vectorised across rows. The host's dense form (four bytes a
 /// weight against the codes' one); rows a short `weights` does not hold get neither term.
+#[cfg_attr(not(target_arch = "arm"), inline(always))]
 pub fn add_input_panels_and_bias(weights: &[f32], bias: &[f32], u: &[f32], pre: &mut [f32]) {
     panel_sums(weights, pre.len(), u.len(), u, |first, sums| {
         for ((p, &b), sum) in pre.iter_mut().skip(first).zip(bias.iter().skip(first)).zip(sums) {
@@ -512,6 +535,7 @@ fn input_and_bias_by_row(codes: &[i8], magnitude: f32, bias: &[f32], u: &[f32], 
 ///
 /// A NaN pre-activation — possible only when a huge finite input makes the input term overflow
 /// (`∞ − ∞`) — counts as `tanh = 0`, so the states stay finite and in `[−1, 1]` for any input.
+#[cfg_attr(not(target_arch = "arm"), inline(always))]
 pub fn leaky_update(leak_rate: f32, pre: &[f32], x: &mut [f32]) {
     let keep = 1.0 - leak_rate;
     for (x, &p) in x.iter_mut().zip(pre) {

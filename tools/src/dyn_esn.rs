@@ -19,6 +19,7 @@ use modrc_core::rng::RowLcg;
 use modrc_core::{ModuleKind, ReservoirDef, WeightScheme};
 use rayon::prelude::*;
 
+use crate::dispatch;
 use crate::error::ToolError;
 
 /// The recurrent weights of one definition, materialised once and shared between clones.
@@ -151,15 +152,14 @@ impl DynReservoir {
         debug_assert_eq!(u.len(), self.def.inputs as usize);
         match &*self.weights {
             RecurrentWeights::DenseF32 { weights } => {
-                kernel::dense_f32_product(weights, self.def.scale, &self.state, &mut self.pre)
+                dispatch::dense_f32_product(weights, self.def.scale, &self.state, &mut self.pre)
             }
             RecurrentWeights::DenseQ15 { rows, .. } => {
-                kernel::quantise_states(&self.state, &mut self.quantised);
-                kernel::dense_q15_product(rows, self.def.scale, &self.quantised, &mut self.pre)
+                dispatch::dense_q15_product(rows, self.def.scale, &self.state, &mut self.quantised, &mut self.pre)
             }
         }
-        kernel::add_input_panels_and_bias(&self.input_weights, &self.bias, u, &mut self.pre);
-        kernel::leaky_update(self.def.leak_rate, &self.pre, &mut self.state);
+        dispatch::add_input_panels_and_bias(&self.input_weights, &self.bias, u, &mut self.pre);
+        dispatch::leaky_update(self.def.leak_rate, &self.pre, &mut self.state);
     }
 }
 

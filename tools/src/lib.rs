@@ -11,12 +11,14 @@
 //! | eq. (3)–(5): drive, washout, ridge readout on `[u; x; y_prev; 1]` | [`train`] |
 //! | Fig. 7: the S&CM's concatenated dataset, the degenerate fit | [`scm`] |
 //! | run-time-sized ESN and the Fig. 6 hierarchy as controllers | [`dyn_esn`] |
+//! | the core's reservoir loops for the CPU's widest vectors, same bits | [`dispatch`] |
 //! | open-loop prediction, `.npz` export, blob inspection | [`predict`], [`export`], [`inspect`] |
 //! | the command line | [`cli`] |
 //!
 //! ## Promises
 //! * [`dyn_esn::DynEsn`] computes with the core's kernels only: on the same blob it gives the
-//!   bits of `modrc_core::Esn`, so what is trained here runs unchanged on the robot.
+//!   bits of `modrc_core::Esn`, so what is trained here runs unchanged on the robot. It runs
+//!   them compiled for the widest vectors the CPU has ([`dispatch`]), with the same bits.
 //! * Every random choice is seeded; the same options give the same blob, bit for bit.
 //! * Every file is written atomically ([`atomic`]); every failure is a [`error::ToolError`]
 //!   naming what was wrong (file, line and column of a dataset, module of a blob, flag).
@@ -24,6 +26,7 @@ pub mod atomic;
 pub mod cli;
 pub mod dagger;
 pub mod dataset;
+pub mod dispatch;
 pub mod dyn_esn;
 pub mod error;
 pub mod experiments;
