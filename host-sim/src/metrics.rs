@@ -102,18 +102,12 @@ pub fn classify(trace: &Trace, window_steps: usize) -> Vec<Option<Motion>> {
             let end = k + 1;
             let start = end.checked_sub(w)?;
             let (p0, h0) = (poses[start].position, heading[start]);
-            let (mut t, mut r) = (0.0f64, 0.0f64);
-            for i in start..=end {
-                t = t.max((poses[i].position - p0).length());
-                r = r.max((heading[i] - h0).abs());
+            // Moving as soon as one pose is far enough from the first: most windows end early.
+            if poses[start..=end].iter().any(|p| (p.position - p0).length() >= STALL_MAX_TRANSLATION_M) {
+                return Some(Motion::Moving);
             }
-            Some(if t >= STALL_MAX_TRANSLATION_M {
-                Motion::Moving
-            } else if r < STALL_MAX_ROTATION_RAD {
-                Motion::Stalled
-            } else {
-                Motion::Spinning
-            })
+            let turned = heading[start..=end].iter().fold(0.0f64, |r, h| r.max((h - h0).abs()));
+            Some(if turned < STALL_MAX_ROTATION_RAD { Motion::Stalled } else { Motion::Spinning })
         })
         .collect()
 }
