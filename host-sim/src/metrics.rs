@@ -142,3 +142,60 @@ pub fn motion_summary(trace: &Trace, control_step_s: f64) -> MotionSummary {
     }
     s
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::robot::Pose;
+    use crate::trace::StepRecord;
+    use modrc_core::WheelSpeeds;
+
+    /// A trace through `poses` (the last one is the final pose).
+    fn trace(poses: &[Pose]) -> Trace {
+        let steps = poses[..poses.len() - 1]
+            .iter()
+            .enumerate()
+            .map(|(k, &pose)| StepRecord {
+                step: k as u64,
+                time: k as f64 * 0.1,
+                pose,
+                distances: [0.0; 8],
+                camera: [0.0; 8],
+                speeds: WheelSpeeds::STOP,
+                contact: false,
+                collision: None,
+                events: Vec::new(),
+            })
+            .collect();
+        Trace { steps, final_pose: poses[poses.len() - 1], ..Trace::default() }
+    }
+
+    #[test]
+    fn windows_are_moving_stalled_or_spinning_by_their_largest_excursion() {
+        // 10 steps driving 3 mm each, 10 standing, 10 turning 0.05 rad each, 10 creeping 0.4 mm
+        // each while turning 0.005 rad.
+        let mut poses = vec![Pose::new(0.0, 0.0, 0.0)];
+        let mut step = |dx: f64, dh: f64| {
+            let p = *poses.last().unwrap();
+            poses.push(Pose::new(p.position.x + dx, p.position.y, p.heading + dh));
+        };
+        (0..10).for_each(|_| step(0.003, 0.0));
+        (0..10).for_each(|_| step(0.0, 0.0));
+        (0..10).for_each(|_| step(0.0, 0.05));
+        (0..10).for_each(|_| step(0.0004, 0.005));
+        // Windows of 5 steps: window k covers poses k − 4 ..= k + 1.
+        let flags = classify(&trace(&poses), 5);
+        assert_eq!(flags.len(), 40);
+        assert!(flags[..4].iter().all(Option::is_none));
+        assert_eq!(flags[4], Some(Motion::Moving)); // 1.5 cm driven
+        assert_eq!(flags[9], Some(Motion::Moving));
+        assert_eq!(flags[14], Some(Motion::Stalled)); // poses 10..=15, all at x = 3 cm
+        assert_eq!(flags[20], Some(Motion::Stalled)); // poses 16..=21: 0.05 rad turned
+        assert_eq!(flags[21], Some(Motion::Spinning)); // poses 17..=22: 0.1 rad
+        assert_eq!(flags[36], Some(Motion::Stalled)); // 2 mm and 0.025 rad
+                                                      // 20-step windows: every one that does not move also turns more than 0.1 rad.
+        let summary = motion_summary(&trace(&poses), 0.5);
+        assert_eq!(summary.window_steps, 20);
+        assert!(summary.stalled_steps == 0 && summary.spinning_steps > 0, "{summary:?}");
+    }
+}
