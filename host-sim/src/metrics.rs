@@ -150,14 +150,17 @@ mod tests {
     use crate::trace::StepRecord;
     use modrc_core::WheelSpeeds;
 
-    /// A trace through `poses` (the last one is the final pose).
+    /// The control step of the test traces, seconds (10 s windows are 20 steps).
+    const STEP_S: f64 = 0.5;
+
+    /// A trace through `poses` (the last one is the final pose), one every [`STEP_S`].
     fn trace(poses: &[Pose]) -> Trace {
         let steps = poses[..poses.len() - 1]
             .iter()
             .enumerate()
             .map(|(k, &pose)| StepRecord {
                 step: k as u64,
-                time: k as f64 * 0.1,
+                time: k as f64 * STEP_S,
                 pose,
                 distances: [0.0; 8],
                 camera: [0.0; 8],
@@ -194,7 +197,7 @@ mod tests {
         assert_eq!(flags[21], Some(Motion::Spinning)); // poses 17..=22: 0.1 rad
         assert_eq!(flags[36], Some(Motion::Stalled)); // 2 mm and 0.025 rad
                                                       // 20-step windows: every one that does not move also turns more than 0.1 rad.
-        let summary = motion_summary(&trace(&poses), 0.5);
+        let summary = motion_summary(&trace(&poses), STEP_S);
         assert_eq!(summary.window_steps, 20);
         assert!(summary.stalled_steps == 0 && summary.spinning_steps > 0, "{summary:?}");
     }
