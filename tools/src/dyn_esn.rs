@@ -22,8 +22,6 @@ use rayon::prelude::*;
 use crate::dispatch;
 use crate::error::ToolError;
 
-pub mod lockstep;
-
 /// The recurrent weights of one definition, materialised once and shared between clones.
 #[derive(Debug)]
 pub enum RecurrentWeights {
@@ -151,12 +149,7 @@ impl DynReservoir {
 
     /// One step of eq. (3) with normalised input `u` (length `I`, finite).
     pub fn update(&mut self, u: &[f32]) {
-        self.recurrent_product();
-        self.finish_update(u);
-    }
-
-    /// The first part of [`Self::update`]: `pre = scale · W x`.
-    fn recurrent_product(&mut self) {
+        debug_assert_eq!(u.len(), self.def.inputs as usize);
         match &*self.weights {
             RecurrentWeights::DenseF32 { weights } => {
                 dispatch::dense_f32_product(weights, self.def.scale, &self.state, &mut self.pre)
@@ -165,12 +158,6 @@ impl DynReservoir {
                 dispatch::dense_q15_product(rows, self.def.scale, &self.state, &mut self.quantised, &mut self.pre)
             }
         }
-    }
-
-    /// The rest of [`Self::update`] once `pre` holds the recurrent product: the input term, the
-    /// bias and the leaky update.
-    fn finish_update(&mut self, u: &[f32]) {
-        debug_assert_eq!(u.len(), self.def.inputs as usize);
         dispatch::add_input_panels_and_bias(&self.input_weights, &self.bias, u, &mut self.pre);
         dispatch::leaky_update(self.def.leak_rate, &self.pre, &mut self.state);
     }
@@ -507,23 +494,13 @@ impl DynEsn {
 }
 
 impl DynEsn {
-    /// What this module reads of an observation: GS the camera, the others the distances.
-    fn sense<'o>(&self, observation: &'o Observation) -> &'o [f32] {
-        match self.kind {
+    fn step_observation(&mut self, observation: &Observation) -> Result<WheelSpeeds, ControlError> {
+        let input: &[f32] = match self.kind {
             ModuleKind::GoalSeeking => &observation.camera,
             _ => &observation.distances,
-        }
-    }
-
-    /// The last output as wheel speeds (× 300).
-    fn wheel_speeds(&self) -> WheelSpeeds {
-        let y = &self.previous;
-        WheelSpeeds::new(unit_to_speed(y[0]), unit_to_speed(y.get(1).copied().unwrap_or(0.0)))
-    }
-
-    fn step_observation(&mut self, observation: &Observation) -> Result<WheelSpeeds, ControlError> {
-        self.step(self.sense(observation))?;
-        Ok(self.wheel_speeds())
+        };
+        let y = self.step(input)?;
+        Ok(WheelSpeeds::new(unit_to_speed(y[0]), unit_to_speed(y.get(1).copied().unwrap_or(0.0))))
     }
 }
 
@@ -550,18 +527,6 @@ impl DynModuleController {
     /// The module.
     pub fn esn(&self) -> &DynEsn {
         &self.esn
-    }
-
-    /// [`Controller::control`] for several clones of one module at once, `controllers[r]` on
-    /// `observations[r]`, with the same speeds (see [`lockstep`]).
-    pub fn control_lockstep(
-        controllers: &mut [&mut DynModuleController],
-        observations: &[Observation],
-    ) -> Vec<Result<WheelSpeeds, ControlError>> {
-        let raws: Vec<&[f32]> = controllers.iter().zip(observations).map(|(c, o)| c.esn.sense(o)).collect();
-        let mut modules: Vec<&mut DynEsn> = controllers.iter_mut().map(|c| &mut c.esn).collect();
-        let stepped = lockstep::step_modules(&mut modules, &raws);
-        modules.iter().zip(stepped).map(|(m, step)| Ok(step.map(|()| m.wheel_speeds())?)).collect()
     }
 }
 

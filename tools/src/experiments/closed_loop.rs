@@ -8,14 +8,13 @@
 //! module the S&CM's output followed. A run is a pure function of (arena, configuration, seed,
 //! agent).
 
-use modrc_core::hierarchy::HierarchyOutputs;
 use modrc_core::teacher::{AnyAvoidance, RedSeeker, RedSwitch, RedSwitchParams};
 use modrc_core::vector_method::VectorMethod;
 use modrc_core::{ControlError, Controller, Observation, WheelSpeeds};
 use modrc_sim::geometry::Vec2;
 use modrc_sim::{Arena, Pose, RobotSpec, SimConfig, Simulation, Trace};
 
-use crate::dyn_esn::{lockstep, DynHierarchy, DynModuleController};
+use crate::dyn_esn::{DynHierarchy, DynModuleController};
 use crate::record::OaTeacher;
 
 /// Which first-layer behaviour the S&CM's output was closer to at a step (Fig. 8's black/gray).
@@ -87,48 +86,21 @@ impl Agent {
             Self::VectorModules(c) => Ok((c.control(observation)?, None)),
             Self::Hierarchy { net, probe } => {
                 let outputs = net.step(observation)?;
-                Ok(hierarchy_action(net, probe, outputs))
+                let speeds = WheelSpeeds::new(
+                    modrc_core::normalise::unit_to_speed(outputs.scm[0]),
+                    modrc_core::normalise::unit_to_speed(outputs.scm[1]),
+                );
+                let state = net.scm.reservoir().state();
+                let states = probe.iter().map(|&i| state.get(i).copied().unwrap_or(0.0)).collect();
+                let gap = |m: [f32; 2]| (m[0] - outputs.scm[0]).powi(2) + (m[1] - outputs.scm[1]).powi(2);
+                let behaviour = if gap(outputs.gs) < gap(outputs.oa) {
+                    Behaviour::GoalSeeking
+                } else {
+                    Behaviour::ObstacleAvoidance
+                };
+                Ok((speeds, Some(HierarchyProbe { states, outputs, behaviour })))
             }
         }
-    }
-
-    /// [`Self::act`] for several robots at once, `agents[r]` on `observations[r]`, with the same
-    /// results. Clones of one learned hierarchy or one learned module read their recurrent
-    /// weights once for several robots ([`crate::dyn_esn::lockstep`]); other agents act in turn.
-    pub fn act_lockstep(
-        agents: &mut [&mut Agent],
-        observations: &[Observation],
-    ) -> Vec<Result<(WheelSpeeds, Option<HierarchyProbe>), ControlError>> {
-        if agents.iter().all(|a| matches!(a, Self::Hierarchy { .. })) {
-            let (mut nets, probes): (Vec<&mut DynHierarchy>, Vec<&Vec<usize>>) = agents
-                .iter_mut()
-                .filter_map(|a| match &mut **a {
-                    Self::Hierarchy { net, probe } => Some((&mut **net, &*probe)),
-                    _ => None,
-                })
-                .unzip();
-            let stepped = lockstep::step_hierarchies(&mut nets, observations);
-            return nets
-                .into_iter()
-                .zip(probes)
-                .zip(stepped)
-                .map(|((net, probe), outputs)| Ok(hierarchy_action(net, probe, outputs?)))
-                .collect();
-        }
-        if agents.iter().all(|a| matches!(a, Self::Module(_))) {
-            let mut modules: Vec<&mut DynModuleController> = agents
-                .iter_mut()
-                .filter_map(|a| match &mut **a {
-                    Self::Module(m) => Some(&mut **m),
-                    _ => None,
-                })
-                .collect();
-            return DynModuleController::control_lockstep(&mut modules, observations)
-                .into_iter()
-                .map(|speeds| Ok((speeds?, None)))
-                .collect();
-        }
-        agents.iter_mut().zip(observations).map(|(a, o)| a.act(o)).collect()
     }
 
     /// Back to the initial state.
@@ -143,24 +115,6 @@ impl Agent {
             Self::VectorModules(c) => c.reset(),
         }
     }
-}
-
-/// The hierarchy's wheel speeds and probe for a step with `outputs`, taken after the step.
-fn hierarchy_action(
-    net: &DynHierarchy,
-    probe: &[usize],
-    outputs: HierarchyOutputs,
-) -> (WheelSpeeds, Option<HierarchyProbe>) {
-    let speeds = WheelSpeeds::new(
-        modrc_core::normalise::unit_to_speed(outputs.scm[0]),
-        modrc_core::normalise::unit_to_speed(outputs.scm[1]),
-    );
-    let state = net.scm.reservoir().state();
-    let states = probe.iter().map(|&i| state.get(i).copied().unwrap_or(0.0)).collect();
-    let gap = |m: [f32; 2]| (m[0] - outputs.scm[0]).powi(2) + (m[1] - outputs.scm[1]).powi(2);
-    let behaviour =
-        if gap(outputs.gs) < gap(outputs.oa) { Behaviour::GoalSeeking } else { Behaviour::ObstacleAvoidance };
-    (speeds, Some(HierarchyProbe { states, outputs, behaviour }))
 }
 
 /// Seconds per control step of the simulated e-puck (the paper's 64 ms).
@@ -245,101 +199,37 @@ pub struct Episode {
     pub catch_distance_m: f64,
 }
 
-/// Where, how and with which seed one run of [`run_episodes`] happens.
-#[derive(Clone, Debug)]
-pub struct EpisodeSetup {
-    /// The arena, with the run's start pose.
-    pub arena: Arena,
-    /// The simulator's configuration.
-    pub config: SimConfig,
-    /// The simulator's seed.
-    pub seed: u64,
-}
-
-/// Runs a clone of `agent` (reset first) in `arena` with `config` and `seed` until `stop`.
+/// Runs `agent` (reset first) in `arena` with `config` and `seed` until `stop`.
 pub fn run_episode(
     arena: &Arena,
     config: SimConfig,
     seed: u64,
-    agent: &Agent,
+    agent: &mut Agent,
     stop: Stop,
 ) -> Result<Episode, modrc_sim::RunError> {
-    let setup = EpisodeSetup { arena: arena.clone(), config, seed };
-    let mut runs = run_episodes(std::slice::from_ref(&setup), agent, stop);
-    runs.pop().unwrap_or_else(|| unreachable!("one setup, one run"))
-}
-
-/// [`run_episode`] for every setup, in lockstep: each step observes every robot still running,
-/// lets their clones of `agent` act together ([`Agent::act_lockstep`], which reads a learned
-/// network's weights once for several robots) and steps them. A robot drops out when it stops
-/// (at `stop`'s catches, or when its agent rejects an observation). Each run is exactly the one
-/// `run_episode` gives for its setup; results in setup order.
-pub fn run_episodes(setups: &[EpisodeSetup], agent: &Agent, stop: Stop) -> Vec<Result<Episode, modrc_sim::RunError>> {
-    let mut runs: Vec<Running> = setups.iter().map(|s| Running::start(s, agent, stop)).collect();
+    agent.reset();
+    let mut sim = Simulation::with_config(arena, seed, config);
+    let mut trace =
+        Trace { arena: arena.name.clone(), seed, steps: Vec::with_capacity(stop.max_steps), final_pose: sim.pose() };
+    let mut probes = Vec::new();
     for _ in 0..stop.max_steps {
-        let mut running: Vec<&mut Running> = runs.iter_mut().filter(|r| r.outcome.is_none()).collect();
-        if running.is_empty() {
+        let observation = sim.observe();
+        match agent.act(&observation) {
+            Ok((speeds, probe)) => {
+                trace.steps.push(sim.step(speeds));
+                probes.extend(probe);
+            }
+            Err(error) => {
+                trace.final_pose = sim.pose();
+                return Err(modrc_sim::RunError { step: sim.step_index(), error, partial: trace });
+            }
+        }
+        if stop.after_catches.is_some_and(|n| sim.catches() >= n) {
             break;
         }
-        let observations: Vec<Observation> = running.iter_mut().map(|r| r.sim.observe()).collect();
-        let mut agents: Vec<&mut Agent> = running.iter_mut().map(|r| &mut r.agent).collect();
-        let actions = Agent::act_lockstep(&mut agents, &observations);
-        for (run, action) in running.into_iter().zip(actions) {
-            run.apply(action, stop);
-        }
     }
-    runs.into_iter().zip(setups).map(|(run, setup)| run.finish(setup.config)).collect()
-}
-
-/// One robot of [`run_episodes`] on its way.
-struct Running {
-    sim: Simulation,
-    agent: Agent,
-    trace: Trace,
-    probes: Vec<HierarchyProbe>,
-    /// `Some` once the run has stopped: `Ok` at its catches, `Err` with a rejected observation.
-    outcome: Option<Result<(), ControlError>>,
-}
-
-impl Running {
-    fn start(setup: &EpisodeSetup, agent: &Agent, stop: Stop) -> Self {
-        let mut agent = agent.clone();
-        agent.reset();
-        let sim = Simulation::with_config(&setup.arena, setup.seed, setup.config);
-        let trace = Trace {
-            arena: setup.arena.name.clone(),
-            seed: setup.seed,
-            steps: Vec::with_capacity(stop.max_steps),
-            final_pose: sim.pose(),
-        };
-        Self { sim, agent, trace, probes: Vec::new(), outcome: None }
-    }
-
-    fn apply(&mut self, action: Result<(WheelSpeeds, Option<HierarchyProbe>), ControlError>, stop: Stop) {
-        match action {
-            Ok((speeds, probe)) => {
-                self.trace.steps.push(self.sim.step(speeds));
-                self.probes.extend(probe);
-                if stop.after_catches.is_some_and(|n| self.sim.catches() >= n) {
-                    self.outcome = Some(Ok(()));
-                }
-            }
-            Err(error) => self.outcome = Some(Err(error)),
-        }
-    }
-
-    fn finish(mut self, config: SimConfig) -> Result<Episode, modrc_sim::RunError> {
-        self.trace.final_pose = self.sim.pose();
-        if let Some(Err(error)) = self.outcome {
-            return Err(modrc_sim::RunError { step: self.sim.step_index(), error, partial: self.trace });
-        }
-        Ok(Episode {
-            trace: self.trace,
-            probes: self.probes,
-            control_step_s: config.robot.control_step,
-            catch_distance_m: self.sim.catch_distance(),
-        })
-    }
+    trace.final_pose = sim.pose();
+    Ok(Episode { trace, probes, control_step_s: config.robot.control_step, catch_distance_m: sim.catch_distance() })
 }
 
 /// The OA teacher `teacher` with default parameters.
@@ -370,62 +260,11 @@ mod tests {
     fn episodes_are_deterministic_and_stop_on_catch() {
         let arena = modrc_sim::builtin::arena("gs-test").unwrap();
         let stop = Stop::first_catch(3000);
-        let a = run_episode(&arena, SimConfig::default(), 3, &teacher_gs(), stop).unwrap();
-        let b = run_episode(&arena, SimConfig::default(), 3, &teacher_gs(), stop).unwrap();
+        let a = run_episode(&arena, SimConfig::default(), 3, &mut teacher_gs(), stop).unwrap();
+        let b = run_episode(&arena, SimConfig::default(), 3, &mut teacher_gs(), stop).unwrap();
         assert_eq!(a.trace, b.trace);
         assert!(a.trace.steps.len() < 3000, "the GS teacher catches the first target");
         assert_eq!(modrc_sim::metrics::catches(&a.trace).len(), 1);
-    }
-
-    fn setups(arena: &str, seeds: std::ops::Range<u64>) -> Vec<EpisodeSetup> {
-        let arena = modrc_sim::builtin::arena(arena).unwrap();
-        let p = Perturbation { position_m: 0.05, heading_rad: 0.3, sensor_noise: 2.0 };
-        let mut config = SimConfig::default();
-        config.sensors.noise_std = p.sensor_noise;
-        seeds.map(|seed| EpisodeSetup { arena: perturbed_start(&arena, seed, &p), config, seed }).collect()
-    }
-
-    fn assert_same_runs(
-        together: Vec<Result<Episode, modrc_sim::RunError>>,
-        setups: &[EpisodeSetup],
-        agent: &Agent,
-        stop: Stop,
-    ) {
-        assert_eq!(together.len(), setups.len());
-        for (run, s) in together.into_iter().zip(setups) {
-            let (run, alone) = (run.unwrap(), run_episode(&s.arena, s.config, s.seed, agent, stop).unwrap());
-            assert_eq!((&run.trace, &run.probes), (&alone.trace, &alone.probes), "seed {}", s.seed);
-        }
-    }
-
-    #[test]
-    fn lockstep_runs_are_the_runs_one_by_one() {
-        use crate::dyn_esn::tests::small_blob;
-        use crate::dyn_esn::DynEsn;
-        use modrc_core::{ModuleKind, ReservoirDef};
-        let module = |kind, def, seed| DynEsn::from_blob(&small_blob(kind, def, seed)).unwrap();
-        let oa = module(
-            ModuleKind::ObstacleAvoidance,
-            ReservoirDef { neurons: 40, scale: 0.2, ..ReservoirDef::paper_oa(1) },
-            1,
-        );
-        let gs =
-            module(ModuleKind::GoalSeeking, ReservoirDef { neurons: 20, scale: 0.3, ..ReservoirDef::paper_gs(2) }, 2);
-        let scm = ReservoirDef { neurons: 36, scale: 0.25, ..ReservoirDef::paper_scm(3) };
-        let scm = module(ModuleKind::SwitchCombination, scm, 3);
-        let net = DynHierarchy::new(oa.clone(), gs, scm).unwrap();
-        let hierarchy = Agent::Hierarchy { net: Box::new(net), probe: vec![0, 7, 35] };
-        let alone = Agent::Module(Box::new(DynModuleController::new(oa).unwrap()));
-        // 7 robots: a group of four and three alone; the GS teacher's runs stop at their catches.
-        let setups = setups("scenario1", 0..7);
-        for (agent, stop) in
-            [(&hierarchy, Stop::steps(150)), (&alone, Stop::steps(150)), (&teacher_gs(), Stop::first_catch(3000))]
-        {
-            assert_same_runs(run_episodes(&setups, agent, stop), &setups, agent, stop);
-        }
-        let catches = run_episodes(&setups, &teacher_gs(), Stop::first_catch(3000));
-        let lengths: Vec<usize> = catches.iter().map(|r| r.as_ref().unwrap().trace.steps.len()).collect();
-        assert!(lengths.iter().any(|&l| l != lengths[0]), "the runs stop at different steps: {lengths:?}");
     }
 
     #[test]

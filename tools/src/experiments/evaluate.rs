@@ -8,16 +8,12 @@ use indicatif::ProgressBar;
 use modrc_sim::{Arena, SimConfig};
 use serde::Serialize;
 
-use super::closed_loop::{perturbed_start, run_episodes, Agent, Episode, EpisodeSetup, Perturbation, Stop};
+use super::closed_loop::{perturbed_start, run_episode, Agent, Episode, Perturbation, Stop};
 use super::metrics::RunMetrics;
-use super::parallel::map_ordered_chunks;
+use super::parallel::map_ordered;
 use super::stats::{PairedTimes, SuccessRate, Summary};
 use crate::error::ToolError;
 use crate::progress::Progress;
-
-/// Robots a sweep runs in lockstep ([`run_episodes`]) on one core: a group of the four-robot
-/// product and one more, so that 20 seeds make four groups for two cores.
-pub const LOCKSTEP_ROBOTS: usize = 5;
 
 /// Runs `agent` once with `seed`'s perturbation.
 pub fn run_seeded(
@@ -27,35 +23,11 @@ pub fn run_seeded(
     perturbation: &Perturbation,
     stop: Stop,
 ) -> Result<Episode, ToolError> {
-    let mut runs = run_seeded_lockstep(arena, agent, std::slice::from_ref(&seed), perturbation, stop)?;
-    runs.pop().ok_or_else(|| ToolError::Simulation("no run".into()))
-}
-
-/// Runs `agent` once with each seed's perturbation, the runs in lockstep; episodes in seed order.
-pub fn run_seeded_lockstep(
-    arena: &Arena,
-    agent: &Agent,
-    seeds: &[u64],
-    perturbation: &Perturbation,
-    stop: Stop,
-) -> Result<Vec<Episode>, ToolError> {
-    let setups: Vec<EpisodeSetup> = seeds
-        .iter()
-        .map(|&seed| {
-            let mut config = SimConfig::default();
-            config.sensors.noise_std = perturbation.sensor_noise;
-            EpisodeSetup { arena: perturbed_start(arena, seed, perturbation), config, seed }
-        })
-        .collect();
-    run_setups(&setups, agent, stop)
-}
-
-/// [`run_episodes`] with a run's error as a [`ToolError`].
-fn run_setups(setups: &[EpisodeSetup], agent: &Agent, stop: Stop) -> Result<Vec<Episode>, ToolError> {
-    run_episodes(setups, agent, stop)
-        .into_iter()
-        .map(|run| run.map_err(|e| ToolError::Simulation(e.to_string())))
-        .collect()
+    let arena = perturbed_start(arena, seed, perturbation);
+    let mut config = SimConfig::default();
+    config.sensors.noise_std = perturbation.sensor_noise;
+    let mut agent = agent.clone();
+    run_episode(&arena, config, seed, &mut agent, stop).map_err(|e| ToolError::Simulation(e.to_string()))
 }
 
 /// Runs `agent` for every seed in `seeds` on both cores; metrics in seed order.
@@ -88,19 +60,9 @@ where
     T: Send,
     F: Fn(&Episode) -> T + Sync + Send,
 {
-    let groups = map_ordered_chunks(seeds, LOCKSTEP_ROBOTS, bar, |group| {
-        run_seeded_lockstep(arena, agent, group, perturbation, stop).map(|runs| runs.iter().map(&measure).collect())
-    });
-    flatten(groups)
-}
-
-/// The groups' results in order, or the first error.
-fn flatten<T>(groups: Vec<Result<Vec<T>, ToolError>>) -> Result<Vec<T>, ToolError> {
-    let mut all = Vec::new();
-    for group in groups {
-        all.extend(group?);
-    }
-    Ok(all)
+    map_ordered(seeds, bar, |&seed| run_seeded(arena, agent, seed, perturbation, stop).map(|e| measure(&e)))
+        .into_iter()
+        .collect()
 }
 
 /// Runs `agent` once in each seeded random room `room-<seed>` of `rooms` ([`modrc_sim::rooms`]),
@@ -118,18 +80,12 @@ pub fn sweep_rooms(
 ) -> Result<Vec<RunMetrics>, ToolError> {
     let noise_only = Perturbation { sensor_noise, ..Perturbation::NONE };
     let bar = progress.bar(rooms.len() as u64, label);
-    let groups = map_ordered_chunks(rooms, LOCKSTEP_ROBOTS, &bar, |group| {
-        let setups = group
-            .iter()
-            .map(|&seed| {
-                let mut config = SimConfig::default();
-                config.sensors.noise_std = noise_only.sensor_noise;
-                Ok(EpisodeSetup { arena: crate::record::room(seed)?, config, seed })
-            })
-            .collect::<Result<Vec<_>, ToolError>>()?;
-        Ok(run_setups(&setups, agent, stop)?.iter().map(|e| RunMetrics::of(e, agent.name())).collect())
-    });
-    flatten(groups)
+    map_ordered(rooms, &bar, |&seed| {
+        run_seeded(&crate::record::room(seed)?, agent, seed, &noise_only, stop)
+            .map(|e| RunMetrics::of(&e, agent.name()))
+    })
+    .into_iter()
+    .collect()
 }
 
 /// Time and distance to the first catch over seeds (Table I), with the success rate.

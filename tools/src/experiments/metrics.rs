@@ -205,7 +205,7 @@ mod tests {
         // The GS teacher stops in front of a target it can never catch: stalled short of it.
         let mut arena = modrc_sim::builtin::arena("gs-train").unwrap();
         arena.catch_distance = 1e-6;
-        let e = run_episode(&arena, Default::default(), 1, &teacher_gs(), Stop::steps(1500)).unwrap();
+        let e = run_episode(&arena, Default::default(), 1, &mut teacher_gs(), Stop::steps(1500)).unwrap();
         let m = RunMetrics::of(&e, "teacher-gs");
         assert_eq!(m.catches, 0);
         assert!(m.stalled && m.stalled_before_first_catch && m.first_stall_step.is_some(), "{m:?}");
@@ -214,7 +214,7 @@ mod tests {
     #[test]
     fn teacher_metrics_in_the_gs_test_room() {
         let arena = modrc_sim::builtin::arena("gs-test").unwrap();
-        let e = run_episode(&arena, Default::default(), 1, &teacher_gs(), Stop::steps(3000)).unwrap();
+        let e = run_episode(&arena, Default::default(), 1, &mut teacher_gs(), Stop::steps(3000)).unwrap();
         let m = RunMetrics::of(&e, "teacher-gs");
         assert!(m.catches >= 1);
         assert_eq!(m.catch_steps.len(), m.catches);
@@ -228,8 +228,8 @@ mod tests {
     #[test]
     fn oa_teacher_does_not_collide_or_stall() {
         let arena = modrc_sim::builtin::arena("oa-test").unwrap();
-        let e =
-            run_episode(&arena, Default::default(), 1, &teacher_oa(OaTeacher::default()), Stop::steps(2000)).unwrap();
+        let e = run_episode(&arena, Default::default(), 1, &mut teacher_oa(OaTeacher::default()), Stop::steps(2000))
+            .unwrap();
         let m = RunMetrics::of(&e, "teacher-oa");
         assert_eq!(m.collisions, 0);
         assert!(!m.stalled);

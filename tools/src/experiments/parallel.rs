@@ -25,26 +25,6 @@ where
     out
 }
 
-/// Maps `run` over `items` cut into chunks of `chunk` (the last may be shorter) on rayon's pool,
-/// the chunks' results in input order, ticking `bar` once per item of a finished chunk.
-pub fn map_ordered_chunks<T, R, F>(items: &[T], chunk: usize, bar: &ProgressBar, run: F) -> Vec<R>
-where
-    T: Sync,
-    R: Send,
-    F: Fn(&[T]) -> R + Sync + Send,
-{
-    let out = items
-        .par_chunks(chunk.max(1))
-        .map(|group| {
-            let r = run(group);
-            bar.inc(group.len() as u64);
-            r
-        })
-        .collect();
-    bar.finish_and_clear();
-    out
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -54,7 +34,5 @@ mod tests {
         let items: Vec<u64> = (0..100).collect();
         let out = map_ordered(&items, &ProgressBar::hidden(), |&i| i * i);
         assert_eq!(out, items.iter().map(|i| i * i).collect::<Vec<_>>());
-        let sums = map_ordered_chunks(&items, 7, &ProgressBar::hidden(), |c| c.iter().sum::<u64>());
-        assert_eq!(sums, items.chunks(7).map(|c| c.iter().sum::<u64>()).collect::<Vec<_>>());
     }
 }
