@@ -158,86 +158,6 @@ impl Block<'_> {
     }
 }
 
-/// Robots of [`dense_f32_product_four`].
-pub const PANEL_ROBOTS: usize = 4;
-
-/// [`kernel::dense_f32_product`] for [`PANEL_ROBOTS`] robots at once, each weight loaded once for
-/// the four states: `outs[g] = scale · W xs[g]`, `W` in the panel layout (`weights.len() = n²`,
-/// `n = outs[0].len()`).
-///
-/// Each panel's rows are summed for the four robots in one sweep over its columns, so the
-/// accumulators are a panel's height times four (32 × 4 floats: eight AVX-512 registers; more than
-/// narrower vector units hold, where [`dense_f32_product_lockstep`] or the single-robot kernel
-/// pays better). Every element gets the single-robot kernel's operations in its order (`acc = +0;
-/// acc += W_ij·x_j` for `j = 0, 1, …`, then `· scale`), so robot `g` gets exactly the bits of
-/// `kernel::dense_f32_product(weights, scale, xs[g], outs[g])`. All `xs` and `outs` must have
-/// the length `n`; the call does nothing otherwise.
-#[cfg_attr(not(target_arch = "arm"), inline(always))]
-pub fn dense_f32_product_four(
-    weights: &[f32],
-    scale: f32,
-    xs: [&[f32]; PANEL_ROBOTS],
-    outs: [&mut [f32]; PANEL_ROBOTS],
-) {
-    let n = outs[0].len();
-    if xs.iter().any(|x| x.len() != n) || outs.iter().any(|o| o.len() != n) {
-        return;
-    }
-    let [o0, o1, o2, o3] = outs;
-    let mut rest = weights;
-    let mut covered = 0;
-    for (first, height) in kernel::panels(n) {
-        let Some((panel, next)) = rest.split_at_checked(height * n) else {
-            break;
-        };
-        rest = next;
-        covered = first + height;
-        let mut finish = |sums: [&[f32]; PANEL_ROBOTS]| {
-            for (out, sums) in [&mut *o0, &mut *o1, &mut *o2, &mut *o3].into_iter().zip(sums) {
-                for (o, a) in out.iter_mut().skip(first).zip(sums) {
-                    *o = a * scale;
-                }
-            }
-        };
-        match height {
-            kernel::PANEL_ROWS => finish(panel_four::<{ kernel::PANEL_ROWS }>(panel, xs).each_ref().map(|s| &s[..])),
-            16 => finish(panel_four::<16>(panel, xs).each_ref().map(|s| &s[..])),
-            8 => finish(panel_four::<8>(panel, xs).each_ref().map(|s| &s[..])),
-            4 => finish(panel_four::<4>(panel, xs).each_ref().map(|s| &s[..])),
-            2 => finish(panel_four::<2>(panel, xs).each_ref().map(|s| &s[..])),
-            _ => finish(panel_four::<1>(panel, xs).each_ref().map(|s| &s[..])),
-        }
-    }
-    for out in [o0, o1, o2, o3] {
-        if let Some(tail) = out.get_mut(covered..) {
-            tail.fill(0.0);
-        }
-    }
-}
-
-/// One panel of `H` rows for four robots: `Σ_j W_rj·x_j` per row and robot, from `+0` in column
-/// order. Four named accumulators (not an array over robots) keep LLVM's vectoriser on the rows.
-#[inline(always)]
-fn panel_four<const H: usize>(panel: &[f32], xs: [&[f32]; PANEL_ROBOTS]) -> [[f32; H]; PANEL_ROBOTS] {
-    let (mut a0, mut a1, mut a2, mut a3) = ([0.0f32; H], [0.0f32; H], [0.0f32; H], [0.0f32; H]);
-    let columns = panel.chunks_exact(H).zip(xs[0]).zip(xs[1]).zip(xs[2]).zip(xs[3]);
-    for ((((column, &x0), &x1), &x2), &x3) in columns {
-        for (a, &w) in a0.iter_mut().zip(column) {
-            *a += w * x0;
-        }
-        for (a, &w) in a1.iter_mut().zip(column) {
-            *a += w * x1;
-        }
-        for (a, &w) in a2.iter_mut().zip(column) {
-            *a += w * x2;
-        }
-        for (a, &w) in a3.iter_mut().zip(column) {
-            *a += w * x3;
-        }
-    }
-    [a0, a1, a2, a3]
-}
-
 #[inline]
 fn q15_to_pre(acc: i64, scale: f32) -> f32 {
     // The same expression as the single-robot kernel (crate::kernel).
@@ -586,34 +506,6 @@ mod tests {
 
     fn bits<const N: usize>(v: &[f32; N]) -> [u32; N] {
         v.map(f32::to_bits)
-    }
-
-    #[test]
-    fn four_robots_through_whole_panels_get_each_robots_own_bits() {
-        // Sizes around every panel height, and a short weight slice (rows past it are 0).
-        for (k, n) in [1usize, 3, 31, 32, 33, 63, 100, 150].into_iter().enumerate() {
-            let seed = 40 + k as u64;
-            let weights: std::vec::Vec<f32> = (0..n * n).map(|i| noise(seed, 0, i as u32)).collect();
-            for weights in [&weights[..], &weights[..n * n / 2]] {
-                let xs: std::vec::Vec<std::vec::Vec<f32>> =
-                    (0..4).map(|g| (0..n).map(|i| noise(seed, 1 + g, i as u32)).collect()).collect();
-                let mut outs = std::vec![std::vec![7.0f32; n]; 4];
-                let [o0, o1, o2, o3] = &mut outs[..] else { unreachable!() };
-                dense_f32_product_four(weights, 0.37, [&xs[0], &xs[1], &xs[2], &xs[3]], [o0, o1, o2, o3]);
-                for (x, out) in xs.iter().zip(&outs) {
-                    let mut single = std::vec![7.0f32; n];
-                    kernel::dense_f32_product(weights, 0.37, x, &mut single);
-                    let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<std::vec::Vec<_>>();
-                    assert_eq!(bits(out), bits(&single), "n = {n}, {} weights", weights.len());
-                }
-            }
-        }
-        // Lengths that disagree: nothing is written.
-        let (x, short) = ([1.0f32; 4], [1.0f32; 3]);
-        let mut outs = [[5.0f32; 4]; 4];
-        let [o0, o1, o2, o3] = &mut outs;
-        dense_f32_product_four(&[1.0; 16], 1.0, [&x, &x, &short, &x], [o0, o1, o2, o3]);
-        assert_eq!(outs, [[5.0; 4]; 4]);
     }
 
     fn check_products<const N: usize, W: LockstepRecurrent<N>>(w: &W, seed: u64) {

@@ -8,29 +8,13 @@
 //! an add unless asked (`mul_add`), which these kernels do not. The tests below compare each
 //! clone the CPU runs with the core kernel bit for bit.
 
-use modrc_core::{batch, kernel};
+use modrc_core::kernel;
 use multiversion::multiversion;
-use multiversion::target::selected_target;
 
 /// [`kernel::dense_f32_product`]: `out = scale · W x`, `W` in the panel layout.
 #[multiversion(targets("x86_64+avx512f+avx512bw+avx512vl", "x86_64+avx2"))]
 pub fn dense_f32_product(weights: &[f32], scale: f32, x: &[f32], out: &mut [f32]) {
     kernel::dense_f32_product(weights, scale, x, out);
-}
-
-/// [`batch::dense_f32_product_four`] where the CPU has AVX-512 (its 32 × 4 accumulators fill
-/// eight registers), else [`kernel::dense_f32_product`] for each robot in turn (with narrower
-/// registers the four-robot panels spill and are slower than one robot at a time). The bits are
-/// each robot's own in either case.
-#[multiversion(targets("x86_64+avx512f+avx512bw+avx512vl", "x86_64+avx2"))]
-pub fn dense_f32_product_four(weights: &[f32], scale: f32, xs: [&[f32]; 4], outs: [&mut [f32]; 4]) {
-    if selected_target!().supports_feature_str("avx512f") {
-        batch::dense_f32_product_four(weights, scale, xs, outs);
-    } else {
-        for (x, out) in xs.into_iter().zip(outs) {
-            kernel::dense_f32_product(weights, scale, x, out);
-        }
-    }
 }
 
 /// [`kernel::quantise_states`] of `x` into `q`, then [`kernel::dense_q15_product`] of the
@@ -81,15 +65,6 @@ mod tests {
             dense_f32_product(&weights, 0.37, &x, &mut ours);
             kernel::dense_f32_product(&weights, 0.37, &x, &mut core);
             assert_eq!(bits(&ours), bits(&core), "dense f32, n = {n}");
-
-            let xs: Vec<Vec<f32>> = (0..4).map(|g| values(n, seed + 10 + g, 1.0)).collect();
-            let mut fours = vec![vec![0.0f32; n]; 4];
-            let [a, b, c, d] = &mut fours[..] else { unreachable!() };
-            dense_f32_product_four(&weights, 0.37, [&xs[0], &xs[1], &xs[2], &xs[3]], [a, b, c, d]);
-            for (x, four) in xs.iter().zip(&fours) {
-                kernel::dense_f32_product(&weights, 0.37, x, &mut core);
-                assert_eq!(bits(four), bits(&core), "dense f32 for four robots, n = {n}");
-            }
 
             let rows: Vec<i16> = values(n * n, seed + 2, 1.0).iter().map(|&w| kernel::quantise_q15(w)).collect();
             let (mut q_ours, mut q_core) = (vec![0; n], vec![0; n]);
