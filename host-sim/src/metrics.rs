@@ -196,7 +196,8 @@ mod tests {
         assert_eq!(flags[20], Some(Motion::Stalled)); // poses 16..=21: 0.05 rad turned
         assert_eq!(flags[21], Some(Motion::Spinning)); // poses 17..=22: 0.1 rad
         assert_eq!(flags[36], Some(Motion::Stalled)); // 2 mm and 0.025 rad
-                                                      // 20-step windows: every one that does not move also turns more than 0.1 rad.
+
+        // 20-step windows: every one that does not move also turns more than 0.1 rad.
         let summary = motion_summary(&trace(&poses), STEP_S);
         assert_eq!(summary.window_steps, 20);
         assert!(summary.stalled_steps == 0 && summary.spinning_steps > 0, "{summary:?}");
