@@ -501,14 +501,14 @@ fn previous_target(targets: &[[f32; OUTPUTS]], r: usize) -> [f32; OUTPUTS] {
 ///
 /// Floating-point sums depend on their order, so the rows are split into [`GROUPS`] fixed,
 /// contiguous groups whatever the number of threads: each group is summed in row order (the
-/// groups in parallel), then the groups in order. The same data give the same bits on any machine.
+/// groups in parallel), then the groups in order. With [`add_products`] the same data give the
+/// same bits on any machine.
 fn accumulate(
     driven: &[Driven],
     layout: Layout,
     options: &TrainOptions,
     bar: &ProgressBar,
 ) -> (DMatrix<f64>, DMatrix<f64>, usize) {
-    const CHUNK: usize = 256;
     let f = layout.width();
     let (m, n) = (layout.inputs, layout.neurons);
     let washout = options.washout;
@@ -545,9 +545,7 @@ fn accumulate(
                 target[(k, o)] = f64::from(d.targets[r][o]);
             }
         }
-        let chunk_t = chunk.transpose();
-        a.gemm(1.0, &chunk_t, &chunk, 1.0);
-        b.gemm(1.0, &chunk_t, &target, 1.0);
+        add_products(&mut a, &mut b, &chunk, &target);
         bar.inc(count as u64);
         (a, b)
     };
@@ -557,6 +555,28 @@ fn accumulate(
     let (a, b) = partial.into_iter().fold(zero(), |(a1, b1), (a2, b2)| (a1 + a2, b1 + b2));
     (a, b, rows)
 }
+
+/// Adds `chunkᵀ·chunk` to `a` and `chunkᵀ·target` to `b`, for at most [`CHUNK`] rows.
+///
+/// `MᵀM`'s products go through `matrixmultiply`, which picks its kernel (AVX-512, FMA, AVX,
+/// NEON or portable) at run time, yet the bits do not depend on that choice:
+/// - every entry is an f32 value widened to f64, so each product of two is exact (48 of 53
+///   bits), and a fused multiply-add rounds exactly as a multiply and an add do;
+/// - every kernel sums an entry's products in row order into one accumulator, then adds it to
+///   the entry, and a chunk of at most [`CHUNK`] rows (its `KC`) is a single block of that sum.
+///
+/// `MᵀT` has two columns, too few for `matrixmultiply`: `nalgebra` sums it in its own loop.
+/// The tests below compare both with an in-order sum written out, with and without fused
+/// multiply-adds.
+fn add_products(a: &mut DMatrix<f64>, b: &mut DMatrix<f64>, chunk: &DMatrix<f64>, target: &DMatrix<f64>) {
+    debug_assert!(chunk.nrows() <= CHUNK);
+    let chunk_t = chunk.transpose();
+    a.gemm(1.0, &chunk_t, chunk, 1.0);
+    b.gemm(1.0, &chunk_t, target, 1.0);
+}
+
+/// Rows per [`add_products`]: `matrixmultiply`'s f64 block depth `KC`, so a chunk is one block.
+const CHUNK: usize = 256;
 
 /// Fixed groups of [`accumulate`]: enough to keep a few cores busy, few enough that their partial
 /// `MᵀM` (f² f64 each, 12 MB at 1200 neurons) stay small.
@@ -977,4 +997,80 @@ pub fn train_module(
     let def = reservoir.definition(kind)?;
     let sequence = module_sequence(kind, data)?;
     fit(kind, &def, &[sequence], options, &format!("module={kind}"), &[], progress)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `rows × cols` f32 values widened to f64, of mixed signs and magnitudes (1e-3 to 1e3).
+    fn widened_f32(rows: usize, cols: usize, seed: u64) -> DMatrix<f64> {
+        DMatrix::from_fn(rows, cols, |r, c| {
+            let scale = 10f32.powi((mix64(seed ^ (r * 131 + c) as u64) % 7) as i32 - 3);
+            f64::from(normal_f32(mix64(seed.wrapping_mul(7919) ^ (r * 977 + c) as u64)) * scale)
+        })
+    }
+
+    /// [`add_products`] written out: `MᵀM`'s products summed in row order from 0, then added to
+    /// the entry; `MᵀT`'s summed in row order onto the entry. `fused` sums with `mul_add`.
+    fn in_order(
+        a: &DMatrix<f64>,
+        b: &DMatrix<f64>,
+        chunk: &DMatrix<f64>,
+        target: &DMatrix<f64>,
+        fused: bool,
+    ) -> (DMatrix<f64>, DMatrix<f64>) {
+        let step = |s: f64, x: f64, y: f64| if fused { x.mul_add(y, s) } else { s + x * y };
+        let rows = chunk.nrows();
+        let a = DMatrix::from_fn(a.nrows(), a.ncols(), |i, j| {
+            a[(i, j)] + (0..rows).fold(0.0, |s, k| step(s, chunk[(k, i)], chunk[(k, j)]))
+        });
+        let b = DMatrix::from_fn(b.nrows(), b.ncols(), |i, o| {
+            (0..rows).fold(b[(i, o)], |s, k| step(s, chunk[(k, i)], target[(k, o)]))
+        });
+        (a, b)
+    }
+
+    fn bits(m: &DMatrix<f64>) -> Vec<u64> {
+        m.iter().map(|v| v.to_bits()).collect()
+    }
+
+    /// The Gram sums are the in-order sums bit for bit, whichever kernel `matrixmultiply` picked
+    /// on this machine, and fused multiply-adds would not change them. A chunk longer than
+    /// `matrixmultiply`'s block, or inputs that are not widened f32, would break this.
+    #[test]
+    fn gram_products_are_the_in_order_sums_on_any_kernel() {
+        let features = 41;
+        for (rows, seed) in [(CHUNK, 1), (100, 2), (CHUNK - 1, 3), (7, 4)] {
+            // A previous chunk's sums, so the entries are not round numbers.
+            let mut a = DMatrix::zeros(features, features);
+            let mut b = DMatrix::zeros(features, OUTPUTS);
+            add_products(
+                &mut a,
+                &mut b,
+                &widened_f32(CHUNK, features, seed + 100),
+                &widened_f32(CHUNK, OUTPUTS, seed + 200),
+            );
+            let (chunk, target) = (widened_f32(rows, features, seed), widened_f32(rows, OUTPUTS, seed + 300));
+            let (plain_a, plain_b) = in_order(&a, &b, &chunk, &target, false);
+            let (fused_a, fused_b) = in_order(&a, &b, &chunk, &target, true);
+            add_products(&mut a, &mut b, &chunk, &target);
+            assert_eq!(bits(&plain_a), bits(&fused_a), "{rows} rows: fused and plain sums differ");
+            assert_eq!(bits(&plain_b), bits(&fused_b), "{rows} rows: fused and plain sums differ");
+            assert_eq!(bits(&a), bits(&plain_a), "{rows} rows: MᵀM is not the in-order sum");
+            assert_eq!(bits(&b), bits(&plain_b), "{rows} rows: MᵀT is not the in-order sum");
+        }
+    }
+
+    /// Products of values that are not widened f32 are rounded, and then fusing does change the
+    /// sum: the property above rests on the widening, not on luck.
+    #[test]
+    fn fused_sums_differ_for_full_f64_values() {
+        let chunk = DMatrix::from_fn(CHUNK, 8, |r, c| 1.0 / (3.0 + (r * 8 + c) as f64));
+        let target = DMatrix::from_fn(CHUNK, OUTPUTS, |r, o| 1.0 / (7.0 + (r + o) as f64));
+        let (a, b) = (DMatrix::zeros(8, 8), DMatrix::zeros(8, OUTPUTS));
+        let (plain, _) = in_order(&a, &b, &chunk, &target, false);
+        let (fused, _) = in_order(&a, &b, &chunk, &target, true);
+        assert_ne!(bits(&plain), bits(&fused));
+    }
 }
