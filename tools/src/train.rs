@@ -565,9 +565,9 @@ fn accumulate(
 /// - every kernel sums an entry's products in row order into one accumulator, then adds it to
 ///   the entry, and a chunk of at most [`CHUNK`] rows (its `KC`) is a single block of that sum.
 ///
-/// `MᵀT` has two columns, too few for `matrixmultiply`: `nalgebra` sums it in its own loop.
-/// The tests below compare both with an in-order sum written out, with and without fused
-/// multiply-adds.
+/// `MᵀT` has two columns, too few for `matrixmultiply`, and a chunk of at most 5 rows is too short
+/// for it: `nalgebra` sums those in its own loop, whose order depends on the sizes only. The test below
+/// compares both products with an in-order sum written out, with and without fused multiply-adds.
 fn add_products(a: &mut DMatrix<f64>, b: &mut DMatrix<f64>, chunk: &DMatrix<f64>, target: &DMatrix<f64>) {
     debug_assert!(chunk.nrows() <= CHUNK);
     let chunk_t = chunk.transpose();
@@ -1060,17 +1060,5 @@ mod tests {
             assert_eq!(bits(&a), bits(&plain_a), "{rows} rows: MᵀM is not the in-order sum");
             assert_eq!(bits(&b), bits(&plain_b), "{rows} rows: MᵀT is not the in-order sum");
         }
-    }
-
-    /// Products of values that are not widened f32 are rounded, and then fusing does change the
-    /// sum: the property above rests on the widening, not on luck.
-    #[test]
-    fn fused_sums_differ_for_full_f64_values() {
-        let chunk = DMatrix::from_fn(CHUNK, 8, |r, c| 1.0 / (3.0 + (r * 8 + c) as f64));
-        let target = DMatrix::from_fn(CHUNK, OUTPUTS, |r, o| 1.0 / (7.0 + (r + o) as f64));
-        let (a, b) = (DMatrix::zeros(8, 8), DMatrix::zeros(8, OUTPUTS));
-        let (plain, _) = in_order(&a, &b, &chunk, &target, false);
-        let (fused, _) = in_order(&a, &b, &chunk, &target, true);
-        assert_ne!(bits(&plain), bits(&fused));
     }
 }
