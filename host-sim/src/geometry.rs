@@ -24,7 +24,7 @@ impl Vec2 {
 
     /// The unit vector at `angle` radians from +x, counter-clockwise.
     pub fn from_angle(angle: f64) -> Self {
-        let (s, c) = angle.sin_cos();
+        let (s, c) = libm::sincos(angle);
         Self { x: c, y: s }
     }
 
@@ -55,7 +55,7 @@ impl Vec2 {
 
     /// Rotated by `angle` radians counter-clockwise.
     pub fn rotated(self, angle: f64) -> Self {
-        let (s, c) = angle.sin_cos();
+        let (s, c) = libm::sincos(angle);
         Self { x: c * self.x - s * self.y, y: s * self.x + c * self.y }
     }
 }

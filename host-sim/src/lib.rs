@@ -56,6 +56,8 @@
 //! ## Promises
 //! * **Deterministic**: no clocks, no global RNG; sensor noise and random object moves come from
 //!   the run's seed. Two runs with the same inputs give bit-identical traces.
+//!   Its trigonometry, logarithm and `hypot` are the `libm` crate's, never the platform's C
+//!   library's, so a trace's bits are the same on every platform.
 //! * **No penetration**: the body is pushed out of contacts along the surface normal (sliding),
 //!   and where that cannot work (a gap narrower than the robot) it stays put.
 //! * **No allocation per step** in sensing and motion (a step allocates only when the supervisor

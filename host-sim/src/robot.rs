@@ -88,7 +88,7 @@ pub fn integrate(pose: Pose, v: f64, omega: f64, dt: f64) -> Pose {
     } else {
         let r = v / omega;
         let theta1 = theta + dtheta;
-        Vec2::new(p.x + r * (theta1.sin() - theta.sin()), p.y - r * (theta1.cos() - theta.cos()))
+        Vec2::new(p.x + r * (libm::sin(theta1) - libm::sin(theta)), p.y - r * (libm::cos(theta1) - libm::cos(theta)))
     };
     Pose { position, heading: wrap_angle(theta + dtheta) }
 }

@@ -116,7 +116,7 @@ pub fn room_toml(seed: u64) -> String {
     let far_from_target = |d: &Disc| {
         // `hypot`, not `length()`: the two can differ in the last bit, and every room's bits rest on it.
         let v = d.center - target.center;
-        v.x.hypot(v.y) >= MIN_START_TO_TARGET
+        libm::hypot(v.x, v.y) >= MIN_START_TO_TARGET
     };
     let start = draw.place(body, half, ROOM_GAP / 2.0, &[target], far_from_target).unwrap_or(Disc {
         center: Vec2::new(

@@ -131,13 +131,13 @@ impl CameraSpec {
 
     /// `tan` of the bearing of column `c`'s centre (positive = left).
     pub fn column_slope(&self, c: usize) -> f64 {
-        let half = (self.field_of_view / 2.0).tan();
+        let half = libm::tan(self.field_of_view / 2.0);
         half * (1.0 - 2.0 * (c as f64 + 0.5) / CAMERA_COLUMNS as f64)
     }
 
     /// Bearing of column `c`'s centre relative to the heading, radians (positive = left).
     pub fn column_bearing(&self, c: usize) -> f64 {
-        self.column_slope(c).atan()
+        libm::atan(self.column_slope(c))
     }
 }
 
@@ -169,7 +169,7 @@ impl CameraRenderer {
         }
         Self {
             spec,
-            half_tan: (spec.field_of_view / 2.0).tan(),
+            half_tan: libm::tan(spec.field_of_view / 2.0),
             slopes,
             depth: [f64::INFINITY; CAMERA_COLUMNS],
             colour: [BACKGROUND_COLOUR; CAMERA_COLUMNS],
@@ -255,9 +255,9 @@ impl CameraRenderer {
             let range = if dist <= r || m.x <= r {
                 0..CAMERA_COLUMNS
             } else {
-                let bearing = m.y.atan2(m.x);
-                let half = (r / dist).asin();
-                self.columns_between((bearing - half).tan(), (bearing + half).tan())
+                let bearing = libm::atan2(m.y, m.x);
+                let half = libm::asin(r / dist);
+                self.columns_between(libm::tan(bearing - half), libm::tan(bearing + half))
             };
             for c in range {
                 let ray = Vec2::new(1.0, self.slopes[c]);
@@ -306,8 +306,8 @@ mod tests {
         let paper = DistanceSensorSpec::PAPER.values(&world, pose, r)[0];
         assert!((paper - DistanceSensorSpec::PAPER.value(Some(0.2))).abs() < 1e-9);
         let cone = DistanceSensorSpec::CONE;
-        let want: f64 =
-            (0..cone.rays).map(|j| cone.value(Some(0.2 / cone.ray_offset(j).cos()))).sum::<f64>() / cone.rays as f64;
+        let want: f64 = (0..cone.rays).map(|j| cone.value(Some(0.2 / libm::cos(cone.ray_offset(j))))).sum::<f64>()
+            / cone.rays as f64;
         assert!((cone.values(&world, pose, r)[0] - want).abs() < 1e-9);
         assert!(want < paper, "oblique rays see the wall farther");
         assert_eq!(cone.ray_offset(0), -cone.cone_half_angle);
@@ -338,7 +338,7 @@ mod tests {
         let c = CameraSpec::PAPER;
         assert!((c.column_bearing(0) + c.column_bearing(119)).abs() < 1e-12);
         assert!(c.column_bearing(0) > 0.0, "column 0 looks left");
-        let edge = (c.field_of_view / 2.0).tan() * (1.0 - 1.0 / 120.0);
+        let edge = libm::tan(c.field_of_view / 2.0) * (1.0 - 1.0 / 120.0);
         assert!((c.column_slope(0) - edge).abs() < 1e-12);
     }
 }

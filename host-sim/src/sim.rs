@@ -147,7 +147,7 @@ impl Simulation {
         // Box–Muller on two uniforms in (0, 1].
         let u = |r: &mut SplitMix64| ((r.next_u64() >> 11) as f64 + 1.0) * (1.0 / (1u64 << 53) as f64);
         let (u1, u2) = (u(&mut self.noise), u(&mut self.noise));
-        (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+        (-2.0 * libm::log(u1)).sqrt() * libm::cos(std::f64::consts::TAU * u2)
     }
 
     fn compute_senses(&mut self) -> Observation {

@@ -134,13 +134,20 @@ fn trace_bits(t: &Trace) -> Vec<u64> {
 }
 
 fn noisy_run(name: &str, seed: u64) -> Trace {
+    let arena = match modrc_sim::rooms::seed_of(name) {
+        Some(room) => modrc_sim::rooms::room(room).unwrap(),
+        None => builtin::arena(name).unwrap(),
+    };
+    noisy_run_in(&arena, seed)
+}
+
+fn noisy_run_in(arena: &Arena, seed: u64) -> Trace {
     let config = SimConfig {
         sensors: DistanceSensorSpec { noise_std: 4.0, ..DistanceSensorSpec::PAPER },
         ..SimConfig::default()
     };
-    let arena = builtin::arena(name).unwrap();
     let mut c = VectorMethod::new(BraitenbergAvoidance::default(), RedSeeker::default());
-    Simulation::with_config(&arena, seed, config).run(&mut c, 1500).unwrap()
+    Simulation::with_config(arena, seed, config).run(&mut c, 1500).unwrap()
 }
 
 #[test]
@@ -152,6 +159,26 @@ fn runs_are_bit_for_bit_deterministic() {
         // Another seed changes the noise (and, in oa-train, the cube's moves).
         assert_ne!(trace_bits(&a), trace_bits(&noisy_run(name, 12)), "{name}");
     }
+}
+
+/// FNV-1a 64 of a trace's bits.
+fn trace_digest(t: &Trace) -> u64 {
+    trace_bits(t)
+        .iter()
+        .flat_map(|w| w.to_le_bytes())
+        .fold(0xCBF2_9CE4_8422_2325, |h, b| (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01B3))
+}
+
+/// The simulator's trigonometry, logarithm and `hypot` are the `libm` crate's, not the platform's,
+/// so a seed's trajectory is the same bits everywhere. These digests pin three of them: on glibc,
+/// std's `sin`/`tan`/`atan2`… differ from `libm`'s in 3–18 % of calls, and a run takes another path
+/// within its first steps.
+#[test]
+fn trajectories_are_the_same_bits_on_every_platform() {
+    let pinned =
+        [("hierarchy", 0x77EF_1F7E_18D2_3FEA), ("oa-train", 0x6764_010C_5F05_2713), ("room-3", 0x9FD8_5DEE_437B_2C5C)];
+    let got: Vec<(&str, u64)> = pinned.iter().map(|&(name, _)| (name, trace_digest(&noisy_run(name, 11)))).collect();
+    assert_eq!(got, pinned, "a seed's trajectory changed bits");
 }
 
 #[test]

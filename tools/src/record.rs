@@ -222,7 +222,7 @@ struct OrnsteinUhlenbeck {
 
 impl OrnsteinUhlenbeck {
     fn new(noise: ActionNoise, control_step_s: f64, seed: u64) -> Self {
-        let decay = (-(control_step_s as f32) / noise.correlation_s).exp();
+        let decay = libm::expf(-(control_step_s as f32) / noise.correlation_s);
         Self { rng: SplitMix64::new(mix64(seed ^ 0xAC71_0A5E)), std: noise.std_steps_s, decay, forward: 0.0, turn: 0.0 }
     }
 

@@ -32,7 +32,7 @@ pub fn spectral_radius(m: &DMatrix<f64>) -> Result<f64, ToolError> {
         return Err(ToolError::Spectral("the matrix holds a non-finite value".into()));
     }
     // Eigenvalues only: the Schur form without accumulating its orthogonal factor (≈ 1.7× faster).
-    let radius = m.complex_eigenvalues().iter().map(|z| z.norm()).fold(0.0f64, f64::max);
+    let radius = m.complex_eigenvalues().iter().map(|z| libm::hypot(z.re, z.im)).fold(0.0f64, f64::max);
     if radius.is_finite() {
         Ok(radius)
     } else {
@@ -55,8 +55,8 @@ pub fn power_iteration_radius(m: &DMatrix<f64>, iterations: usize) -> f64 {
         }
         // Geometric mean of the growth over the second half of the iterations.
         if k >= iterations / 2 {
-            log_growth += norm.ln();
-            estimate = (log_growth / (k + 1 - iterations / 2) as f64).exp();
+            log_growth += libm::log(norm);
+            estimate = libm::exp(log_growth / (k + 1 - iterations / 2) as f64);
         }
         v = w / norm;
     }

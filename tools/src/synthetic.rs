@@ -76,7 +76,7 @@ pub fn goal_seeking(steps: usize, seed: u64) -> Dataset {
         // Kinematics: turning changes the bearing, driving forward closes the distance.
         bearing = bearing - (right - left) * 0.0009 + 0.01 * (uniform(&mut rng) - 0.5);
         bearing = (bearing + std::f32::consts::PI).rem_euclid(std::f32::consts::TAU) - std::f32::consts::PI;
-        distance -= (left + right) * 0.5 * 0.000_13 * bearing.cos().max(0.0);
+        distance -= (left + right) * 0.5 * 0.000_13 * libm::cosf(bearing).max(0.0);
         if red.len() >= 6 {
             distance = 0.6 + uniform(&mut rng);
             bearing = std::f32::consts::PI * (2.0 * uniform(&mut rng) - 1.0);

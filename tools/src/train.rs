@@ -205,8 +205,8 @@ pub fn log_grid(low: f64, high: f64, count: usize) -> Vec<f64> {
     if count <= 1 {
         return vec![low];
     }
-    let (a, b) = (low.ln(), high.ln());
-    (0..count).map(|k| (a + (b - a) * k as f64 / (count - 1) as f64).exp()).collect()
+    let (a, b) = (libm::log(low), libm::log(high));
+    (0..count).map(|k| libm::exp(a + (b - a) * k as f64 / (count - 1) as f64)).collect()
 }
 
 impl TrainOptions {

@@ -21,7 +21,7 @@ pub fn arena_scene(arena: &Arena, title: &str) -> Scene {
             Shape::Cylinder { radius } => (0..24)
                 .map(|k| {
                     let a = std::f64::consts::TAU * k as f64 / 24.0;
-                    (o.center.x + radius * a.cos(), o.center.y + radius * a.sin())
+                    (o.center.x + radius * libm::cos(a), o.center.y + radius * libm::sin(a))
                 })
                 .collect(),
         };

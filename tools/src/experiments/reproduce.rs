@@ -365,7 +365,7 @@ pub const SCENARIO1_PLACEMENTS: [[f64; 2]; 6] =
 /// Bearing of `point` from the heading of `pose`, degrees in (−180, 180], positive = left.
 fn bearing_deg(pose: Pose, point: Vec2) -> f64 {
     let offset = point - pose.position;
-    wrap_angle(offset.y.atan2(offset.x) - pose.heading).to_degrees()
+    wrap_angle(libm::atan2(offset.y, offset.x) - pose.heading).to_degrees()
 }
 
 /// Fig. 10b over seeds.
