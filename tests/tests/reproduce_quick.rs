@@ -106,6 +106,8 @@ fn writes_results_report_and_valid_plots() {
     }
     assert!(report.contains("4m 11s") && report.contains("9m 38s"), "the paper's Table I is quoted");
     assert!(r.results["seeds"].as_u64().unwrap() >= 20);
+    assert_eq!(r.results["pipeline_seed"].as_u64(), Some(1), "the command line's default `--seed`");
+    assert!(report.contains("from pipeline seed 1 "), "report.md names its pipeline seed");
     // No temporary files left behind.
     for entry in std::fs::read_dir(&r.dir).unwrap() {
         let name = entry.unwrap().file_name().into_string().unwrap();

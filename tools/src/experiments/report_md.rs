@@ -54,7 +54,8 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
     let size = if r.quick { "quick size (small reservoirs, short demonstrations)" } else { "the paper's sizes" };
     md.heading(1, "modrc reproduce — Modular RC networks for imitation learning of multiple robot behaviours");
     md.paragraph(&format!(
-        "Reproduced at {size} in {:.0} s of wall-clock time. Repeated experiments use {} seeds; seed `s` moves the \
+        "Reproduced at {size} from pipeline seed {} (`--seed`: the demonstrations and the reservoirs) in {:.0} s \
+         of wall-clock time. Repeated experiments use {} seeds; seed `s` moves the \
          start by up to ±{:.0} cm in x and y and ±{:.2} rad in heading, adds Gaussian noise σ = {} to the distance \
          values (0..255) and seeds the simulator. Time and distance are measured to the first catch (the robot centre \
          within the arena's catch distance of the red object). Stall: a 10 s window with < 1 cm of travel and \
@@ -62,6 +63,7 @@ pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
          **Held-out runs**: the ablation, the final round and the firmware's round choose on seeds {}; \
          every result of a shipped hierarchy (Fig. 8/9 over seeds, Table I, Fig. 10b, the firmware's row) runs on \
          seeds {}, whose start poses and sensor noise no choice saw.",
+        r.pipeline_seed,
         r.wall_clock_s,
         r.seeds,
         100.0 * r.perturbation.position_m,

@@ -227,6 +227,8 @@ pub const FIG5A_RECIPE_SEEDS: usize = 8;
 pub struct Results {
     /// Quick or paper size.
     pub quick: bool,
+    /// The pipeline seed (`--seed`): the demonstrations and the reservoirs.
+    pub pipeline_seed: u64,
     /// Seeds per repeated experiment: `0..seeds` for the reported results.
     pub seeds: usize,
     /// The selection runs (ablation, final round, firmware's round) use seeds
@@ -996,6 +998,7 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
 
     let results = Results {
         quick: options.quick,
+        pipeline_seed: options.seed,
         seeds: run.reported.len(),
         selection_seeds_from: SELECTION_SEEDS_FROM,
         scale,
