@@ -54,10 +54,15 @@ fn count(runs: &[Value], key: &str) -> Result<f64> {
     runs.iter().try_fold(0.0, |n, m| Ok(n + number(m, &[key])?))
 }
 
+/// The 95% interval of a `PairedTimes`' vector − RC difference, seconds.
+fn interval(p: &Value) -> Result<(f64, f64)> {
+    let bound = |i: usize| p["difference_ci95_s"].get(i).and_then(Value::as_f64);
+    bound(0).zip(bound(1)).ok_or_else(|| "`difference_ci95_s` is not a pair of numbers".into())
+}
+
 /// "−1.1 [−1.8, −0.4]" of a `PairedTimes`.
 fn paired(p: &Value) -> Result<String> {
-    let [lo, hi] = [0, 1].map(|i| p["difference_ci95_s"].get(i).and_then(Value::as_f64));
-    let (lo, hi) = lo.zip(hi).ok_or("`difference_ci95_s` is not a pair of numbers")?;
+    let (lo, hi) = interval(p)?;
     Ok(format!("{:+.1} [{lo:+.1}, {hi:+.1}]", number(p, &["difference_s", "mean"])?).replace('-', "−"))
 }
 
@@ -67,17 +72,33 @@ fn sign_test(p: &Value) -> Result<String> {
     Ok(format!("{} / {} ({p_text})", number(p, &["a_faster"])?, number(p, &["b_faster"])?))
 }
 
-/// Which side, if either, is faster beyond chance (the paired interval on one side of 0).
-fn beyond_chance(p: &Value) -> Result<&'static str> {
-    let interval = list(p, &["difference_ci95_s"])?;
-    let bound = |i: usize| interval.get(i).and_then(Value::as_f64).ok_or("`difference_ci95_s` is not a pair");
-    Ok(if bound(1)? < 0.0 {
-        "vector"
-    } else if bound(0)? > 0.0 {
-        "RC"
-    } else {
-        "neither"
-    })
+/// Which method, if either, is the faster beyond chance: the paired interval on one side of 0.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Faster {
+    Vector,
+    Rc,
+    Neither,
+}
+
+impl Faster {
+    fn of(p: &Value) -> Result<Self> {
+        let (lo, hi) = interval(p)?;
+        Ok(if hi < 0.0 {
+            Self::Vector
+        } else if lo > 0.0 {
+            Self::Rc
+        } else {
+            Self::Neither
+        })
+    }
+
+    fn name(self) -> &'static str {
+        match self {
+            Self::Vector => "vector",
+            Self::Rc => "RC",
+            Self::Neither => "neither",
+        }
+    }
 }
 
 struct Seed {
@@ -137,17 +158,15 @@ fn scenario1_row(s: &Seed) -> Result<String> {
     let t = at(r, &["table1"])?;
     let position1 = at(t, &["vector_vs_rc_s1"])?;
     let placements = list(r, &["scenario1_placements"])?;
-    let (mut means, mut vector, mut rc) = (vec![], 0, 0);
+    let (mut means, mut faster) = (vec![], vec![]);
     for x in placements {
         let p = at(x, &["vector_vs_rc"])?;
         let bearing = number(x, &["bearing_deg"])?;
         means.push(format!("{:+.1} ({bearing:+.0}°)", number(p, &["difference_s", "mean"])?).replace('-', "−"));
-        match beyond_chance(p)? {
-            "vector" => vector += 1,
-            "RC" => rc += 1,
-            _ => {}
-        }
+        faster.push(Faster::of(p)?);
     }
+    let leads = |who: Faster| faster.iter().filter(|&&f| f == who).count();
+    let (vector, rc) = (leads(Faster::Vector), leads(Faster::Rc));
     Ok(format!(
         "| {} | {:.1}, {:.1} | {} | {} | {} | {} | {vector}, {rc} |",
         s.name,
@@ -155,7 +174,7 @@ fn scenario1_row(s: &Seed) -> Result<String> {
         number(t, &["vector_s1", "time_s", "mean"])?,
         sign_test(position1)?,
         paired(position1)?,
-        beyond_chance(position1)?,
+        Faster::of(position1)?.name(),
         means.join(", "),
     ))
 }
