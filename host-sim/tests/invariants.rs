@@ -133,21 +133,19 @@ fn trace_bits(t: &Trace) -> Vec<u64> {
     v
 }
 
+/// 1500 steps of the vector method over the teachers, with sensor noise, in a built-in arena or
+/// a seeded room (`room-<seed>`).
 fn noisy_run(name: &str, seed: u64) -> Trace {
     let arena = match modrc_sim::rooms::seed_of(name) {
         Some(room) => modrc_sim::rooms::room(room).unwrap(),
         None => builtin::arena(name).unwrap(),
     };
-    noisy_run_in(&arena, seed)
-}
-
-fn noisy_run_in(arena: &Arena, seed: u64) -> Trace {
     let config = SimConfig {
         sensors: DistanceSensorSpec { noise_std: 4.0, ..DistanceSensorSpec::PAPER },
         ..SimConfig::default()
     };
     let mut c = VectorMethod::new(BraitenbergAvoidance::default(), RedSeeker::default());
-    Simulation::with_config(arena, seed, config).run(&mut c, 1500).unwrap()
+    Simulation::with_config(&arena, seed, config).run(&mut c, 1500).unwrap()
 }
 
 #[test]
