@@ -27,6 +27,14 @@ fn number(v: &Value, path: &[&str]) -> Result<f64> {
     at(v, path)?.as_f64().ok_or_else(|| format!("`{}` is not a number", path.join(".")).into())
 }
 
+fn text<'a>(v: &'a Value, path: &[&str]) -> Result<&'a str> {
+    at(v, path)?.as_str().ok_or_else(|| format!("`{}` is not a string", path.join(".")).into())
+}
+
+fn flag(v: &Value, path: &[&str]) -> Result<bool> {
+    at(v, path)?.as_bool().ok_or_else(|| format!("`{}` is not true or false", path.join(".")).into())
+}
+
 fn list<'a>(v: &'a Value, path: &[&str]) -> Result<&'a [Value]> {
     at(v, path)?.as_array().map(Vec::as_slice).ok_or_else(|| format!("`{}` is not a list", path.join(".")).into())
 }
@@ -50,6 +58,11 @@ fn caught(runs: &[Value]) -> Result<usize> {
     runs.iter().try_fold(0, |n, m| Ok(n + usize::from(number(m, &["catches"])? > 0.0)))
 }
 
+/// Runs (a list of `RunMetrics`) that stalled.
+fn stalled(runs: &[Value]) -> Result<usize> {
+    runs.iter().try_fold(0, |n, m| Ok(n + usize::from(flag(m, &["stalled"])?)))
+}
+
 fn count(runs: &[Value], key: &str) -> Result<f64> {
     runs.iter().try_fold(0.0, |n, m| Ok(n + number(m, &[key])?))
 }
@@ -66,9 +79,9 @@ fn paired(p: &Value) -> Result<String> {
     Ok(format!("{:+.1} [{lo:+.1}, {hi:+.1}]", number(p, &["difference_s", "mean"])?).replace('-', "−"))
 }
 
+/// "12 / 8 (p = 0.50)": the seeds each method wins, and the sign test, as `report.md` writes them.
 fn sign_test(p: &Value) -> Result<String> {
-    let value = number(p, &["sign_test_p"])?;
-    let p_text = if value < 1e-4 { "p < 0.0001".to_string() } else { format!("p = {value:.3}") };
+    let p_text = modrc_tools::report::p_value(number(p, &["sign_test_p"])?);
     Ok(format!("{} / {} ({p_text})", number(p, &["a_faster"])?, number(p, &["b_faster"])?))
 }
 
@@ -122,7 +135,6 @@ fn shipped_row(s: &Seed) -> Result<String> {
     let (t, fw) = (at(r, &["table1"])?, at(r, &["firmware"])?);
     let red = list(r, &["red_period_over_seeds"])?;
     let risky = list(r, &["risky", "rc"])?;
-    let stalled = risky.iter().filter(|m| m["stalled"].as_bool() == Some(true)).count();
     let rooms = |who: &str| -> Result<String> {
         let summary = at(r, &["unseen_rooms", who, "summary"])?;
         Ok(format!("{}, {}", rate(at(summary, &["success"])?)?, number(summary, &["stalled_runs"])?))
@@ -134,7 +146,7 @@ fn shipped_row(s: &Seed) -> Result<String> {
     Ok(format!(
         "| {} | {} | {} | {}, {} | {}/{}, {} | {}/{}, {} | {} | {}; {}, {}; {}; {} |",
         s.name,
-        at(r, &["default_variant", "name"])?.as_str().unwrap_or("?"),
+        text(r, &["default_variant", "name"])?,
         number(r, &["default_variant", "dagger_rounds"])?,
         time(number(t, &["rc_s1", "time_s", "mean"])?),
         time(number(t, &["rc_s2", "time_s", "mean"])?),
@@ -143,7 +155,7 @@ fn shipped_row(s: &Seed) -> Result<String> {
         count(red, "collisions")?,
         caught(risky)?,
         risky.len(),
-        stalled,
+        stalled(risky)?,
         rooms("rc")?,
         candidate,
         time(number(fw, &["scenario1", "time_s", "mean"])?),

@@ -96,6 +96,16 @@ impl Markdown {
     }
 }
 
+/// `p = …` with two significant digits, or `p < 0.0001`.
+pub fn p_value(p: f64) -> String {
+    if p < 1e-4 {
+        "p < 0.0001".into()
+    } else {
+        let decimals = (1.0 - p.log10().floor()).max(1.0) as usize;
+        format!("p = {p:.decimals$}")
+    }
+}
+
 /// Seconds as the paper writes them: `4m 11s`.
 pub fn minutes_seconds(seconds: f64) -> String {
     if !seconds.is_finite() {
@@ -121,6 +131,15 @@ mod tests {
         assert_eq!(minutes_seconds(251.0), "4m 11s");
         assert_eq!(minutes_seconds(578.4), "9m 38s");
         assert_eq!(minutes_seconds(f64::NAN), "—");
+    }
+
+    #[test]
+    fn a_p_value_keeps_two_significant_digits() {
+        assert_eq!(p_value(1.0), "p = 1.0");
+        assert_eq!(p_value(0.5), "p = 0.50");
+        assert_eq!(p_value(0.0414), "p = 0.041");
+        assert_eq!(p_value(0.00296), "p = 0.0030");
+        assert_eq!(p_value(3e-6), "p < 0.0001");
     }
 
     #[test]

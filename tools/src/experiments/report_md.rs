@@ -11,7 +11,7 @@ use super::pipeline::OaRecipe;
 use super::red_period::PhaseMetrics;
 use super::reproduce::{paper, time_pm, RecipeSeedFig5a, Results, Scenario1Placement, Table1, FIRMWARE_DIR};
 use super::stats::PairedTimes;
-use crate::report::{minutes_seconds, Markdown};
+use crate::report::{minutes_seconds, p_value, Markdown};
 
 fn reach_cells(r: &ReachSummary) -> Vec<String> {
     vec![
@@ -750,16 +750,6 @@ fn paired_difference(paired: &PairedTimes) -> String {
     }
 }
 
-/// `p = …` with two significant digits, or `p < 0.0001`.
-fn p_value(p: f64) -> String {
-    if p < 1e-4 {
-        "p < 0.0001".into()
-    } else {
-        let decimals = (1.0 - p.log10().floor()).max(1.0) as usize;
-        format!("p = {p:.decimals$}")
-    }
-}
-
 /// ` N of <module>'s collisions are on the thin boards (…): …`, or nothing if it touched none.
 fn on_thin_boards(module: &str, touched: &BTreeMap<String, usize>, thin_boards: &[String]) -> String {
     let on_boards: usize = thin_boards.iter().filter_map(|b| touched.get(b)).sum();
@@ -906,15 +896,6 @@ mod tests {
         let mut fewer = table_1(30.0, 31.0, split(17, 3));
         fewer.vector_s1.success.successes = 19;
         assert!(scenario_1_verdict(&fewer).starts_with("**Differs"), "a lead in time, but the target missed once");
-    }
-
-    #[test]
-    fn a_p_value_keeps_two_significant_digits() {
-        assert_eq!(p_value(1.0), "p = 1.0");
-        assert_eq!(p_value(0.5), "p = 0.50");
-        assert_eq!(p_value(0.0414), "p = 0.041");
-        assert_eq!(p_value(0.00296), "p = 0.0030");
-        assert_eq!(p_value(3e-6), "p < 0.0001");
     }
 
     #[test]
