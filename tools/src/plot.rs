@@ -4,10 +4,13 @@
 //! numbered target positions, each trajectory's start marked with a square) and stacked time series
 //! with vertical lines at switching moments ([`TimeSeries`], Fig. 9). Plots take plain geometry in
 //! metres so they do not depend on the simulator's types. Every file is written atomically (rendered
-//! to a temporary file in the destination directory, then renamed).
+//! to a temporary file in the destination directory, then renamed). Text is set in DejaVu Sans,
+//! embedded in the binary (the `dejavu` crate, rasterised by `ab_glyph`), so a plot needs no system
+//! font library and looks the same on every machine.
 
 use std::fmt;
 use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -182,6 +185,21 @@ impl std::error::Error for PlotError {
     }
 }
 
+/// The font family every text of a plot is set in.
+const FONT: &str = "sans-serif";
+
+/// Registers the embedded DejaVu Sans as [`FONT`] with `plotters`, once per process.
+fn register_font() -> Result<(), PlotError> {
+    static REGISTERED: OnceLock<bool> = OnceLock::new();
+    let ok = *REGISTERED
+        .get_or_init(|| plotters::style::register_font(FONT, FontStyle::Normal, dejavu::sans::regular()).is_ok());
+    if ok {
+        Ok(())
+    } else {
+        Err(PlotError::Draw("the embedded DejaVu Sans font could not be parsed".into()))
+    }
+}
+
 fn draw_err<E: std::fmt::Debug>(e: E) -> PlotError {
     PlotError::Draw(format!("{e:?}"))
 }
@@ -225,6 +243,7 @@ impl Figure<'_> {
 }
 
 fn write_both(stem: &Path, size: (u32, u32), figure: Figure<'_>) -> Result<[PathBuf; 2], PlotError> {
+    register_font()?;
     let png = stem.with_extension("png");
     let svg = stem.with_extension("svg");
     let dir = match png.parent() {
@@ -261,7 +280,7 @@ fn draw_scene<DB: DrawingBackend>(scene: &Scene, root: &DrawingArea<DB, Shift>) 
     root.fill(&WHITE).map_err(draw_err)?;
     let ((x0, y0), (x1, y1)) = scene.bounds();
     let mut chart = ChartBuilder::on(root)
-        .caption(&scene.title, ("sans-serif", 20))
+        .caption(&scene.title, (FONT, 20))
         .margin(10)
         .x_label_area_size(35)
         .y_label_area_size(45)
@@ -272,7 +291,7 @@ fn draw_scene<DB: DrawingBackend>(scene: &Scene, root: &DrawingArea<DB, Shift>) 
         .disable_mesh()
         .x_desc("x (m)")
         .y_desc("y (m)")
-        .label_style(("sans-serif", 13))
+        .label_style((FONT, 13))
         .draw()
         .map_err(draw_err)?;
 
@@ -292,7 +311,7 @@ fn draw_scene<DB: DrawingBackend>(scene: &Scene, root: &DrawingArea<DB, Shift>) 
             let n = poly.len() as f64;
             let c = (poly.iter().map(|p| p.0).sum::<f64>() / n, poly.iter().map(|p| p.1).sum::<f64>() / n);
             chart
-                .draw_series(std::iter::once(Text::new(label.clone(), c, ("sans-serif", 16).into_font())))
+                .draw_series(std::iter::once(Text::new(label.clone(), c, (FONT, 16).into_font())))
                 .map_err(draw_err)?;
         }
     }
@@ -311,7 +330,7 @@ fn draw_scene<DB: DrawingBackend>(scene: &Scene, root: &DrawingArea<DB, Shift>) 
                 .draw_series(std::iter::once(Text::new(
                     t.label.clone(),
                     (cx + h * 1.3, cy + h * 1.3),
-                    ("sans-serif", 16).into_font().color(&BLACK),
+                    (FONT, 16).into_font().color(&BLACK),
                 )))
                 .map_err(draw_err)?;
         }
@@ -344,7 +363,7 @@ fn draw_scene<DB: DrawingBackend>(scene: &Scene, root: &DrawingArea<DB, Shift>) 
             .configure_series_labels()
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
-            .label_font(("sans-serif", 13))
+            .label_font((FONT, 13))
             .position(SeriesLabelPosition::UpperRight)
             .draw()
             .map_err(draw_err)?;
@@ -354,7 +373,7 @@ fn draw_scene<DB: DrawingBackend>(scene: &Scene, root: &DrawingArea<DB, Shift>) 
 
 fn draw_time_series<DB: DrawingBackend>(ts: &TimeSeries, root: &DrawingArea<DB, Shift>) -> Result<(), PlotError> {
     root.fill(&WHITE).map_err(draw_err)?;
-    let root = root.titled(&ts.title, ("sans-serif", 20)).map_err(draw_err)?;
+    let root = root.titled(&ts.title, (FONT, 20)).map_err(draw_err)?;
     let count = ts.panels.len().max(1);
     let areas = root.split_evenly((count, 1));
     let (mut t0, mut t1) = (f64::INFINITY, f64::NEG_INFINITY);
@@ -389,7 +408,7 @@ fn draw_time_series<DB: DrawingBackend>(ts: &TimeSeries, root: &DrawingArea<DB, 
             .build_cartesian_2d(t0..t1, (v0 - pad)..(v1 + pad))
             .map_err(draw_err)?;
         let mut mesh = chart.configure_mesh();
-        mesh.disable_mesh().y_desc(panel.y_label.as_str()).label_style(("sans-serif", 12));
+        mesh.disable_mesh().y_desc(panel.y_label.as_str()).label_style((FONT, 12));
         if last {
             mesh.x_desc(ts.x_label.as_str());
         } else {
@@ -416,7 +435,7 @@ fn draw_time_series<DB: DrawingBackend>(ts: &TimeSeries, root: &DrawingArea<DB, 
             .configure_series_labels()
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
-            .label_font(("sans-serif", 12))
+            .label_font((FONT, 12))
             .position(SeriesLabelPosition::UpperRight)
             .draw()
             .map_err(draw_err)?;

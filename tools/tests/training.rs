@@ -1,8 +1,12 @@
 //! Learned modules reach a stated NRMSE bound on held-out demonstrations, training gives the same
-//! bits on any number of threads, `predict` reproduces the training fit, and the S&CM's degenerate
-//! fit is detected.
+//! bits on any number of threads and on every platform, `predict` reproduces the training fit, and
+//! the S&CM's degenerate fit is detected.
 
 use modrc_core::ModuleKind;
+use modrc_tools::experiments::pipeline::{
+    record_demonstrations, train_exploring_oa, train_first_layer, train_scm_variant, ScmVariant, Sizes,
+    EXPLORING_OA_TEACHER,
+};
 use modrc_tools::predict::{predict, Feedback};
 use modrc_tools::progress::Progress;
 use modrc_tools::record::{record_with, ActionNoise, OaTeacher, RecordOptions};
@@ -68,6 +72,39 @@ fn training_gives_the_same_bits_on_any_number_of_threads() {
     for threads in [2, 3, 5] {
         assert!(train(threads) == one, "{threads} threads train other bits than one");
     }
+}
+
+/// FNV-1a 64 of a blob's bytes.
+fn blob_digest(blob: &[u8]) -> u64 {
+    blob.iter().fold(0xCBF2_9CE4_8422_2325, |h, &b| (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01B3))
+}
+
+/// Every transcendental function between a seed and a blob is the `libm` crate's (recording's
+/// simulator and action noise, the spectral radius, the ridge grid, the `y_prev` noise, DAgger's
+/// closed loop), so a pipeline seed trains the same blobs on every platform. These digests pin the
+/// quick pipeline's four modules for seed 1; CI checks them on glibc and on musl.
+#[test]
+fn training_gives_the_same_bits_on_every_platform() {
+    let (sizes, seed, p) = (Sizes::QUICK, 1, Progress::hidden());
+    let demos = record_demonstrations(&sizes, seed, &p).unwrap();
+    let (paper_oa, gs) = train_first_layer(&demos, &sizes, Scheme::NormalF32, seed, &p).unwrap();
+    let exploring_oa =
+        train_exploring_oa(EXPLORING_OA_TEACHER, &demos.exploring.oa, &sizes, Scheme::NormalF32, seed, &p).unwrap();
+    let scm =
+        train_scm_variant(&demos, &paper_oa.esn, &gs.esn, &ScmVariant::paper(sizes.scm_neurons), seed, &p).unwrap();
+    let got = [
+        ("paper OA", blob_digest(&paper_oa.esn.to_blob())),
+        ("GS", blob_digest(&gs.esn.to_blob())),
+        ("exploring OA", blob_digest(&exploring_oa.esn.to_blob())),
+        ("paper S&CM", blob_digest(&scm.esn.to_blob())),
+    ];
+    let pinned = [
+        ("paper OA", 0x59B4_A520_F7CB_1C06),
+        ("GS", 0x3470_2E54_B4BD_E82D),
+        ("exploring OA", 0x91DD_5A60_CC11_58CD),
+        ("paper S&CM", 0x2497_18D6_9437_9753),
+    ];
+    assert_eq!(got, pinned, "a pipeline seed trained other bits: {got:x?}");
 }
 
 #[test]
