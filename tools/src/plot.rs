@@ -200,6 +200,17 @@ fn register_font() -> Result<(), PlotError> {
     }
 }
 
+/// A tick's label as `plotters` prints it by default, without the sign of a zero: a key point
+/// that lands a hair below 0 would read "-0.0".
+fn tick_label(value: &f64) -> String {
+    let text = plotters::data::float::FloatPrettyPrinter { allow_scientific: false, min_decimal: 1, max_decimal: 5 }
+        .print(*value);
+    match text.strip_prefix('-') {
+        Some(zero) if zero.chars().all(|c| c == '0' || c == '.') => zero.to_string(),
+        _ => text,
+    }
+}
+
 fn draw_err<E: std::fmt::Debug>(e: E) -> PlotError {
     PlotError::Draw(format!("{e:?}"))
 }
@@ -291,6 +302,8 @@ fn draw_scene<DB: DrawingBackend>(scene: &Scene, root: &DrawingArea<DB, Shift>) 
         .disable_mesh()
         .x_desc("x (m)")
         .y_desc("y (m)")
+        .x_label_formatter(&tick_label)
+        .y_label_formatter(&tick_label)
         .label_style((FONT, 13))
         .draw()
         .map_err(draw_err)?;
@@ -364,11 +377,57 @@ fn draw_scene<DB: DrawingBackend>(scene: &Scene, root: &DrawingArea<DB, Shift>) 
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
             .label_font((FONT, 13))
-            .position(SeriesLabelPosition::UpperRight)
+            .position(legend_corner(scene))
             .draw()
             .map_err(draw_err)?;
     }
     Ok(())
+}
+
+/// The corner of a scene whose legend would hide the least: no target if any corner allows, then
+/// the fewest obstacle and trajectory points. Of equal corners the first of upper right, upper
+/// left, lower right, lower left.
+fn legend_corner(scene: &Scene) -> SeriesLabelPosition {
+    // The legend's extent as a fraction of the plot (two or three entries at 13 px on 800 px).
+    const WIDTH: f64 = 0.25;
+    const HEIGHT: f64 = 0.12;
+    let ((x0, y0), (x1, y1)) = scene.bounds();
+    let (w, h) = ((x1 - x0) * WIDTH, (y1 - y0) * HEIGHT);
+    let corners = [
+        (SeriesLabelPosition::UpperRight, (x1 - w, y1 - h)),
+        (SeriesLabelPosition::UpperLeft, (x0, y1 - h)),
+        (SeriesLabelPosition::LowerRight, (x1 - w, y0)),
+        (SeriesLabelPosition::LowerLeft, (x0, y0)),
+    ];
+    let hidden = |&(lx, ly): &(f64, f64)| {
+        let inside = |p: &Point| p.0 >= lx && p.0 <= lx + w && p.1 >= ly && p.1 <= ly + h;
+        let targets = scene
+            .targets
+            .iter()
+            .filter(|t| {
+                let (c, r) = (t.position, t.half_size);
+                c.0 + r >= lx && c.0 - r <= lx + w && c.1 + r >= ly && c.1 - r <= ly + h
+            })
+            .count();
+        // Obstacles cover the legend's box where a 5 × 3 grid of its points lies inside one.
+        let grid = (0..5).flat_map(|i| (0..3).map(move |j| (lx + w * i as f64 / 4.0, ly + h * j as f64 / 2.0)));
+        let covered = grid.filter(|p| scene.obstacles.iter().any(|(poly, _)| contains(poly, *p))).count();
+        let path: usize = scene.trajectories.iter().map(|t| t.points.iter().filter(|p| inside(p)).count()).sum();
+        (targets, 20 * covered + path)
+    };
+    corners.into_iter().min_by_key(|(_, at)| hidden(at)).map_or(SeriesLabelPosition::UpperRight, |(corner, _)| corner)
+}
+
+/// Whether `p` lies inside the polygon `poly` (even-odd rule).
+fn contains(poly: &[Point], p: Point) -> bool {
+    let mut inside = false;
+    for (i, &a) in poly.iter().enumerate() {
+        let b = poly[(i + 1) % poly.len()];
+        if (a.1 > p.1) != (b.1 > p.1) && p.0 < a.0 + (p.1 - a.1) * (b.0 - a.0) / (b.1 - a.1) {
+            inside = !inside;
+        }
+    }
+    inside
 }
 
 fn draw_time_series<DB: DrawingBackend>(ts: &TimeSeries, root: &DrawingArea<DB, Shift>) -> Result<(), PlotError> {
@@ -408,7 +467,11 @@ fn draw_time_series<DB: DrawingBackend>(ts: &TimeSeries, root: &DrawingArea<DB, 
             .build_cartesian_2d(t0..t1, (v0 - pad)..(v1 + pad))
             .map_err(draw_err)?;
         let mut mesh = chart.configure_mesh();
-        mesh.disable_mesh().y_desc(panel.y_label.as_str()).label_style((FONT, 12));
+        mesh.disable_mesh()
+            .y_desc(panel.y_label.as_str())
+            .x_label_formatter(&tick_label)
+            .y_label_formatter(&tick_label)
+            .label_style((FONT, 12));
         if last {
             mesh.x_desc(ts.x_label.as_str());
         } else {
@@ -469,6 +532,25 @@ mod tests {
         let ((x0, y0), (x1, y1)) = square_scene().bounds();
         assert!(x0 < 0.0 && y0 < 0.0 && x1 > 1.0 && y1 > 1.0);
         assert!(x1 - x0 < 1.2);
+    }
+
+    #[test]
+    fn the_legend_goes_where_it_hides_no_target_and_the_least_ink() {
+        let mut scene = square_scene();
+        // The target sits in the upper right and the path runs through the upper left.
+        scene.trajectories[0].points = (0..50).map(|k| (0.05, 0.7 + 0.005 * k as f64)).collect();
+        assert!(matches!(legend_corner(&scene), SeriesLabelPosition::LowerRight));
+        // An obstacle over the lower right sends it to the lower left.
+        scene.obstacles.push((vec![(0.6, -0.1), (1.1, -0.1), (1.1, 0.3), (0.6, 0.3)], String::new()));
+        assert!(matches!(legend_corner(&scene), SeriesLabelPosition::LowerLeft));
+        assert!(contains(&scene.obstacles[1].0, (0.8, 0.1)) && !contains(&scene.obstacles[1].0, (0.5, 0.1)));
+    }
+
+    #[test]
+    fn tick_labels_print_as_plotters_does_but_never_a_negative_zero() {
+        let near_zero = -2.7e-17; // a key point a hair below 0
+        let labels: Vec<String> = [near_zero, -0.0, 0.0, -0.3, 0.25, 20.0, -1e-7].iter().map(tick_label).collect();
+        assert_eq!(labels, ["0.0", "0.0", "0.0", "-0.3", "0.25", "20.0", "0.0"]);
     }
 
     #[test]
