@@ -83,6 +83,13 @@ fn blob_digest(blob: &[u8]) -> u64 {
 /// simulator and action noise, the spectral radius, the ridge grid, the `y_prev` noise, DAgger's
 /// closed loop), so a pipeline seed trains the same blobs on every platform. These digests pin the
 /// quick pipeline's four modules for seed 1; CI checks them on glibc and on musl.
+///
+/// They fail on any change of a blob's bits, but they are not the sensitive check for the
+/// simulator: its readings are f32 and its camera blocks 0 or 1, so an ulp of the robot's pose
+/// rarely reaches a dataset (the std kinematics, camera or sensor noise swapped back in on glibc
+/// left these digests as they are). The closer checks are the pinned trajectories of
+/// `host-sim/tests/invariants.rs`, whose f64 poses show an ulp wherever one arises (the std
+/// kinematics fail them), and `.ci/same-output-on-musl`, which compares every output of a run.
 #[test]
 fn training_gives_the_same_bits_on_every_platform() {
     let (sizes, seed, p) = (Sizes::QUICK, 1, Progress::hidden());
