@@ -24,7 +24,7 @@ use std::sync::{Arc, Mutex, PoisonError};
 use std::thread::JoinHandle;
 
 use modrc_core::controller::{ControlError, Controller, Observation, WheelSpeeds, CAMERA_BLOCKS, DISTANCE_SENSORS};
-use modrc_core::hierarchy::{check_senses, scm_input, HierarchyOutputs, SCM_INPUTS};
+use modrc_core::hierarchy::{scm_input, HierarchyOutputs, SCM_INPUTS};
 use modrc_core::normalise::{InputError, ZScore};
 use modrc_core::recurrent::Recurrent;
 use modrc_core::{kernel, Esn, ReservoirDef};
@@ -299,7 +299,7 @@ impl<const NO: usize, const NG: usize, WO: Recurrent<NO>, WG: Recurrent<NG>> Two
     /// One step of all three modules, as [`Hierarchy::step`](modrc_core::Hierarchy::step) (same
     /// outputs, same errors; a non-finite sense is rejected before any module changes).
     pub fn step(&mut self, observation: &Observation) -> Result<HierarchyOutputs, ControlError> {
-        check_senses(observation)?;
+        observation.check()?;
         self.scm.begin();
         #[cfg(test)]
         std::thread::sleep(self.test_pause); // lets the worker claim the job (both paths are tested)

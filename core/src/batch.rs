@@ -60,8 +60,8 @@ use core::fmt;
 use crate::controller::{ControlError, Observation, WheelSpeeds, CAMERA_BLOCKS, DISTANCE_SENSORS};
 use crate::definition::{ModuleKind, ReservoirDef};
 use crate::esn::Esn;
-use crate::hierarchy::{check_senses, scm_input, HierarchyOutputs, SCM_INPUTS};
-use crate::kernel::{self, Q15_PRODUCT_UNIT};
+use crate::hierarchy::{scm_input, HierarchyOutputs, SCM_INPUTS};
+use crate::kernel;
 use crate::normalise::{InputError, ZScore};
 use crate::readout::Readout;
 use crate::recurrent::{DenseF32, DenseQ15, FormError, FromDefinition, Recurrent, SeededF32, SeededQ15, SparseF32};
@@ -158,12 +158,6 @@ impl Block<'_> {
     }
 }
 
-#[inline]
-fn q15_to_pre(acc: i64, scale: f32) -> f32 {
-    // The same expression as the single-robot kernel (crate::kernel).
-    acc as f32 * (scale / Q15_PRODUCT_UNIT)
-}
-
 /// Dense Q15 product for several robots; `rows` is row-major as in [`kernel::dense_q15_product`],
 /// `qs` and `outs` hold the robots' quantised states and products one after the other.
 pub fn dense_q15_product_lockstep(rows: &[i16], n: usize, scale: f32, qs: &[i16], outs: &mut [f32]) {
@@ -176,7 +170,7 @@ pub fn dense_q15_product_lockstep(rows: &[i16], n: usize, scale: f32, qs: &[i16]
     let dot = kernel::exact_dot_against(qs);
     for (i, row) in rows.chunks_exact(n).take(n).enumerate() {
         for (q, out) in qs.chunks_exact(n).zip(outs.chunks_exact_mut(n)) {
-            out[i] = q15_to_pre(dot(row, q), scale);
+            out[i] = kernel::q15_to_pre(dot(row, q), scale);
         }
     }
 }
@@ -226,15 +220,9 @@ impl<const N: usize> LockstepRecurrent<N> for SeededQ15<N> {
         let dot = kernel::exact_dot_against(qs.as_flattened());
         let mut row = [0i16; N];
         for i in 0..N {
-            let mut lcg = crate::rng::RowLcg::for_row(self.def.seed, i as u32);
-            for pair in row.chunks_mut(2) {
-                let w = lcg.next_pair();
-                for (k, slot) in pair.iter_mut().enumerate() {
-                    *slot = (w >> (16 * k)) as u16 as i16;
-                }
-            }
+            crate::rng::RowLcg::for_row(self.def.seed, i as u32).fill(&mut row);
             for (q, out) in qs.iter().zip(outs.iter_mut()) {
-                out[i] = q15_to_pre(dot(&row, q), self.def.scale);
+                out[i] = kernel::q15_to_pre(dot(&row, q), self.def.scale);
             }
         }
     }
@@ -457,7 +445,7 @@ where
         observations: &[Observation; R],
     ) -> Result<[HierarchyOutputs; R], LockstepError<ControlError>> {
         for (robot, o) in observations.iter().enumerate() {
-            check_senses(o).map_err(|error| LockstepError { robot, error: ControlError::Input(error) })?;
+            o.check().map_err(|error| LockstepError { robot, error: ControlError::Input(error) })?;
         }
         let distances = observations.map(|o| o.distances);
         let camera = observations.map(|o| o.camera);

@@ -11,10 +11,11 @@
 //! | 10+L..14+L | CRC-32 (ISO-HDLC) of bytes `0..10+L` |
 //!
 //! [`BlobView::parse`] checks, in this order, and names the first failure: length, magic,
-//! version, CRC, payload structure, every dimension against the arrays, every value finite, the
-//! definition and the statistics. Only then can a typed module be built from it
-//! ([`crate::Esn::from_blob`]), which also checks the dimensions against the type. Decoding never
-//! panics and never allocates.
+//! version, CRC, payload structure, the definition's sizes against the payload's, the definition,
+//! the output count (1 to [`MAX_OUTPUTS`]), then array by array its length and that every value
+//! is finite, the training figures, and last the statistics. Only then can a typed module be built
+//! from it ([`crate::Esn::from_blob`]), which also checks the dimensions against the type.
+//! Decoding never panics and never allocates.
 
 use core::fmt;
 
@@ -36,6 +37,8 @@ pub const FORMAT_VERSION: u16 = 1;
 pub const HEADER_LEN: usize = 10;
 /// Bytes after the payload: the CRC.
 pub const TRAILER_LEN: usize = 4;
+/// Most outputs a module may have.
+pub const MAX_OUTPUTS: u32 = 64;
 
 const CRC: crc::Crc<u32> = crc::Crc::<u32>::new(&crc::CRC_32_ISO_HDLC);
 
@@ -87,6 +90,15 @@ pub enum BlobError {
         /// Which array.
         field: &'static str,
     },
+    /// A dimension lies outside the range this crate reads.
+    OutOfRange {
+        /// Which dimension.
+        dimension: &'static str,
+        /// The largest value allowed (the smallest is 1).
+        max: u32,
+        /// The value in the blob.
+        found: u32,
+    },
     /// The blob holds another module than the one asked for.
     WrongModule {
         /// The module asked for.
@@ -119,6 +131,9 @@ impl fmt::Display for BlobError {
             Self::Malformed => f.write_str("blob payload is malformed"),
             Self::ShapeMismatch { dimension, expected, found } => {
                 write!(f, "blob shape mismatch: {dimension} is {found}, expected {expected}")
+            }
+            Self::OutOfRange { dimension, max, found } => {
+                write!(f, "blob {dimension} is {found}, must be 1 to {max}")
             }
             Self::NonFinite { field } => write!(f, "blob field {field} holds a non-finite value"),
             Self::WrongModule { expected, found } => write!(f, "blob holds module {found}, expected {expected}"),
@@ -352,8 +367,8 @@ impl<'a> BlobView<'a> {
             }
         }
         d.validate()?;
-        if p.outputs == 0 || p.outputs > 64 {
-            return Err(BlobError::ShapeMismatch { dimension: "outputs", expected: 2, found: p.outputs });
+        if p.outputs == 0 || p.outputs > MAX_OUTPUTS {
+            return Err(BlobError::OutOfRange { dimension: "outputs", max: MAX_OUTPUTS, found: p.outputs });
         }
         let (i, n, o) = (u64::from(d.inputs), u64::from(d.neurons), u64::from(p.outputs));
         check_array(p.mean, "mean", i)?;
@@ -507,7 +522,8 @@ fn fill(dst: &mut [f32], bytes: &[u8], dimension: &'static str) -> Result<(), Bl
 
 impl<const I: usize, const N: usize, const O: usize, W: Recurrent<N>> Esn<I, N, O, W> {
     /// A module from a validated blob, with recurrent weights built by the caller (e.g. a large
-    /// dense form filled in place on the heap). The weights must come from the blob's definition.
+    /// dense form filled in place on the heap). The weights must come from the blob's definition:
+    /// as in [`Reservoir::with_weights`], only their scheme and size are checked.
     pub fn from_blob_with(view: &BlobView<'_>, kind: ModuleKind, weights: W) -> Result<Self, BlobError> {
         view.check_shape(kind, I, N, O)?;
         let reservoir = Reservoir::with_weights(view.definition(), weights)?;

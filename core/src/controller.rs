@@ -5,7 +5,7 @@
 
 use core::fmt;
 
-use crate::normalise::{limit, InputError};
+use crate::normalise::{check_finite, limit, InputError};
 
 /// Number of long-range distance sensors (an octagon, the first facing forward).
 pub const DISTANCE_SENSORS: usize = 8;
@@ -20,6 +20,26 @@ pub struct Observation {
     pub distances: [f32; DISTANCE_SENSORS],
     /// Preprocessed camera blocks, left to right: 1 where the block is red, else 0.
     pub camera: [f32; CAMERA_BLOCKS],
+}
+
+impl Observation {
+    /// Checks both senses for finiteness. Every controller numbers the channels of its
+    /// [`ControlError::Input`] this way: distances 0–7, camera blocks 8–15.
+    pub fn check(&self) -> Result<(), InputError> {
+        self.check_distances()?;
+        self.check_camera()
+    }
+
+    /// Checks the distance values (channels 0–7), for a behaviour that reads only those.
+    pub fn check_distances(&self) -> Result<(), InputError> {
+        check_finite(&self.distances)
+    }
+
+    /// Checks the camera blocks (channels 8–15), for a behaviour that reads only those.
+    pub fn check_camera(&self) -> Result<(), InputError> {
+        check_finite(&self.camera)
+            .map_err(|InputError::NonFinite { channel }| InputError::NonFinite { channel: channel + DISTANCE_SENSORS })
+    }
 }
 
 /// Commanded wheel speeds in e-puck steps/s (the paper's range is ±300).
@@ -92,6 +112,18 @@ impl<T: Controller + ?Sized> Controller for &mut T {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_non_finite_sense_is_named_by_its_channel_distances_first() {
+        let mut obs = Observation { distances: [0.0; 8], camera: [0.0; 8] };
+        assert_eq!(obs.check(), Ok(()));
+        obs.camera[2] = f32::NAN;
+        assert_eq!(obs.check(), Err(InputError::NonFinite { channel: 10 }));
+        assert_eq!(obs.check_camera(), Err(InputError::NonFinite { channel: 10 }));
+        assert_eq!(obs.check_distances(), Ok(()));
+        obs.distances[5] = f32::INFINITY;
+        assert_eq!(obs.check(), Err(InputError::NonFinite { channel: 5 }));
+    }
 
     #[test]
     fn limiting_the_wheels_cannot_panic_whatever_the_bound() {

@@ -128,6 +128,8 @@ impl core::error::Error for DefinitionError {}
 
 /// Largest neuron count a definition may have (indices are `u16` in the sparse form).
 pub const MAX_NEURONS: u32 = 8192;
+/// Largest input count a definition may have.
+pub const MAX_INPUTS: u32 = 1024;
 
 impl ReservoirDef {
     /// The paper's obstacle-avoidance reservoir (§IV-A): 300 neurons, 8 inputs, CF 0.9,
@@ -200,7 +202,7 @@ impl ReservoirDef {
         if self.neurons == 0 || self.neurons > MAX_NEURONS {
             return Err(DefinitionError::OutOfRange("neurons"));
         }
-        if self.inputs == 0 || self.inputs > 1024 {
+        if self.inputs == 0 || self.inputs > MAX_INPUTS {
             return Err(DefinitionError::OutOfRange("inputs"));
         }
         if !(self.spectral_radius.is_finite() && self.spectral_radius >= 0.0) {
@@ -253,7 +255,7 @@ impl ReservoirDef {
     #[inline]
     pub fn recurrent_raw(&self, row: u32, column: u32) -> f32 {
         let bits = rng::hash(self.seed, Stream::Recurrent, row, column);
-        // Top 16 bits decide the connection; the low 48 bits draw the weight.
+        // The top 16 bits decide the connection; bits 8–55 draw the weight (`rng::normal_f32`).
         let keep = ((bits >> 48) as f32) < self.connection_fraction * 65_536.0;
         if keep {
             rng::normal_f32(bits)

@@ -124,4 +124,24 @@ mod tests {
         esn.reset();
         assert_eq!(esn.reservoir().state(), &[0.0; 10]);
     }
+
+    #[test]
+    fn an_overflowing_output_does_not_jam_the_module() {
+        // Already-normalised inputs (no clip) and large weights: the sum overflows, ∞ − ∞ = NaN.
+        let def = ReservoirDef { neurons: 10, inputs: 2, scale: 0.4, ..ReservoirDef::paper_oa(2) };
+        let readout = Readout::<2, 10, 1> { w_u: [[10.0, 10.0]], w_x: [[0.0; 10]], w_y: [[0.5]], w_b: [0.0] };
+        let mut esn =
+            Esn::<2, 10, 1, SeededF32<10>>::new(ModuleKind::ObstacleAvoidance, &def, ZScore::identity(), readout)
+                .unwrap();
+        assert_eq!(esn.step(&[3e38, -3e38]).unwrap(), [0.0], "NaN is held at 0");
+        assert_eq!(esn.step(&[3e38, 0.0]).unwrap(), [f32::MAX], "+∞ is held at the largest f32");
+        // From there on the feedback of 0.5 halves it every step, back to ordinary values.
+        let mut previous = f32::MAX;
+        for _ in 0..200 {
+            let y = esn.step(&[0.0, 0.0]).unwrap()[0];
+            assert_eq!(y, 0.5 * previous);
+            previous = y;
+        }
+        assert!(previous < 1.0);
+    }
 }

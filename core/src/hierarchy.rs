@@ -7,7 +7,7 @@
 
 use crate::controller::{ControlError, Controller, Observation, WheelSpeeds, CAMERA_BLOCKS, DISTANCE_SENSORS};
 use crate::esn::Esn;
-use crate::normalise::{check_finite, limit, unit_to_speed, InputError};
+use crate::normalise::{limit, unit_to_speed};
 use crate::recurrent::Recurrent;
 
 /// Number of S&CM inputs.
@@ -32,15 +32,6 @@ pub fn scm_input(observation: &Observation, oa: &[f32; 2], gs: &[f32; 2]) -> [f3
         *slot = v;
     }
     u
-}
-
-/// Checks both senses of `observation` for finiteness, as the hierarchy's input: distances are
-/// channels 0–7, camera blocks 8–15. Every hierarchy form calls this before any module changes.
-pub fn check_senses(observation: &Observation) -> Result<(), InputError> {
-    check_finite(&observation.distances)?;
-    check_finite(&observation.camera).map_err(|e| match e {
-        InputError::NonFinite { channel } => InputError::NonFinite { channel: channel + DISTANCE_SENSORS },
-    })
 }
 
 /// The trained hierarchy with `NO`, `NG`, `NS` neurons in the OA, GS and S&CM reservoirs.
@@ -89,7 +80,7 @@ where
 
     /// One step of all three modules. A non-finite sense is rejected before any module changes.
     pub fn step(&mut self, observation: &Observation) -> Result<HierarchyOutputs, ControlError> {
-        check_senses(observation)?;
+        observation.check()?;
         let oa = self.oa.step(&observation.distances)?;
         let gs = self.gs.step(&observation.camera)?;
         let scm = self.scm.step(&scm_input(observation, &oa, &gs))?;
@@ -121,9 +112,14 @@ pub struct ModuleController<const I: usize, const N: usize, W> {
 }
 
 impl<const N: usize, W: Recurrent<N>> Controller for ModuleController<8, N, W> {
+    /// A non-finite value of the sense the module reads is rejected (channels as
+    /// [`Observation::check`] numbers them); the other sense is not read.
     fn control(&mut self, observation: &Observation) -> Result<WheelSpeeds, ControlError> {
         let input = match self.esn.kind() {
-            crate::definition::ModuleKind::GoalSeeking => &observation.camera,
+            crate::definition::ModuleKind::GoalSeeking => {
+                observation.check_camera()?;
+                &observation.camera
+            }
             _ => &observation.distances,
         };
         let y = self.esn.step(input)?;
@@ -139,16 +135,6 @@ impl<const N: usize, W: Recurrent<N>> Controller for ModuleController<8, N, W> {
 mod tests {
     use super::*;
     use crate::normalise::MAX_WHEEL_SPEED;
-
-    #[test]
-    fn senses_are_checked_with_camera_channels_after_the_distances() {
-        let mut obs = Observation { distances: [100.0; 8], camera: [1.0; 8] };
-        assert_eq!(check_senses(&obs), Ok(()));
-        obs.camera[2] = f32::NAN;
-        assert_eq!(check_senses(&obs), Err(InputError::NonFinite { channel: 10 }));
-        obs.distances[5] = f32::INFINITY;
-        assert_eq!(check_senses(&obs), Err(InputError::NonFinite { channel: 5 }));
-    }
 
     #[test]
     fn the_scm_output_drives_the_wheels_times_300() {

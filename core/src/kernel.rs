@@ -12,7 +12,8 @@
 //!   exactly in `i64` (so any order), then `rec_i = (acc as f32) · (scale / 32768 / 32767)`;
 //! * pre-activation: `pre_i = (rec_i + Σ_j (c_ij·v)·u_j) + b_i`, the input sum from `+0` in `j` order;
 //! * leaky update (eq. 3): `x_i = clamp((1−λ)·x_i + λ·t_i, −1, 1)`, `t_i = tanh(pre_i)` (0 if NaN);
-//! * readout (eq. 2): `y_o = w_b + Σ w_u·u + Σ w_x·x + Σ w_y·y_prev`, in that order.
+//! * readout (eq. 2): `y_o = w_b + Σ w_u·u + Σ w_x·x + Σ w_y·y_prev`, in that order, then an
+//!   overflowed sum held finite ([`finite_output`]).
 //!
 //! Slices of mismatched length are never indexed out of bounds: the kernels iterate with `zip`,
 //! so the shortest slice wins. The typed API makes lengths agree at compile time; host callers
@@ -171,8 +172,9 @@ pub fn quantise_states(x: &[f32], q: &mut [i16]) {
     }
 }
 
+/// A row's exact Q15 sum as its recurrent term `rec_i` (every Q15 form and the lockstep batch).
 #[inline]
-fn q15_to_pre(acc: i64, scale: f32) -> f32 {
+pub(crate) fn q15_to_pre(acc: i64, scale: f32) -> f32 {
     acc as f32 * (scale / Q15_PRODUCT_UNIT)
 }
 
@@ -254,7 +256,10 @@ const Q15_PAIR_BLOCK: usize = 1 << 16;
 /// bounds hold for the whole block). Tests compare it with [`dot_q15`] on random and extreme rows.
 #[cfg_attr(not(target_arch = "arm"), inline(always))]
 pub(crate) fn dot_q15_pairs(a: &[i16], b: &[i16]) -> i64 {
-    if a.len().min(b.len()) <= 2 * Q15_PAIR_BLOCK {
+    // The shortest slice wins, as in every kernel: the blocks below pair each slice's own tail.
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    if n <= 2 * Q15_PAIR_BLOCK {
         return dot_q15_pair_block(a, b);
     }
     a.chunks(2 * Q15_PAIR_BLOCK).zip(b.chunks(2 * Q15_PAIR_BLOCK)).map(|(a, b)| dot_q15_pair_block(a, b)).sum()
@@ -586,7 +591,20 @@ pub struct ReadoutBlocks<'a> {
     pub bias: &'a [f32],
 }
 
-/// The readout of eq. (2) on `[u; x; y_prev; 1]` with the weight blocks `w`.
+/// An output sum as the readout stores it: ±∞ (an overflow) held at ±`f32::MAX`, NaN (∞ − ∞)
+/// as 0, every finite value unchanged. The output is fed back as `y_prev`, so without this one
+/// overflow would make every later output NaN and stop the module for good.
+#[inline]
+pub fn finite_output(sum: f32) -> f32 {
+    if sum.is_nan() {
+        0.0
+    } else {
+        sum.clamp(-f32::MAX, f32::MAX)
+    }
+}
+
+/// The readout of eq. (2) on `[u; x; y_prev; 1]` with the weight blocks `w`; every output is
+/// [`finite_output`].
 ///
 /// Outputs are computed two at a time (their sums interleaved, each in the order above), except
 /// on 32-bit ARM (an in-order core: one at a time, fewer instructions).
@@ -599,15 +617,15 @@ pub fn readout(w: ReadoutBlocks<'_>, u: &[f32], x: &[f32], y_prev: &[f32], y: &m
         acc = dot_f32_two(acc, block_row(w.inputs, u.len(), o), block_row(w.inputs, u.len(), p), u);
         acc = dot_f32_two(acc, block_row(w.state, x.len(), o), block_row(w.state, x.len(), p), x);
         acc = dot_f32_two(acc, block_row(w.feedback, y_prev.len(), o), block_row(w.feedback, y_prev.len(), p), y_prev);
-        out[0] = acc.0;
-        out[1] = acc.1;
+        out[0] = finite_output(acc.0);
+        out[1] = finite_output(acc.1);
     }
     for (o, out) in y.iter_mut().enumerate().skip(first_single) {
         let mut acc = bias(o);
         acc = dot_f32(acc, block_row(w.inputs, u.len(), o), u);
         acc = dot_f32(acc, block_row(w.state, x.len(), o), x);
         acc = dot_f32(acc, block_row(w.feedback, y_prev.len(), o), y_prev);
-        *out = acc;
+        *out = finite_output(acc);
     }
 }
 
@@ -692,6 +710,11 @@ mod tests {
             }
             assert_eq!(pairs_are_exact(&min), n == 0);
         }
+        // Slices of different lengths: the shorter wins, as in `dot_q15`.
+        let a: Vec<i16> = (0..40).map(|k| k as i16 - 20).collect();
+        let b = vec![3i16; 33]; // test-only
+        assert_eq!(dot_q15_pairs(&a, &b), dot_q15(&a, &b));
+        assert_eq!(dot_q15_pairs(&b, &a), dot_q15(&a, &b));
         // Random rows, values drawn near the extremes half of the time.
         use rand_core::RngCore;
         let mut rng = crate::rng::SplitMix64::new(99);

@@ -21,12 +21,14 @@
 //! ## Non-finite inputs
 //! A NaN or infinite sensor value is **rejected, never sanitised**: [`Esn::step`] returns
 //! [`normalise::InputError::NonFinite`] naming the channel, and [`Hierarchy::step`] /
-//! [`Controller::control`] return [`ControlError::Input`] (distance channels 0–7, camera 8–15)
-//! before any module changes — state, previous output and last input stay exactly as they were,
-//! so the next good step continues as if the bad one never happened. The caller decides what the
-//! wheels do (the firmware stops them). Below that check the reservoir itself cannot be
-//! poisoned: finite inputs of any size keep every state in `[−1, 1]` (a NaN pre-activation from
-//! an overflowing input term counts as `tanh = 0`, see [`kernel::leaky_update`]).
+//! [`Controller::control`] return [`ControlError::Input`] (distance channels 0–7, camera 8–15,
+//! for every controller: [`Observation::check`]) before any module or teacher changes — state,
+//! memory, previous output and last input stay exactly as they were, so the next good step
+//! continues as if the bad one never happened. The caller decides what the wheels do (the
+//! firmware stops them). Below that check a network cannot be poisoned: finite inputs of any size
+//! keep every state in `[−1, 1]` (a NaN pre-activation from an overflowing input term counts as
+//! `tanh = 0`, see [`kernel::leaky_update`]), and an overflowing readout sum is held finite
+//! ([`kernel::finite_output`]), so the fed-back output never turns NaN.
 //!
 //! ## Features
 //! * `fast-tanh` — a faster `tanh` approximation (see [`activation`]).
@@ -36,6 +38,7 @@
 //! ## From the paper to the modules
 //! | paper | module |
 //! |---|---|
+//! | a behaviour: senses in, wheel speeds out | [`controller`] |
 //! | §II reservoir definition, presets of §IV–V | [`definition`] |
 //! | random weights from `(seed, row, column)` | [`rng`] |
 //! | eq. (3) leaky-integrator state update | [`reservoir`], arithmetic in [`kernel`] |

@@ -255,13 +255,7 @@ impl<const N: usize> DenseQ15<N> {
         check(def, N, WeightScheme::UniformQ15)?;
         self.scale = def.scale;
         for (i, row) in self.rows.iter_mut().enumerate() {
-            let mut lcg = crate::rng::RowLcg::for_row(def.seed, i as u32);
-            for pair in row.chunks_mut(2) {
-                let w = lcg.next_pair();
-                for (k, slot) in pair.iter_mut().enumerate() {
-                    *slot = (w >> (16 * k)) as u16 as i16;
-                }
-            }
+            crate::rng::RowLcg::for_row(def.seed, i as u32).fill(row);
         }
         Ok(())
     }

@@ -38,7 +38,8 @@ pub struct Reservoir<const I: usize, const N: usize, W> {
 
 impl<const I: usize, const N: usize, W: Recurrent<N>> Reservoir<I, N, W> {
     /// A reservoir at rest (`x = 0`) with the given recurrent weights, which must have been built
-    /// from `def` (checked: scheme and sizes).
+    /// from `def`. Checked are the scheme and the sizes; that the weights come from `def`'s seed
+    /// and scale is the caller's promise (a stored form does not record its seed).
     pub fn with_weights(def: &ReservoirDef, weights: W) -> Result<Self, FormError> {
         check_definition::<I, N>(def, W::SCHEME)?;
         let input_codes = core::array::from_fn(|i| core::array::from_fn(|j| def.input_code(i as u32, j as u32)));

@@ -82,6 +82,17 @@ impl RowLcg {
         self.state = self.state.wrapping_mul(Self::MULTIPLIER).wrapping_add(Self::INCREMENT);
         self.state ^ (self.state >> 16)
     }
+
+    /// Fills `row` with the stream's weights in column order (the dense Q15 form's row).
+    #[inline]
+    pub fn fill(mut self, row: &mut [i16]) {
+        for pair in row.chunks_mut(2) {
+            let w = self.next_pair();
+            for (k, slot) in pair.iter_mut().enumerate() {
+                *slot = (w >> (16 * k)) as u16 as i16;
+            }
+        }
+    }
 }
 
 /// SplitMix64 as a `rand_core` generator: for sequential choices (noise, events), seeded explicitly.

@@ -1,7 +1,7 @@
 //! §IV teacher controllers: obstacle avoidance, red-target goal seeking, and a switch between them.
 //!
 //! The teachers generate the demonstrations the networks imitate, so each is a deliberately simple
-//! function of one sense, with at most one bit of memory:
+//! function of the senses (one sense for a primitive behaviour), with at most one bit of memory:
 //!
 //! * [`BraitenbergAvoidance`] (OA) reads only the 8 long-range distance values (0..255). It cruises
 //!   forward, turns away from obstacles ahead-left/ahead-right and **backs away** (negative wheel
@@ -23,7 +23,8 @@
 //! * [`WallFollower`] is a memoryless OA teacher that also *explores*: it reacts late and holds a
 //!   wall on its left, so it runs along borders and through gaps. Recorded with action noise and
 //!   trained with noise on `y_prev`, its imitation explores most and almost never stalls, but
-//!   still brushes corners (`docs/oa-teacher.md`); it is not yet the default.
+//!   still brushes corners (`docs/oa-teacher.md`). The shipped hierarchy's OA module imitates it;
+//!   the paper's recipe (Fig. 5a) and the CLI's default OA teacher stay `BraitenbergAvoidance`.
 //! * [`AnyAvoidance`] holds any one of the three OA teachers, for a choice made at run time.
 //! * [`RedSeeker`] (GS) reads only the 8 camera blocks. It rotates in place while no block is red
 //!   (towards the side where red was last seen), drives towards red keeping the red blocks centred,
@@ -34,11 +35,11 @@
 //!   nothing is close ahead, avoidance otherwise, with a share of the search turn while no red
 //!   is in view.
 //!
-//! All return speeds limited to ±[`MAX_WHEEL_SPEED`], never panic, and reject non-finite input
-//! with [`ControlError`] without changing their memory.
+//! All return speeds limited to ±their parameters' `max_speed` ([`MAX_WHEEL_SPEED`] by default),
+//! never panic, and reject non-finite input with [`ControlError`] without changing their memory.
 
 use crate::controller::{ControlError, Controller, Observation, WheelSpeeds, CAMERA_BLOCKS};
-use crate::normalise::{check_finite, MAX_WHEEL_SPEED};
+use crate::normalise::MAX_WHEEL_SPEED;
 
 mod red_switch;
 mod wall_follower;
@@ -139,7 +140,8 @@ impl Turn {
 pub struct BraitenbergAvoidance {
     /// The parameters.
     pub params: BraitenbergParams,
-    /// The turn chosen while something is in front; `None` when the front is clear.
+    /// The turn chosen when something appeared in front or the robot nearly stopped; `None` again
+    /// once the front is clear and the forward speed is back to `release_speed`.
     front_turn: Option<Turn>,
 }
 
@@ -210,7 +212,7 @@ impl Default for BraitenbergAvoidance {
 
 impl Controller for BraitenbergAvoidance {
     fn control(&mut self, observation: &Observation) -> Result<WheelSpeeds, ControlError> {
-        check_finite(&observation.distances)?;
+        observation.check_distances()?;
         Ok(self.speeds(&observation.distances))
     }
 
@@ -320,7 +322,7 @@ impl SmoothAvoidance {
 
 impl Controller for SmoothAvoidance {
     fn control(&mut self, observation: &Observation) -> Result<WheelSpeeds, ControlError> {
-        check_finite(&observation.distances)?;
+        observation.check_distances()?;
         Ok(self.speeds(&observation.distances))
     }
 }
@@ -452,7 +454,7 @@ impl Default for RedSeeker {
 
 impl Controller for RedSeeker {
     fn control(&mut self, observation: &Observation) -> Result<WheelSpeeds, ControlError> {
-        check_finite(&observation.camera)?;
+        observation.check_camera()?;
         Ok(self.speeds(&observation.camera))
     }
 

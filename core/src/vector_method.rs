@@ -24,8 +24,10 @@ impl<A, B> VectorMethod<A, B> {
 }
 
 impl<A: Controller, B: Controller> Controller for VectorMethod<A, B> {
-    /// Steps both behaviours; fails if either fails (the first error wins).
+    /// Steps both behaviours. A non-finite sense is rejected before either steps
+    /// ([`Observation::check`]), so both keep their state and stay in step with each other.
     fn control(&mut self, observation: &Observation) -> Result<WheelSpeeds, ControlError> {
+        observation.check()?;
         let a = self.a.control(observation);
         let b = self.b.control(observation);
         let (a, b) = (a?, b?);
@@ -73,5 +75,17 @@ mod tests {
         let mut bad = OBS;
         bad.distances[0] = f32::NAN;
         assert!(v.control(&bad).is_err());
+    }
+
+    #[test]
+    fn a_non_finite_sense_leaves_both_behaviours_as_they_were() {
+        use crate::normalise::InputError;
+        let mut v = VectorMethod::new(BraitenbergAvoidance::default(), RedSeeker::default());
+        let before = v;
+        let mut bad = OBS;
+        bad.distances[0] = 250.0; // an obstacle ahead: the avoidance would choose a turn and keep it
+        bad.camera[2] = f32::NAN;
+        assert_eq!(v.control(&bad), Err(ControlError::Input(InputError::NonFinite { channel: 10 })));
+        assert_eq!(v, before, "neither behaviour stepped");
     }
 }

@@ -363,7 +363,9 @@ fn non_finite_weights_and_bad_statistics_are_named() {
         nrmse: [0.0; 3],
         options: String::new(),
     };
-    let cases: [(Module, BlobError); 6] = [
+    let cases: [(Module, BlobError); 8] = [
+        (Module { outputs: 0, ..m.clone() }, BlobError::OutOfRange { dimension: "outputs", max: 64, found: 0 }),
+        (Module { outputs: 65, ..m.clone() }, BlobError::OutOfRange { dimension: "outputs", max: 64, found: 65 }),
         (
             Module {
                 w_x: {

@@ -54,8 +54,13 @@
 //! ```
 //!
 //! Unknown keys are errors (a typo must not be silently ignored). Validation checks that every
-//! size is positive, every number finite, names unique, references known, walls non-degenerate,
-//! and that the robot does not start inside anything.
+//! size is positive, every number finite, names unique (including the default names
+//! `obstacle-<i>` and `target-<i>` of unnamed ones, `i` counting from 0 in file order), references
+//! known, walls non-degenerate, that the robot does not start inside anything, and, with a border,
+//! that the start, every target position and every event destination lie inside it. A target
+//! position or event destination must not overlap a *fixed* obstacle (present from step 0 and
+//! never moved or removed by an event or shuffle), as the placement would wait for ever.
+//! Obstacles may overlap each other: two boxes make an L.
 
 use std::fmt;
 use std::ops::Range;
@@ -110,10 +115,30 @@ pub enum ArenaErrorKind {
     DegenerateWall,
     /// A target without positions.
     NoPositions,
-    /// A range whose minimum exceeds its maximum (or is zero where it must not be).
+    /// A range whose minimum exceeds its maximum.
     BadRange {
         /// Which field.
         field: &'static str,
+    },
+    /// A border of zero (or negative) width or height.
+    EmptyBorder,
+    /// A shuffle's `every` starts at 0.
+    ZeroInterval,
+    /// A position that must lie inside the border does not.
+    OutsideBorder {
+        /// Which field.
+        field: &'static str,
+        /// The position.
+        position: Vec2,
+    },
+    /// An object would be placed overlapping an obstacle that never moves.
+    OverlapsFixedObstacle {
+        /// Which field.
+        field: &'static str,
+        /// The position.
+        position: Vec2,
+        /// The obstacle's name.
+        obstacle: String,
     },
     /// The robot's start overlaps a wall or object.
     RobotInsideSolid,
@@ -137,6 +162,16 @@ impl fmt::Display for ArenaErrorKind {
             Self::DegenerateWall => f.write_str("a wall's `from` and `to` must differ"),
             Self::NoPositions => f.write_str("a target needs at least one position in `positions`"),
             Self::BadRange { field } => write!(f, "`{field}`: the minimum must not exceed the maximum"),
+            Self::EmptyBorder => f.write_str("the border must have positive width and height (`min` below `max`)"),
+            Self::ZeroInterval => f.write_str("`every` must be at least 1 (steps between moves)"),
+            Self::OutsideBorder { field, position } => {
+                write!(f, "`{field}`: [{}, {}] lies outside the border", position.x, position.y)
+            }
+            Self::OverlapsFixedObstacle { field, position, obstacle } => write!(
+                f,
+                "`{field}`: an object at [{}, {}] would overlap obstacle `{obstacle}`, which never moves",
+                position.x, position.y
+            ),
             Self::RobotInsideSolid => f.write_str("the robot's start position overlaps a wall or object"),
         }
     }
@@ -418,11 +453,13 @@ impl Arena {
         let start = Pose::new(position.x, position.y, heading);
 
         let mut walls = Vec::new();
+        let mut border = None;
         if let Some(b) = &raw.border {
             let (lo, hi) = (l.point(&b.get_ref().min, "min")?, l.point(&b.get_ref().max, "max")?);
             if lo.x >= hi.x || lo.y >= hi.y {
-                return l.err(b.span(), ArenaErrorKind::BadRange { field: "border" });
+                return l.err(b.span(), ArenaErrorKind::EmptyBorder);
             }
+            border = Some((lo, hi));
             let c = [lo, Vec2::new(hi.x, lo.y), hi, Vec2::new(lo.x, hi.y)];
             walls.extend((0..4).map(|k| Segment { a: c[k], b: c[(k + 1) % 4] }));
         }
@@ -435,23 +472,20 @@ impl Arena {
         }
 
         let mut objects: Vec<Object> = Vec::new();
-        let mut name_spans = Vec::new();
-        let mut add_name = |name: &Option<Spanned<String>>, fallback: String, objects: &Vec<Object>| {
-            let n = match name {
-                Some(n) => {
-                    if objects.iter().any(|o| o.name == *n.get_ref()) {
-                        return l.err(n.span(), ArenaErrorKind::DuplicateName(n.get_ref().clone()));
-                    }
-                    name_spans.push(n.span());
-                    n.get_ref().clone()
-                }
-                None => fallback,
+        // A default name must be as unique as a chosen one (`obstacle-1` named, then unnamed 1).
+        let add_name = |name: &Option<Spanned<String>>, whole: Range<usize>, fallback: String, objects: &[Object]| {
+            let (n, span) = match name {
+                Some(n) => (n.get_ref().clone(), n.span()),
+                None => (fallback, whole),
             };
+            if objects.iter().any(|o| o.name == n) {
+                return l.err(span, ArenaErrorKind::DuplicateName(n));
+            }
             Ok(n)
         };
         for (i, o) in raw.obstacle.iter().enumerate() {
             let r = o.get_ref();
-            let name = add_name(&r.name, format!("obstacle-{i}"), &objects)?;
+            let name = add_name(&r.name, o.span(), format!("obstacle-{i}"), &objects)?;
             let shape = l.shape(o.span(), &r.size, &r.radius, &r.angle)?;
             let center = l.point(&r.center, "center")?;
             objects.push(Object {
@@ -465,7 +499,7 @@ impl Arena {
         let mut routes = Vec::new();
         for (i, t) in raw.target.iter().enumerate() {
             let r = t.get_ref();
-            let name = add_name(&r.name, format!("target-{i}"), &objects)?;
+            let name = add_name(&r.name, t.span(), format!("target-{i}"), &objects)?;
             let shape = l.shape(t.span(), &r.size, &r.radius, &r.angle)?;
             if r.positions.get_ref().is_empty() {
                 return l.err(r.positions.span(), ArenaErrorKind::NoPositions);
@@ -505,6 +539,7 @@ impl Arena {
                 .map_or_else(|| l.err(name.span(), ArenaErrorKind::UnknownObject(name.get_ref().clone())), Ok)
         };
         let mut events = Vec::new();
+        let mut destination_spans = Vec::new();
         for e in &raw.event {
             let r = e.get_ref();
             let object = find(&r.object)?;
@@ -517,13 +552,17 @@ impl Arena {
                 (other, _) => return l.err(r.action.span(), ArenaErrorKind::UnknownAction(other.to_string())),
             };
             events.push(ScriptedEvent { step: r.step, object, action });
+            destination_spans.push(r.to.as_ref().map(|t| t.span()));
         }
         let mut shuffles = Vec::new();
         for s in &raw.shuffle {
             let r = s.get_ref();
             let object = find(&r.object)?;
             let [lo, hi] = *r.every.get_ref();
-            if lo == 0 || lo > hi {
+            if lo == 0 {
+                return l.err(r.every.span(), ArenaErrorKind::ZeroInterval);
+            }
+            if lo > hi {
                 return l.err(r.every.span(), ArenaErrorKind::BadRange { field: "every" });
             }
             let (region_min, region_max) =
@@ -549,8 +588,38 @@ impl Arena {
             events,
             shuffles,
         };
-        if arena.initial_world().overlaps(start.position, RobotSpec::EPUCK.body_radius, crate::world::CONTACT_SLACK) {
-            return l.err(raw.robot.get_ref().position.span(), ArenaErrorKind::RobotInsideSolid);
+        let start_span = raw.robot.get_ref().position.span();
+        if !arena.start_is_clear(RobotSpec::EPUCK.body_radius) {
+            return l.err(start_span, ArenaErrorKind::RobotInsideSolid);
+        }
+        // Where things are put: inside the border, clear of obstacles that never move.
+        let mut placements = vec![(start_span.clone(), "position", None, start.position)];
+        for (route, t) in arena.routes.iter().zip(&raw.target) {
+            let span = t.get_ref().positions.span();
+            placements.extend(route.positions.iter().map(|&p| (span.clone(), "positions", Some(route.object), p)));
+        }
+        for (e, span) in arena.events.iter().zip(&destination_spans) {
+            if let (Action::Place(p), Some(span)) = (e.action, span) {
+                placements.push((span.clone(), "to", Some(e.object), p));
+            }
+        }
+        let moved =
+            |i: usize| arena.events.iter().any(|e| e.object == i) || arena.shuffles.iter().any(|s| s.object == i);
+        for (span, field, object, p) in placements {
+            if let Some((lo, hi)) = border {
+                if !(lo.x < p.x && p.x < hi.x && lo.y < p.y && p.y < hi.y) {
+                    return l.err(span, ArenaErrorKind::OutsideBorder { field, position: p });
+                }
+            }
+            let Some(object) = object else { continue };
+            let shape = arena.objects[object].shape;
+            let fixed =
+                |&(i, o): &(usize, &Object)| i != object && o.kind == ObjectKind::Obstacle && o.present && !moved(i);
+            let mut candidates = arena.objects.iter().enumerate().filter(fixed);
+            if let Some((_, o)) = candidates.find(|(_, o)| shape.overlaps(p, &o.shape, o.center)) {
+                let obstacle = o.name.clone();
+                return l.err(span, ArenaErrorKind::OverlapsFixedObstacle { field, position: p, obstacle });
+            }
         }
         Ok(arena)
     }
@@ -560,7 +629,13 @@ impl Arena {
         World::new(self.walls.clone(), self.objects.clone())
     }
 
-    /// The axis-aligned bounding box of the walls, `(min, max)`, metres (the start pose if no walls).
+    /// Whether a body of `body_radius` metres at the start overlaps no wall or object at step 0
+    /// (parsing checks it for the e-puck; a simulation for its configured body).
+    pub fn start_is_clear(&self, body_radius: f64) -> bool {
+        !self.initial_world().overlaps(self.start.position, body_radius, crate::world::CONTACT_SLACK)
+    }
+
+    /// The axis-aligned bounding box of the walls and the start position, `(min, max)`, metres.
     pub fn bounds(&self) -> (Vec2, Vec2) {
         let mut lo = self.start.position;
         let mut hi = lo;
@@ -657,5 +732,101 @@ max = [0.5, 0.5]
         assert_eq!((e.line, e.kind), (Some(10), ArenaErrorKind::NoPositions));
         let e = error_of("[[obstacle]]\ncenter = [0.3, 0.3]\nsize = [0.1, 0.1]\nradius = 0.1\n");
         assert_eq!((e.line, e.kind), (Some(8), ArenaErrorKind::ShapeChoice));
+    }
+
+    /// `MINIMAL` with the start moved to `start` and its border replaced by `border`.
+    fn with(start: &str, border: &str) -> String {
+        MINIMAL.replace("position = [0.0, 0.0]", start).replace("min = [-0.5, -0.5]\nmax = [0.5, 0.5]", border)
+    }
+
+    #[test]
+    fn nan_and_infinity_are_not_numbers_here() {
+        let e = error_of("[[obstacle]]\ncenter = [nan, 0.3]\nradius = 0.05\n");
+        assert_eq!(e.to_string(), "line 9: `center` must be a finite number");
+        let e = error_of("[[obstacle]]\ncenter = [0.3, 0.3]\nradius = inf\n");
+        assert_eq!(e.to_string(), "line 10: `radius` must be a finite number");
+        let e = error_of("[[target]]\nradius = 0.05\npositions = [[0.3, -inf]]\n");
+        assert_eq!((e.line, e.kind), (Some(10), ArenaErrorKind::NotFinite { field: "positions" }));
+        let e =
+            Arena::from_toml_str(&with("position = [0.0, 0.0]\nheading = nan", "min = [-0.5, -0.5]\nmax = [0.5, 0.5]"))
+                .unwrap_err();
+        assert_eq!(e.to_string(), "line 5: `heading` must be a finite number");
+    }
+
+    #[test]
+    fn ranges_say_what_is_wrong_with_them() {
+        let e =
+            Arena::from_toml_str(&with("position = [0.0, 0.0]", "min = [-0.5, 0.5]\nmax = [0.5, 0.5]")).unwrap_err();
+        assert_eq!(e.to_string(), "line 5: the border must have positive width and height (`min` below `max`)");
+        let shuffle = |every: &str| {
+            error_of(&format!(
+                "[[obstacle]]\nname = \"c\"\ncenter = [0.3, 0.3]\nradius = 0.05\n\
+                 [[shuffle]]\nobject = \"c\"\nevery = {every}\nregion_min = [0.0, 0.0]\nregion_max = [0.4, 0.4]\n"
+            ))
+        };
+        assert_eq!(shuffle("[0, 5]").to_string(), "line 14: `every` must be at least 1 (steps between moves)");
+        assert_eq!(shuffle("[9, 5]").kind, ArenaErrorKind::BadRange { field: "every" });
+    }
+
+    #[test]
+    fn default_names_are_as_unique_as_chosen_ones() {
+        let named = "[[obstacle]]\nname = \"obstacle-1\"\ncenter = [0.3, 0.3]\nradius = 0.05\n";
+        let unnamed = "[[obstacle]]\ncenter = [-0.3, 0.3]\nradius = 0.05\n";
+        let e = error_of(&format!("{named}{unnamed}"));
+        assert_eq!((e.line, e.kind), (Some(12), ArenaErrorKind::DuplicateName("obstacle-1".into())));
+        // Unnamed first, then the same name chosen: the chosen name's line.
+        let e = error_of(&format!("{unnamed}{unnamed}{named}"));
+        assert_eq!((e.line, e.kind), (Some(15), ArenaErrorKind::DuplicateName("obstacle-1".into())));
+        let a = Arena::from_toml_str(&format!("{MINIMAL}{unnamed}{named}")).unwrap();
+        assert_eq!(a.objects.iter().map(|o| o.name.as_str()).collect::<Vec<_>>(), ["obstacle-0", "obstacle-1"]);
+        let e = error_of("[[obstacle]]\nname = \"target-0\"\ncenter = [0.3, 0.3]\nradius = 0.05\n[[target]]\nradius = 0.05\npositions = [[-0.3, 0.3]]\n");
+        assert_eq!((e.line, e.kind), (Some(12), ArenaErrorKind::DuplicateName("target-0".into())));
+    }
+
+    #[test]
+    fn placements_must_lie_inside_the_border() {
+        let e =
+            Arena::from_toml_str(&with("position = [0.9, 0.0]", "min = [-0.5, -0.5]\nmax = [0.5, 0.5]")).unwrap_err();
+        assert_eq!(e.to_string(), "line 4: `position`: [0.9, 0] lies outside the border");
+        let e = error_of("[[target]]\nradius = 0.05\npositions = [[0.3, 0.3], [0.3, -0.6]]\n");
+        assert_eq!(e.line, Some(10));
+        assert_eq!(e.kind, ArenaErrorKind::OutsideBorder { field: "positions", position: Vec2::new(0.3, -0.6) });
+        let e = error_of(
+            "[[obstacle]]\nname = \"c\"\ncenter = [0.3, 0.3]\nradius = 0.05\n\
+             [[event]]\nstep = 5\nobject = \"c\"\naction = \"move\"\nto = [-0.7, 0.0]\n",
+        );
+        assert_eq!(e.line, Some(16));
+        assert_eq!(e.kind, ArenaErrorKind::OutsideBorder { field: "to", position: Vec2::new(-0.7, 0.0) });
+        // Without a border, anywhere goes.
+        let open =
+            "name = \"open\"\n[robot]\nposition = [5.0, 0.0]\n[[target]]\nradius = 0.05\npositions = [[-9.0, 0.0]]\n";
+        assert!(Arena::from_toml_str(open).is_ok());
+    }
+
+    #[test]
+    fn placements_must_not_overlap_an_obstacle_that_never_moves() {
+        let pillar = "[[obstacle]]\nname = \"pillar\"\ncenter = [0.3, 0.3]\nradius = 0.05\n";
+        let target = "[[target]]\nradius = 0.05\npositions = [[-0.3, 0.3], [0.35, 0.3]]\n";
+        let e = error_of(&format!("{pillar}{target}"));
+        assert_eq!(e.line, Some(14));
+        assert_eq!(
+            e.to_string(),
+            "line 14: `positions`: an object at [0.35, 0.3] would overlap obstacle `pillar`, which never moves"
+        );
+        // A pillar that an event removes (or one absent at step 0) is not fixed.
+        let removed = "[[event]]\nstep = 50\nobject = \"pillar\"\naction = \"remove\"\n";
+        assert!(Arena::from_toml_str(&format!("{MINIMAL}{pillar}{target}{removed}")).is_ok());
+        let absent = pillar.replace("radius = 0.05\n", "radius = 0.05\npresent = false\n");
+        assert!(Arena::from_toml_str(&format!("{MINIMAL}{absent}{target}")).is_ok());
+        // An event destination on a fixed obstacle, and one clear of it.
+        let cube = "[[obstacle]]\nname = \"cube\"\ncenter = [-0.3, -0.3]\nsize = [0.1, 0.1]\n";
+        let onto = "[[event]]\nstep = 5\nobject = \"cube\"\naction = \"move\"\nto = [0.3, 0.38]\n";
+        let e = error_of(&format!("{pillar}{cube}{onto}"));
+        assert_eq!((e.line, e.to_string().contains("overlap obstacle `pillar`")), (Some(20), true), "{e}");
+        let beside = onto.replace("0.38", "0.41");
+        assert!(Arena::from_toml_str(&format!("{MINIMAL}{pillar}{cube}{beside}")).is_ok());
+        // Obstacles may overlap each other (an L of two boxes).
+        let l = "[[obstacle]]\ncenter = [0.3, -0.3]\nsize = [0.3, 0.05]\n[[obstacle]]\ncenter = [0.175, -0.2]\nsize = [0.05, 0.25]\n";
+        assert!(Arena::from_toml_str(&format!("{MINIMAL}{l}")).is_ok());
     }
 }

@@ -78,5 +78,5 @@ pub mod world;
 
 pub use arena::{Arena, ArenaError};
 pub use robot::{Pose, RobotSpec};
-pub use sim::{RunError, SimConfig, Simulation};
+pub use sim::{ConfigError, RunError, SimConfig, Simulation};
 pub use trace::{StepRecord, Trace};

@@ -12,7 +12,7 @@
 //! reading in steps of 1/7. Noise, if enabled, is seeded Gaussian added to that value before
 //! clamping to 0..255.
 //!
-//! **Camera.** A pinhole camera with a 99.5° horizontal field of view at `camera_offset` ahead
+//! **Camera.** A pinhole camera with a 99.5° horizontal field of view [`CameraSpec::offset`] ahead
 //! of the centre, rendering 120 columns (one ray per column through the column's centre on the
 //! image plane, column 0 on the left) by a 1D depth buffer: every segment and circle is projected
 //! onto the columns it covers and the nearest surface wins. All 4 rows of a column get its colour

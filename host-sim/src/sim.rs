@@ -16,7 +16,8 @@ use crate::supervisor::Supervisor;
 use crate::trace::{Collision, StepRecord, Trace};
 use crate::world::World;
 
-/// Everything about a run that is not the arena: robot, sensors, camera, thresholds.
+/// Everything about a run that is not the arena: robot, sensors, camera, thresholds
+/// ([`SimConfig::validate`] says which values make sense).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SimConfig {
     /// Body and drive.
@@ -40,6 +41,125 @@ impl Default for SimConfig {
             red: RedThreshold::DEFAULT,
             catch_distance: None,
         }
+    }
+}
+
+/// What is wrong with a [`SimConfig`] (or with an arena's start for it).
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum ConfigError {
+    /// A value that must be a finite positive number is not.
+    NotPositive {
+        /// Which field.
+        field: &'static str,
+        /// The value found.
+        value: f64,
+    },
+    /// A value that must be a finite number, zero or more, is not.
+    Negative {
+        /// Which field.
+        field: &'static str,
+        /// The value found.
+        value: f64,
+    },
+    /// The distance sensors' `min_range` is not below their `max_range`.
+    SensorRange,
+    /// The distance sensors have no rays.
+    NoRays,
+    /// The camera's field of view is not below 180°.
+    FieldOfView(f64),
+    /// A wheel at full speed travels as far as the body radius in one control step, so the body
+    /// could pass through a thin wall between two steps.
+    TooFast {
+        /// Wheel travel per step at `max_speed`, metres.
+        travel: f64,
+        /// The body radius, metres.
+        body_radius: f64,
+    },
+    /// The arena's start overlaps a wall or object for this body radius (the arena itself is
+    /// checked for the e-puck's).
+    StartInsideSolid {
+        /// The body radius, metres.
+        body_radius: f64,
+    },
+}
+
+impl std::fmt::Display for ConfigError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::NotPositive { field, value } => {
+                write!(f, "`{field}` must be a finite positive number, found {value}")
+            }
+            Self::Negative { field, value } => write!(f, "`{field}` must be a finite number ≥ 0, found {value}"),
+            Self::SensorRange => f.write_str("the distance sensors' `min_range` must be below `max_range`"),
+            Self::NoRays => f.write_str("the distance sensors need at least one ray each"),
+            Self::FieldOfView(v) => write!(f, "the camera's `field_of_view` must be below π rad (180°), found {v}"),
+            Self::TooFast { travel, body_radius } => write!(
+                f,
+                "a wheel at `max_speed` travels {travel} m per control step, not below the body radius \
+                 {body_radius} m: lower `max_speed` or `control_step`"
+            ),
+            Self::StartInsideSolid { body_radius } => {
+                write!(f, "the robot's start overlaps a wall or object with a body radius of {body_radius} m")
+            }
+        }
+    }
+}
+
+impl std::error::Error for ConfigError {}
+
+impl SimConfig {
+    /// Checks every value: lengths, times and speeds finite and positive, noise, ranges and angles
+    /// finite and not negative, and a wheel's travel per control step at `max_speed` below the
+    /// body radius (the contact resolution assumes that a step cannot jump past a thin wall).
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        let positive = |field, value: f64| {
+            if value.is_finite() && value > 0.0 {
+                Ok(())
+            } else {
+                Err(ConfigError::NotPositive { field, value })
+            }
+        };
+        let not_negative = |field, value: f64| {
+            if value.is_finite() && value >= 0.0 {
+                Ok(())
+            } else {
+                Err(ConfigError::Negative { field, value })
+            }
+        };
+        let r = &self.robot;
+        positive("body_radius", r.body_radius)?;
+        positive("wheel_radius", r.wheel_radius)?;
+        positive("axle", r.axle)?;
+        positive("steps_per_revolution", r.steps_per_revolution)?;
+        positive("max_speed", r.max_speed)?;
+        positive("control_step", r.control_step)?;
+        let travel = r.max_speed * std::f64::consts::TAU / r.steps_per_revolution * r.wheel_radius * r.control_step;
+        if travel >= r.body_radius {
+            return Err(ConfigError::TooFast { travel, body_radius: r.body_radius });
+        }
+        let s = &self.sensors;
+        not_negative("min_range", s.min_range)?;
+        positive("max_range", s.max_range)?;
+        if s.min_range >= s.max_range {
+            return Err(ConfigError::SensorRange);
+        }
+        not_negative("noise_std", s.noise_std)?;
+        not_negative("cone_half_angle", s.cone_half_angle)?;
+        if s.rays == 0 {
+            return Err(ConfigError::NoRays);
+        }
+        positive("field_of_view", self.camera.field_of_view)?;
+        if self.camera.field_of_view >= std::f64::consts::PI {
+            return Err(ConfigError::FieldOfView(self.camera.field_of_view));
+        }
+        not_negative("offset", self.camera.offset)?;
+        not_negative("min_red", f64::from(self.red.min_red))?;
+        not_negative("min_excess", f64::from(self.red.min_excess))?;
+        if let Some(c) = self.catch_distance {
+            positive("catch_distance", c)?;
+        }
+        Ok(())
     }
 }
 
@@ -81,13 +201,24 @@ pub struct Simulation {
 }
 
 impl Simulation {
-    /// A simulation of `arena` with the default configuration, seeded with `seed`.
+    /// A simulation of `arena` with the default configuration, seeded with `seed`. (The default is
+    /// valid, and a parsed arena's start is checked for its body radius.)
     pub fn new(arena: &Arena, seed: u64) -> Self {
-        Self::with_config(arena, seed, SimConfig::default())
+        Self::build(arena, seed, SimConfig::default())
     }
 
-    /// A simulation of `arena` with `config`, seeded with `seed`.
-    pub fn with_config(arena: &Arena, seed: u64, config: SimConfig) -> Self {
+    /// A simulation of `arena` with `config`, seeded with `seed`, once [`SimConfig::validate`]
+    /// accepts `config` and the arena's start is clear of every solid for its body radius.
+    pub fn with_config(arena: &Arena, seed: u64, config: SimConfig) -> Result<Self, ConfigError> {
+        config.validate()?;
+        let body_radius = config.robot.body_radius;
+        if !arena.start_is_clear(body_radius) {
+            return Err(ConfigError::StartInsideSolid { body_radius });
+        }
+        Ok(Self::build(arena, seed, config))
+    }
+
+    fn build(arena: &Arena, seed: u64, config: SimConfig) -> Self {
         let mut world = arena.initial_world();
         let catch = config.catch_distance.unwrap_or(arena.catch_distance);
         let mut supervisor = Supervisor::new(arena, seed, catch);
@@ -241,5 +372,58 @@ impl Simulation {
         }
         trace.final_pose = self.pose;
         Ok(trace)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::builtin;
+
+    #[test]
+    fn the_default_config_is_valid() {
+        assert_eq!(SimConfig::default().validate(), Ok(()));
+        let cone = SimConfig { sensors: DistanceSensorSpec::CONE, catch_distance: Some(0.1), ..SimConfig::default() };
+        assert_eq!(cone.validate(), Ok(()));
+    }
+
+    #[test]
+    fn bad_configs_are_errors_that_name_the_value() {
+        let d = SimConfig::default();
+        let cases = [
+            (SimConfig { catch_distance: Some(f64::NAN), ..d }, "`catch_distance` must be a finite positive number"),
+            (
+                SimConfig { catch_distance: Some(-0.1), ..d },
+                "`catch_distance` must be a finite positive number, found -0.1",
+            ),
+            (SimConfig { robot: RobotSpec { body_radius: 0.0, ..d.robot }, ..d }, "`body_radius`"),
+            (SimConfig { robot: RobotSpec { max_speed: f64::INFINITY, ..d.robot }, ..d }, "`max_speed`"),
+            (SimConfig { robot: RobotSpec { control_step: 2.0, ..d.robot }, ..d }, "travels 0.0772"),
+            (
+                SimConfig { sensors: DistanceSensorSpec { min_range: 0.9, ..d.sensors }, ..d },
+                "`min_range` must be below",
+            ),
+            (SimConfig { sensors: DistanceSensorSpec { noise_std: -1.0, ..d.sensors }, ..d }, "`noise_std`"),
+            (SimConfig { sensors: DistanceSensorSpec { rays: 0, ..d.sensors }, ..d }, "at least one ray"),
+            (SimConfig { camera: CameraSpec { field_of_view: 4.0, ..d.camera }, ..d }, "`field_of_view` must be below"),
+        ];
+        for (config, needle) in cases {
+            let e = config.validate().unwrap_err();
+            assert!(e.to_string().contains(needle), "{e}");
+        }
+    }
+
+    #[test]
+    fn a_simulation_is_built_only_from_a_valid_config_and_a_clear_start() {
+        let arena = builtin::arena("oa-train").unwrap();
+        let nan = SimConfig { catch_distance: Some(f64::NAN), ..SimConfig::default() };
+        assert!(matches!(Simulation::with_config(&arena, 0, nan), Err(ConfigError::NotPositive { .. })));
+        // The start is 0.35 m from the border's bottom wall: clear for the e-puck, not for a 0.4 m body.
+        let big = SimConfig { robot: RobotSpec { body_radius: 0.4, ..RobotSpec::EPUCK }, ..SimConfig::default() };
+        assert_eq!(
+            Simulation::with_config(&arena, 0, big).unwrap_err(),
+            ConfigError::StartInsideSolid { body_radius: 0.4 }
+        );
+        assert!(Simulation::with_config(&arena, 0, SimConfig::default()).is_ok());
     }
 }

@@ -3,8 +3,14 @@
 //!
 //! Order within a step (after the motion): catches, then target appear/disappear steps, then
 //! scripted events of the step, then shuffles, then retries of deferred placements. A placement
-//! never puts a solid onto the robot: if the spot overlaps the body it is deferred and retried
-//! every step. Randomness (shuffle moments and spots) comes from the run's seed only.
+//! never puts a solid onto the robot: while its spot would leave less than [`PLACEMENT_MARGIN`]
+//! around the robot body it is deferred and retried every step, earliest first. Randomness
+//! (shuffle moments and spots) comes from the run's seed only.
+//!
+//! Known limits, kept for now because fixing them changes the recorded S&CM demonstrations and
+//! with them the pipeline's choices (`docs/placements.md`): a caught target whose next spot is
+//! deferred stays where it was meanwhile and can be caught there again, and a placement does not
+//! look at other objects, so the red object can appear inside `scm-train`'s shuffled cube.
 
 use modrc_core::rng::{mix64, SplitMix64};
 use rand_core::RngCore;
@@ -12,10 +18,10 @@ use rand_core::RngCore;
 use crate::arena::{Action, Arena, ScriptedEvent, Shuffle, TargetRoute};
 use crate::geometry::Vec2;
 use crate::trace::{Event, EventKind};
-use crate::world::World;
+use crate::world::{Solid, World};
 
 /// Free space (m) a placed object must leave around the robot body.
-const PLACEMENT_MARGIN: f64 = 0.10;
+pub const PLACEMENT_MARGIN: f64 = 0.10;
 /// Attempts to find a free random spot before a shuffle gives up until its next moment.
 const SHUFFLE_TRIES: usize = 64;
 
@@ -41,7 +47,10 @@ pub struct Supervisor {
     routes: Vec<RouteState>,
     events: Vec<ScriptedEvent>,
     shuffles: Vec<ShuffleState>,
+    /// Placements waiting for their spot, in the order they were deferred.
     deferred: Vec<(usize, Vec2)>,
+    /// What [`Self::start`] did, reported with the first step.
+    start_events: Vec<Event>,
     rng: SplitMix64,
     catches: u64,
 }
@@ -55,6 +64,12 @@ fn draw_interval(rng: &mut SplitMix64, (lo, hi): (u64, u64)) -> u64 {
     lo + rng.next_u64() % (hi - lo + 1)
 }
 
+/// Whether object `object` cannot be put at `at` now: it would leave less than
+/// [`PLACEMENT_MARGIN`] around the robot body (`robot` centre, `body_radius`).
+fn is_blocked(world: &World, object: usize, at: Vec2, (robot, body_radius): (Vec2, f64)) -> bool {
+    world.objects()[object].shape.distance(at, robot) < body_radius + PLACEMENT_MARGIN
+}
+
 impl Supervisor {
     /// The supervisor of `arena` for a run seeded with `seed`, with the catch distance `catch_distance`.
     pub fn new(arena: &Arena, seed: u64, catch_distance: f64) -> Self {
@@ -65,7 +80,16 @@ impl Supervisor {
             .map(|s| ShuffleState { shuffle: *s, next_step: draw_interval(&mut rng, s.every) })
             .collect();
         let routes = arena.routes.iter().map(|r| RouteState { route: r.clone(), index: 0, finished: false }).collect();
-        Self { catch_distance, routes, events: arena.events.clone(), shuffles, deferred: Vec::new(), rng, catches: 0 }
+        Self {
+            catch_distance,
+            routes,
+            events: arena.events.clone(),
+            shuffles,
+            deferred: Vec::new(),
+            start_events: Vec::new(),
+            rng,
+            catches: 0,
+        }
     }
 
     /// Catch distance in use: robot centre to target surface, metres.
@@ -78,10 +102,12 @@ impl Supervisor {
         self.catches
     }
 
-    /// Applies step-0 events (before the first observation); returns nothing to record.
+    /// Applies step-0 events (before the first observation). What they did (placed, removed,
+    /// deferred) is reported, as of step 0, at the head of the first [`Self::after_step`]'s events.
     pub fn start(&mut self, world: &mut World, robot: Vec2, body_radius: f64) {
-        let mut sink = Vec::new();
-        self.scripted(0, world, robot, body_radius, 0.0, &mut sink);
+        let mut out = std::mem::take(&mut self.start_events);
+        self.scripted(0, world, robot, body_radius, 0.0, &mut out);
+        self.start_events = out;
     }
 
     fn place(
@@ -89,22 +115,20 @@ impl Supervisor {
         world: &mut World,
         object: usize,
         at: Vec2,
-        (robot, body_radius): (Vec2, f64),
+        robot: (Vec2, f64),
         when: (u64, f64),
         out: &mut Vec<Event>,
     ) {
-        let name = world.objects()[object].name.clone();
-        let mut probe = world.objects()[object].clone();
-        probe.center = at;
-        probe.present = true;
-        if probe.distance_to(robot) < body_radius + PLACEMENT_MARGIN {
-            self.deferred.retain(|(o, _)| *o != object);
+        // A new placement replaces one still waiting, and queues behind the others.
+        self.deferred.retain(|(o, _)| *o != object);
+        if is_blocked(world, object, at, robot) {
             self.deferred.push((object, at));
+            let name = world.objects()[object].name.clone();
             out.push(Event { step: when.0, time: when.1, kind: EventKind::Deferred { object: name } });
             return;
         }
-        self.deferred.retain(|(o, _)| *o != object);
         world.set_object(object, Some(at));
+        let name = world.objects()[object].name.clone();
         out.push(Event { step: when.0, time: when.1, kind: EventKind::Placed { object: name, position: at } });
     }
 
@@ -132,8 +156,11 @@ impl Supervisor {
                 self.remove(world, object, when, out);
             }
         }
-        let due: Vec<ScriptedEvent> = self.events.iter().filter(|e| e.step == at_step).copied().collect();
-        for e in due {
+        for k in 0..self.events.len() {
+            let e = self.events[k];
+            if e.step != at_step {
+                continue;
+            }
             match e.action {
                 Action::Place(p) => self.place(world, e.object, p, (robot, r), when, out),
                 Action::Remove => self.remove(world, e.object, when, out),
@@ -144,7 +171,8 @@ impl Supervisor {
     /// Runs the script after the motion of step `step` (so before the observation of `step + 1`);
     /// `time` is the simulated time at the end of the step. Returns the events that happened.
     pub fn after_step(&mut self, step: u64, time: f64, world: &mut World, robot: Vec2, body_radius: f64) -> Vec<Event> {
-        let mut out = Vec::new();
+        // Empty (and without an allocation) after the first step.
+        let mut out = std::mem::take(&mut self.start_events);
         let when = (step, time);
         // Catches.
         for i in 0..self.routes.len() {
@@ -181,20 +209,17 @@ impl Supervisor {
             }
             let s = self.shuffles[i].shuffle;
             self.shuffles[i].next_step = step + 1 + draw_interval(&mut self.rng, s.every);
-            let mut probe = world.objects()[s.object].clone();
-            probe.present = true;
-            let mut others = world.clone();
-            others.set_object(s.object, None);
+            let shape = world.objects()[s.object].shape;
             let mut spot = None;
             for _ in 0..SHUFFLE_TRIES {
                 let c = Vec2::new(
                     s.region_min.x + uniform(&mut self.rng) * (s.region_max.x - s.region_min.x),
                     s.region_min.y + uniform(&mut self.rng) * (s.region_max.y - s.region_min.y),
                 );
-                probe.center = c;
-                let clear_of_robot = probe.distance_to(robot) >= body_radius + s.clearance;
+                let clear_of_robot = shape.distance(c, robot) >= body_radius + s.clearance;
                 // The object's bounding circle must keep `clearance` from every other solid.
-                let clear_of_solids = !others.overlaps(c, probe.shape.bounding_radius() + s.clearance, 0.0);
+                let reach = shape.bounding_radius() + s.clearance;
+                let clear_of_solids = !world.overlaps_except(c, reach, 0.0, Some(Solid::Object(s.object)));
                 if clear_of_robot && clear_of_solids {
                     spot = Some(c);
                     break;
@@ -204,16 +229,18 @@ impl Supervisor {
                 self.place(world, s.object, c, (robot, body_radius), when, &mut out);
             }
         }
-        // Deferred placements.
-        let deferred = std::mem::take(&mut self.deferred);
-        for (object, at) in deferred {
-            let mut probe = world.objects()[object].clone();
-            probe.center = at;
-            if probe.distance_to(robot) >= body_radius + PLACEMENT_MARGIN {
-                self.place(world, object, at, (robot, body_radius), when, &mut out);
-            } else {
-                self.deferred.push((object, at));
+        // Deferred placements, earliest first.
+        let mut k = 0;
+        while k < self.deferred.len() {
+            let (object, at) = self.deferred[k];
+            if is_blocked(world, object, at, (robot, body_radius)) {
+                k += 1;
+                continue;
             }
+            self.deferred.remove(k);
+            world.set_object(object, Some(at));
+            let name = world.objects()[object].name.clone();
+            out.push(Event { step, time, kind: EventKind::Placed { object: name, position: at } });
         }
         out
     }

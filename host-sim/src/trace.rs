@@ -33,8 +33,9 @@ pub enum EventKind {
         /// The object's name.
         object: String,
     },
-    /// A placement was postponed because the spot was occupied by the robot; it is retried
-    /// every step until it succeeds.
+    /// A placement was postponed because its spot is blocked (by the robot, or by another
+    /// object; see [`crate::supervisor`]); it is retried every step until it succeeds. A caught
+    /// target waiting for its next spot is out of the arena meanwhile (a `Removed` comes first).
     Deferred {
         /// The object's name.
         object: String,

@@ -16,7 +16,8 @@ pub const WALL_COLOUR: Colour = [190, 190, 190];
 pub const OBSTACLE_COLOUR: Colour = [140, 140, 140];
 /// Colour of targets (saturated red).
 pub const TARGET_COLOUR: Colour = [220, 25, 25];
-/// Colour seen where a camera ray hits nothing within range (neutral dark grey).
+/// Colour seen where a camera ray hits nothing (neutral dark grey; the camera has no range limit,
+/// so this shows only through a gap in the walls or in an open arena).
 pub const BACKGROUND_COLOUR: Colour = [90, 90, 90];
 
 /// The outline of an object.
@@ -42,6 +43,50 @@ impl Shape {
         match *self {
             Self::Box { size, .. } => size.length() / 2.0,
             Self::Cylinder { radius } => radius,
+        }
+    }
+
+    /// Distance from `p` to the surface of this shape centred at `center` (0 inside), metres.
+    pub fn distance(&self, center: Vec2, p: Vec2) -> f64 {
+        match *self {
+            Self::Cylinder { radius } => Circle { center, radius }.distance_to(p),
+            Self::Box { size, angle } => {
+                let local = (p - center).rotated(-angle);
+                let dx = (local.x.abs() - size.x / 2.0).max(0.0);
+                let dy = (local.y.abs() - size.y / 2.0).max(0.0);
+                (dx * dx + dy * dy).sqrt()
+            }
+        }
+    }
+
+    /// Whether this shape at `center` and `other` at `other_center` overlap by more than
+    /// [`CONTACT_SLACK`] (touching is not overlapping).
+    pub fn overlaps(&self, center: Vec2, other: &Shape, other_center: Vec2) -> bool {
+        match (*self, *other) {
+            (Self::Cylinder { radius: a }, Self::Cylinder { radius: b }) => {
+                (center - other_center).length() < a + b - CONTACT_SLACK
+            }
+            (Self::Box { .. }, Self::Cylinder { radius }) => {
+                self.distance(center, other_center) < radius - CONTACT_SLACK
+            }
+            (Self::Cylinder { radius }, Self::Box { .. }) => {
+                other.distance(other_center, center) < radius - CONTACT_SLACK
+            }
+            (Self::Box { size: sa, angle: aa }, Self::Box { size: sb, angle: ab }) => {
+                // Separating axes: two convex polygons are apart iff their projections onto one
+                // of their edge normals are.
+                let (ca, cb) = (rectangle_corners(center, sa, aa), rectangle_corners(other_center, sb, ab));
+                let span = |corners: &[Vec2; 4], axis: Vec2| {
+                    corners.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), c| {
+                        let d = c.dot(axis);
+                        (lo.min(d), hi.max(d))
+                    })
+                };
+                [aa, ab].iter().flat_map(|&a| [Vec2::from_angle(a), Vec2::from_angle(a).perp()]).all(|axis| {
+                    let ((alo, ahi), (blo, bhi)) = (span(&ca, axis), span(&cb, axis));
+                    ahi.min(bhi) - alo.max(blo) > CONTACT_SLACK
+                })
+            }
         }
     }
 }
@@ -73,15 +118,7 @@ pub struct Object {
 impl Object {
     /// Distance from `p` to the object's surface (0 inside).
     pub fn distance_to(&self, p: Vec2) -> f64 {
-        match self.shape {
-            Shape::Cylinder { radius } => Circle { center: self.center, radius }.distance_to(p),
-            Shape::Box { size, angle } => {
-                let local = (p - self.center).rotated(-angle);
-                let dx = (local.x.abs() - size.x / 2.0).max(0.0);
-                let dy = (local.y.abs() - size.y / 2.0).max(0.0);
-                (dx * dx + dy * dy).sqrt()
-            }
-        }
+        self.shape.distance(self.center, p)
     }
 
     fn colour(&self) -> Colour {
@@ -272,35 +309,45 @@ impl World {
         best
     }
 
-    /// The deepest overlap of a disc (`center`, `radius`) with any solid: (depth, unit push-out
-    /// direction, solid). `None` when nothing overlaps by more than `tolerance` metres.
-    fn deepest_overlap(&self, center: Vec2, radius: f64, tolerance: f64) -> Option<(f64, Vec2, Solid)> {
+    /// The deepest overlap of a disc (`center`, `radius`) with any solid but `except`: (depth,
+    /// unit push-out direction, solid). `None` when nothing overlaps by more than `tolerance` metres.
+    fn deepest_overlap(
+        &self,
+        center: Vec2,
+        radius: f64,
+        tolerance: f64,
+        except: Option<Solid>,
+    ) -> Option<(f64, Vec2, Solid)> {
         let mut best: Option<(f64, Vec2, Solid)> = None;
-        let mut consider = |closest: Vec2, solid: Solid| {
-            let away = center - closest;
-            let d2 = away.length_squared();
-            if d2 >= radius * radius {
-                return;
-            }
-            let dist = d2.sqrt();
-            let depth = radius - dist;
+        let mut offer = |depth: f64, normal: Vec2, solid: Solid| {
             if depth > tolerance && best.is_none_or(|(b, _, _)| depth > b) {
-                let normal = if dist > 0.0 { away * (1.0 / dist) } else { Vec2::new(1.0, 0.0) };
                 best = Some((depth, normal, solid));
             }
         };
-        for s in &self.segments {
-            consider(s.segment.closest_point(center), s.owner);
+        // Depth and push-out normal of the disc against a surface whose nearest point is `closest`.
+        let against = |closest: Vec2| {
+            let away = center - closest;
+            let d2 = away.length_squared();
+            (d2 < radius * radius).then(|| {
+                let dist = d2.sqrt();
+                (radius - dist, if dist > 0.0 { away * (1.0 / dist) } else { Vec2::new(1.0, 0.0) })
+            })
+        };
+        for s in self.segments.iter().filter(|s| Some(s.owner) != except) {
+            if let Some((depth, normal)) = against(s.segment.closest_point(center)) {
+                offer(depth, normal, s.owner);
+            }
         }
-        for c in &self.circles {
+        for c in self.circles.iter().filter(|c| Some(c.owner) != except) {
             let away = center - c.circle.center;
             let d = away.length();
-            let closest = if d > 0.0 { c.circle.center + away * (c.circle.radius / d) } else { center };
             if d < c.circle.radius {
-                // Centre inside a cylinder: cannot be resolved by a push along the surface normal.
-                consider(center, c.owner);
-            } else {
-                consider(closest, c.owner);
+                // Centre inside the cylinder: the disc must travel `radius + r − d` along the
+                // outward normal `away / d` to just touch the surface (along +x from the axis).
+                let normal = if d > 0.0 { away * (1.0 / d) } else { Vec2::new(1.0, 0.0) };
+                offer(radius + c.circle.radius - d, normal, c.owner);
+            } else if let Some((depth, normal)) = against(c.circle.center + away * (c.circle.radius / d)) {
+                offer(depth, normal, c.owner);
             }
         }
         best
@@ -308,8 +355,17 @@ impl World {
 
     /// Whether a disc overlaps any solid by more than `tolerance` metres, or has its centre inside a box.
     pub fn overlaps(&self, center: Vec2, radius: f64, tolerance: f64) -> bool {
-        self.deepest_overlap(center, radius, tolerance).is_some()
-            || self.objects.iter().any(|o| o.present && o.distance_to(center) == 0.0)
+        self.overlaps_except(center, radius, tolerance, None)
+    }
+
+    /// [`Self::overlaps`], ignoring the solid `except` (e.g. the object about to be moved).
+    pub fn overlaps_except(&self, center: Vec2, radius: f64, tolerance: f64, except: Option<Solid>) -> bool {
+        self.deepest_overlap(center, radius, tolerance, except).is_some()
+            || self
+                .objects
+                .iter()
+                .enumerate()
+                .any(|(i, o)| o.present && Some(Solid::Object(i)) != except && o.distance_to(center) == 0.0)
     }
 
     /// Moves a disc from the valid position `from` towards `to` without entering any solid.
@@ -322,7 +378,7 @@ impl World {
         let mut p = to;
         let mut touched = None;
         for _ in 0..8 {
-            match self.deepest_overlap(p, radius, TOLERANCE) {
+            match self.deepest_overlap(p, radius, TOLERANCE, None) {
                 None => break,
                 Some((depth, normal, solid)) => {
                     touched.get_or_insert(solid);
@@ -392,5 +448,53 @@ mod tests {
         assert!((o.distance_to(Vec2::new(0.0, 0.0)) - 0.4).abs() < 1e-12);
         assert!((o.distance_to(Vec2::new(0.4, 0.9)) - 0.3f64.hypot(0.3)).abs() < 1e-12);
         assert_eq!(o.distance_to(Vec2::new(0.05, 0.5)), 0.0);
+    }
+
+    #[test]
+    fn a_centre_inside_a_cylinder_is_pushed_out_along_its_normal() {
+        let pillar = Object {
+            name: "pillar".into(),
+            kind: ObjectKind::Obstacle,
+            shape: Shape::Cylinder { radius: 0.1 },
+            center: Vec2::ZERO,
+            present: true,
+        };
+        let w = World::new(Vec::new(), vec![pillar]);
+        let r = 0.037;
+        // 2 cm from the axis, at 45°: pushed out along that bearing to just touch the surface.
+        let inside = Vec2::new(0.02, 0.02) * std::f64::consts::FRAC_1_SQRT_2;
+        let (depth, normal, solid) = w.deepest_overlap(inside, r, 0.0, None).unwrap();
+        assert_eq!(solid, Solid::Object(0));
+        assert!((depth - (r + 0.1 - 0.02)).abs() < 1e-12, "{depth}");
+        assert!((normal - Vec2::new(1.0, 1.0) * std::f64::consts::FRAC_1_SQRT_2).length() < 1e-12, "{normal:?}");
+        let out = inside + normal * depth;
+        assert!((out.length() - (0.1 + r)).abs() < 1e-12, "{out:?}");
+        // On the axis: along +x, as far.
+        let (depth, normal, _) = w.deepest_overlap(Vec2::ZERO, r, 0.0, None).unwrap();
+        assert_eq!((depth, normal), (r + 0.1, Vec2::new(1.0, 0.0)));
+        // Ignoring the pillar, nothing overlaps.
+        assert!(!w.overlaps_except(inside, r, 0.0, Some(Solid::Object(0))));
+        assert!(w.overlaps(inside, r, 0.0));
+    }
+
+    #[test]
+    fn shapes_overlap_exactly_not_by_bounding_circles() {
+        let cube = Shape::Box { size: Vec2::new(0.2, 0.2), angle: 0.0 };
+        let disc = Shape::Cylinder { radius: 0.05 };
+        // Disc near the corner: inside the cube's bounding circle, clear of the cube.
+        assert!(!cube.overlaps(Vec2::ZERO, &disc, Vec2::new(0.14, 0.14)));
+        assert!(!disc.overlaps(Vec2::new(0.14, 0.14), &cube, Vec2::ZERO));
+        assert!(cube.overlaps(Vec2::ZERO, &disc, Vec2::new(0.14, 0.0)));
+        assert!(disc.overlaps(Vec2::new(0.0, 0.0), &disc, Vec2::new(0.09, 0.0)));
+        assert!(!disc.overlaps(Vec2::new(0.0, 0.0), &disc, Vec2::new(0.1, 0.0)), "touching is not overlapping");
+        // A cube turned 45° with a corner between two cubes' faces, and one whose corner enters.
+        let diamond = Shape::Box { size: Vec2::new(0.2, 0.2), angle: std::f64::consts::FRAC_PI_4 };
+        let half_diagonal = 0.1 * std::f64::consts::SQRT_2;
+        assert!(!cube.overlaps(Vec2::ZERO, &diamond, Vec2::new(0.1 + half_diagonal + 0.001, 0.0)));
+        assert!(cube.overlaps(Vec2::ZERO, &diamond, Vec2::new(0.1 + half_diagonal - 0.001, 0.0)));
+        // Two cubes apart along the diagonal only (their axis-aligned projections overlap on x).
+        assert!(!cube.overlaps(Vec2::ZERO, &diamond, Vec2::new(0.15, 0.15 + half_diagonal)));
+        assert!(cube.overlaps(Vec2::ZERO, &cube, Vec2::new(0.15, 0.15)));
+        assert!(!cube.overlaps(Vec2::ZERO, &cube, Vec2::new(0.2, 0.0)), "touching faces");
     }
 }

@@ -51,20 +51,27 @@ fn random_arena(seed: u64) -> Option<Arena> {
             s += &format!("[[obstacle]]\ncenter = [{}, {}]\nradius = {}\n", u(-w, w), u(-h, h), u(0.01, 0.15));
         }
     }
-    s += &format!(
-        "[[target]]\nradius = 0.06\npositions = [[{}, {}], [{}, {}]]\ncycle = true\n",
-        u(-w, w),
-        u(-h, h),
-        u(-w, w),
-        u(-h, h)
-    );
+    // Start and target positions are drawn again until they are clear of everything.
     for _ in 0..20 {
         let start = format!("[robot]\nposition = [{}, {}]\nheading = {}\n", u(-w, w), u(-h, h), u(-3.2, 3.2));
-        if let Ok(a) = Arena::from_toml_str(&format!("{start}{s}")) {
+        let target = format!(
+            "[[target]]\nradius = 0.06\npositions = [[{}, {}], [{}, {}]]\ncycle = true\n",
+            u(-w, w),
+            u(-h, h),
+            u(-w, w),
+            u(-h, h)
+        );
+        if let Ok(a) = Arena::from_toml_str(&format!("{s}{start}{target}")) {
             return Some(a);
         }
     }
     None
+}
+
+#[test]
+fn most_random_arenas_are_valid() {
+    let valid = (0..200).filter(|&seed| random_arena(seed).is_some()).count();
+    assert!(valid >= 180, "only {valid} of 200 random arenas are valid");
 }
 
 fn check_no_penetration(arena: &Arena, seed: u64, controller: &mut dyn Controller, steps: usize) -> usize {
@@ -145,7 +152,7 @@ fn noisy_run(name: &str, seed: u64) -> Trace {
         ..SimConfig::default()
     };
     let mut c = VectorMethod::new(BraitenbergAvoidance::default(), RedSeeker::default());
-    Simulation::with_config(&arena, seed, config).run(&mut c, 1500).unwrap()
+    Simulation::with_config(&arena, seed, config).unwrap().run(&mut c, 1500).unwrap()
 }
 
 #[test]

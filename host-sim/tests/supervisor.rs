@@ -103,3 +103,17 @@ fn placements_onto_the_robot_wait_until_it_has_moved_away() {
     assert!(sim.world().objects()[0].distance_to(p) >= 0.037 + 0.10 - 1e-9);
     assert_eq!(sim.world().objects()[0].center, Vec2::ZERO);
 }
+
+#[test]
+fn step_0_events_are_reported_with_the_first_step() {
+    let arena = Arena::from_toml_str(&format!(
+        "{ROOM}[[obstacle]]\nname = \"box\"\ncenter = [0.6, 0.6]\nsize = [0.1, 0.1]\n\
+         [[event]]\nstep = 0\nobject = \"box\"\naction = \"move\"\nto = [0.05, 0.0]\n"
+    ))
+    .unwrap();
+    let mut sim = Simulation::new(&arena, 0);
+    let first = sim.step(WheelSpeeds::STOP);
+    assert_eq!(first.events.len(), 1);
+    assert_eq!((first.events[0].step, &first.events[0].kind), (0, &EventKind::Deferred { object: "box".into() }));
+    assert!(sim.step(WheelSpeeds::STOP).events.is_empty());
+}

@@ -1,7 +1,9 @@
 //! End to end: `modrc reproduce --quick` through the command line's parser and dispatcher, then
 //! what the paper shows, asserted on its `results.json`, and every plot decoded.
 //!
-//! The reproduction runs once per test binary (a `OnceLock`); each test reads its results.
+//! The reproduction runs once per test binary (a `OnceLock`); each test reads its results. It
+//! writes into `target/tmp/reproduce-quick/` (Cargo's `CARGO_TARGET_TMPDIR`), replaced on every
+//! run, so the last run's report and plots stay there to look at and nothing is left in `/tmp`.
 
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
@@ -21,7 +23,7 @@ struct Run {
 fn run() -> &'static Run {
     static RUN: OnceLock<Run> = OnceLock::new();
     RUN.get_or_init(|| {
-        let dir = std::env::temp_dir().join(format!("modrc-reproduce-quick-{}", std::process::id()));
+        let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("reproduce-quick");
         let _ = std::fs::remove_dir_all(&dir);
         let cli = modrc_tools::cli::Cli::parse_from([
             "modrc",

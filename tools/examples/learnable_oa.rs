@@ -70,7 +70,10 @@ fn run(arena: &Arena, config: SimConfig, start: u64, controller: &mut dyn Contro
         config.sensors.noise_std = PERTURBATION.sensor_noise;
     }
     controller.reset();
-    let trace = Simulation::with_config(&arena, start, config).run(controller, RUN_STEPS).expect("finite senses");
+    let trace = Simulation::with_config(&arena, start, config)
+        .expect("a valid config")
+        .run(controller, RUN_STEPS)
+        .expect("finite senses");
     let cells: HashSet<(i64, i64)> =
         trace.poses().map(|p| ((p.position.x / 0.1).floor() as i64, (p.position.y / 0.1).floor() as i64)).collect();
     Outcome {

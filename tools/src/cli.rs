@@ -14,7 +14,7 @@ use crate::dagger::{train_scm_with_dagger, train_with_dagger, DaggerOptions, TEA
 use crate::dataset::Dataset;
 use crate::dyn_esn::DynEsn;
 use crate::error::ToolError;
-use crate::predict::{predict, write_prediction, Feedback, FirstLayerModules};
+use crate::predict::{check_first_layer, predict, validation_fraction, write_prediction, Feedback, FirstLayerModules};
 use crate::progress::Progress;
 use crate::record::{ActionNoise, OaTeacher, RecordOptions};
 use crate::scm::{train_scm, Construction, Fill, FirstLayer, ScmData, ScmOptions, SpeedSource};
@@ -37,7 +37,7 @@ pub struct Cli {
 pub enum Command {
     /// Run a teacher in its training arena and write the demonstration dataset (CSV).
     Record(RecordArgs),
-    /// Train a module (OA, GS, or the S&CM on the Fig. 7 construction) and write its weight blob.
+    /// Train a module (OA, GS, or the S&CM: Fig. 7, red-gated or demonstrated construction) and write its weight blob.
     #[command(subcommand)]
     Train(TrainCommand),
     /// Run a trained module open-loop over a dataset and write its outputs (CSV).
@@ -230,7 +230,8 @@ pub struct ModuleArgs {
     pub dagger: DaggerArgs,
 }
 
-/// DAgger rounds after the first fit (`train oa` only; `modrc_tools::dagger`).
+/// DAgger rounds after the first fit (`train oa`, and `train scm --construction demonstrated`;
+/// `modrc_tools::dagger`). The other DAgger flags need `--dagger N`.
 #[derive(Debug, Args, Clone)]
 pub struct DaggerArgs {
     /// Rounds of: the module drives, the teacher labels what it meets, retrain (0 = none).
@@ -241,13 +242,13 @@ pub struct DaggerArgs {
     #[arg(long, value_enum)]
     pub teacher: Option<OaTeacher>,
     /// Arena of the module's runs (default: the training arena, oa-train or scm-train).
-    #[arg(long)]
+    #[arg(long, requires = "dagger")]
     pub dagger_arena: Option<String>,
     /// Control steps per round (default: as many as the dataset has).
-    #[arg(long)]
+    #[arg(long, requires = "dagger")]
     pub dagger_steps: Option<usize>,
     /// Probability that a step executes the teacher's command instead of the module's (β).
-    #[arg(long, default_value_t = TEACHER_SHARE)]
+    #[arg(long, default_value_t = TEACHER_SHARE, requires = "dagger")]
     pub dagger_share: f64,
 }
 
@@ -591,6 +592,9 @@ fn train_switch(args: &ScmArgs, progress: &Progress) -> Result<(), ToolError> {
     if fill == Fill::Module && args.speed_source != SpeedSource::Modules {
         return Err(ToolError::Options("--fill module needs --speed-source modules".into()));
     }
+    if uses_modules && (args.oa_blob.is_none() || args.gs_blob.is_none()) {
+        return Err(ToolError::Options("--speed-source modules needs --oa-blob and --gs-blob".into()));
+    }
     let required = |path: &Option<PathBuf>, flag: &str| {
         path.clone()
             .ok_or_else(|| ToolError::Options(format!("--construction {} needs {flag}", args.construction.name())))
@@ -604,16 +608,13 @@ fn train_switch(args: &ScmArgs, progress: &Progress) -> Result<(), ToolError> {
         primitives = (Dataset::read_csv(&oa)?, Dataset::read_csv(&gs)?);
         ScmData::Primitives { oa: &primitives.0, gs: &primitives.1 }
     };
-    let modules = if uses_modules {
-        let (Some(oa_path), Some(gs_path)) = (&args.oa_blob, &args.gs_blob) else {
-            return Err(ToolError::Options("--speed-source modules needs --oa-blob and --gs-blob".into()));
-        };
-        Some((
+    // Both blobs are given exactly when `uses_modules` (checked above).
+    let modules = match (&args.oa_blob, &args.gs_blob) {
+        (Some(oa_path), Some(gs_path)) => Some((
             load_blob(oa_path, Some(ModuleKind::ObstacleAvoidance))?,
             load_blob(gs_path, Some(ModuleKind::GoalSeeking))?,
-        ))
-    } else {
-        None
+        )),
+        _ => None,
     };
     let layer = modules.as_ref().map(|(oa, gs)| FirstLayer { oa, gs });
     let scm = ScmOptions { fill, speed_source: args.speed_source, construction: args.construction };
@@ -646,38 +647,47 @@ fn train_switch(args: &ScmArgs, progress: &Progress) -> Result<(), ToolError> {
 
 fn predict_command(args: &PredictArgs, progress: &Progress) -> Result<(), ToolError> {
     let esn = load_blob(&args.blob, None)?;
-    let layer = match (esn.kind(), &args.oa_blob, &args.gs_blob) {
-        (ModuleKind::SwitchCombination, Some(oa), Some(gs)) => Some(FirstLayerModules {
+    check_first_layer(esn.kind(), args.oa_blob.is_some(), args.gs_blob.is_some())?;
+    let layer = match (&args.oa_blob, &args.gs_blob) {
+        (Some(oa), Some(gs)) => Some(FirstLayerModules {
             oa: load_blob(oa, Some(ModuleKind::ObstacleAvoidance))?,
             gs: load_blob(gs, Some(ModuleKind::GoalSeeking))?,
         }),
-        (ModuleKind::SwitchCombination, _, _) => {
-            return Err(ToolError::Options("predicting with an S&CM blob needs --oa-blob and --gs-blob".into()))
-        }
-        (kind, None, None) => {
-            let _ = kind;
-            None
-        }
-        (kind, _, _) => {
-            return Err(ToolError::Options(format!("--oa-blob/--gs-blob only apply to an S&CM blob, not {kind}")))
-        }
+        _ => None,
     };
     let data = Dataset::read_csv(&args.data)?;
+    let washout = esn.training().washout as usize;
+    if data.len() <= washout {
+        return Err(ToolError::DatasetContent {
+            what: args.data.display().to_string(),
+            message: format!(
+                "{} rows leave none after the blob's washout of {washout} rows: nothing to predict",
+                data.len()
+            ),
+        });
+    }
     let feedback = if args.free_run { Feedback::FreeRun } else { Feedback::TeacherForced };
     let p = predict(&esn, layer.as_ref(), &data, feedback)?;
     write_prediction(&args.out, &data, &p)?;
     if !progress.is_quiet() {
-        let t = esn.training();
-        let washout = (t.washout as usize).min(data.len());
-        let split = split_point(data.len(), 0.2).max(washout);
+        // Split where training did: the held-out tail is the blob's validation fraction.
+        let split = split_point(data.len(), validation_fraction(&esn)).max(washout);
+        // An empty part (a dataset too short for a held-out tail) has no figure.
+        let figure = |rows: std::ops::Range<usize>| {
+            if rows.is_empty() {
+                "— (no rows)".to_string()
+            } else {
+                format!("{:.4}", p.nrmse(rows, washout..data.len()))
+            }
+        };
         println!(
-            "{} over {} rows ({}): NRMSE after the washout {:.4}; rows {washout}..{split} {:.4}, {split}.. {:.4}",
+            "{} over {} rows ({}): NRMSE after the washout {}; rows {washout}..{split} {}, {split}.. {}",
             esn.kind(),
             data.len(),
             if args.free_run { "free-run" } else { "teacher-forced" },
-            p.nrmse(washout..data.len(), washout..data.len()),
-            p.nrmse(washout..split, washout..data.len()),
-            p.nrmse(split..data.len(), washout..data.len()),
+            figure(washout..data.len()),
+            figure(washout..split),
+            figure(split..data.len()),
         );
         println!("wrote {}", args.out.display());
     }

@@ -132,7 +132,7 @@ fn learner_run(
     learner: &mut dyn Controller,
     coin: &mut SplitMix64,
 ) -> Result<Dataset, ToolError> {
-    let mut sim = Simulation::with_config(arena, dagger.seed.wrapping_add(1 + round as u64), dagger.sim);
+    let mut sim = Simulation::with_config(arena, dagger.seed.wrapping_add(1 + round as u64), dagger.sim)?;
     let mut run = Dataset { samples: Vec::with_capacity(dagger.steps) };
     for k in 0..dagger.steps {
         let observation = sim.observe();

@@ -11,7 +11,7 @@
 //! | `d0` … `d7` | raw distance values, 0 (nothing within 80 cm) … 255 (4 cm or closer); `d0` forward, counter-clockwise every 45° |
 //! | `c0` … `c7` | camera blocks left to right, 1 where red, else 0 |
 //! | `left_steps_s`, `right_steps_s` | the teacher's wheel speeds, e-puck steps/s (±300) |
-//! | `event` | what happened at this step (`cube_moved`, `target_caught`, …), empty if nothing |
+//! | `event` | what happened at this step, `;`-separated: `collision`, `catch:<target>`, `placed:<object>`, `removed:<object>`, `deferred:<object>` (e.g. `catch:red;placed:red`); empty if nothing |
 //!
 //! Reading validates every cell and names the line and column of the first bad one; writing is
 //! atomic.
@@ -20,6 +20,7 @@ use std::io::Read;
 use std::path::Path;
 
 use modrc_core::controller::{Observation, CAMERA_BLOCKS, DISTANCE_SENSORS};
+use modrc_core::normalise::MAX_WHEEL_SPEED;
 
 use crate::atomic::write_atomically;
 use crate::error::ToolError;
@@ -167,8 +168,17 @@ impl Dataset {
                 s.camera[i] = v as f32;
             }
             let k = 4 + DISTANCE_SENSORS + CAMERA_BLOCKS;
-            s.left_steps_s = num(k)? as f32;
-            s.right_steps_s = num(k + 1)? as f32;
+            for (i, speed) in [&mut s.left_steps_s, &mut s.right_steps_s].into_iter().enumerate() {
+                let v = num(k + i)?;
+                if v.abs() > f64::from(MAX_WHEEL_SPEED) {
+                    return Err(bad(
+                        line,
+                        &names[k + i],
+                        format!("wheel speed {v} outside ±{MAX_WHEEL_SPEED} steps/s"),
+                    ));
+                }
+                *speed = v as f32;
+            }
             s.event = record[k + 2].trim().to_owned();
             samples.push(s);
         }
@@ -214,7 +224,7 @@ mod tests {
             camera: core::array::from_fn(|i| ((i + k) % 2) as f32),
             left_steps_s: 123.5,
             right_steps_s: -300.0,
-            event: if k == 1 { "target_caught".into() } else { String::new() },
+            event: if k == 1 { "catch:red;placed:red".into() } else { String::new() },
         }
     }
 
@@ -251,5 +261,11 @@ mod tests {
         assert!(error_of("").contains("empty file"));
         let e = error_of(&format!("{head}\n{}\n", good.replace("10,20", "NaN,20")));
         assert!(e.contains("column left_steps_s") && e.contains("not finite"), "{e}");
+        let e = error_of(&format!("{head}\n{good}\n{}\n", good.replace("10,20", "1e30,20")));
+        assert!(e.contains("line 3, column left_steps_s") && e.contains("outside ±300"), "{e}");
+        let e = error_of(&format!("{head}\n{}\n", good.replace("10,20", "10,-300.5")));
+        assert!(e.contains("line 2, column right_steps_s") && e.contains("outside ±300"), "{e}");
+        let edge = good.replace("10,20", "300,-300");
+        assert_eq!(Dataset::from_reader(format!("{head}\n{edge}\n").as_bytes(), Path::new("x")).unwrap().len(), 1);
     }
 }

@@ -12,7 +12,7 @@ use std::sync::Arc;
 
 use modrc_core::blob::{self, BlobError, BlobView, ModuleParts, TrainingInfo};
 use modrc_core::controller::{ControlError, Controller, Observation, WheelSpeeds, CAMERA_BLOCKS, DISTANCE_SENSORS};
-use modrc_core::hierarchy::{check_senses, scm_input, HierarchyOutputs, SCM_INPUTS};
+use modrc_core::hierarchy::{scm_input, HierarchyOutputs, SCM_INPUTS};
 use modrc_core::kernel;
 use modrc_core::normalise::{self, check_finite, unit_to_speed, InputError};
 use modrc_core::rng::RowLcg;
@@ -496,7 +496,10 @@ impl DynEsn {
 impl DynEsn {
     fn step_observation(&mut self, observation: &Observation) -> Result<WheelSpeeds, ControlError> {
         let input: &[f32] = match self.kind {
-            ModuleKind::GoalSeeking => &observation.camera,
+            ModuleKind::GoalSeeking => {
+                observation.check_camera()?;
+                &observation.camera
+            }
             _ => &observation.distances,
         };
         let y = self.step(input)?;
@@ -577,7 +580,7 @@ impl DynHierarchy {
 
     /// One step of all three modules. A non-finite sense is rejected before any module changes.
     pub fn step(&mut self, observation: &Observation) -> Result<HierarchyOutputs, ControlError> {
-        check_senses(observation)?;
+        observation.check()?;
         let pair = |y: &[f32]| [y[0], y[1]];
         let oa = pair(self.oa.step(&observation.distances)?);
         let gs = pair(self.gs.step(&observation.camera)?);
@@ -697,6 +700,11 @@ pub(crate) mod tests {
         raw[3] = f32::NAN;
         assert_eq!(esn.step(&raw).unwrap_err(), InputError::NonFinite { channel: 3 });
         assert_eq!(esn.reservoir().state(), &before[..]);
+        // As a controller, a GS module names camera block 3 channel 11, as every controller does.
+        let mut gs = DynModuleController::new(esn).unwrap();
+        let bad = Observation { distances: [0.0; 8], camera: raw };
+        let expected = ControlError::Input(InputError::NonFinite { channel: 11 });
+        assert_eq!(gs.control(&bad).unwrap_err(), expected);
     }
 
     #[test]

@@ -85,6 +85,25 @@ pub enum ToolError {
     /// The simulator reported an error.
     #[error("simulation: {0}")]
     Simulation(String),
+    /// An arena (a TOML file, a seeded room, a built-in) could not be loaded.
+    #[error("arena {name}: {message}")]
+    Arena {
+        /// The arena's name or file.
+        name: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// A plot could not be drawn or written.
+    #[error("plot: {0}")]
+    Plot(#[from] crate::plot::PlotError),
+    /// A trained module failed while it ran (e.g. a first-layer module feeding the S&CM).
+    #[error("running the {module} module: {message}")]
+    ModuleRun {
+        /// Which module.
+        module: String,
+        /// What failed.
+        message: String,
+    },
     /// Writing an `.npz` failed.
     #[error("{path}: writing npz: {message}")]
     Npz {
@@ -93,6 +112,12 @@ pub enum ToolError {
         /// The cause.
         message: String,
     },
+}
+
+impl From<modrc_sim::ConfigError> for ToolError {
+    fn from(e: modrc_sim::ConfigError) -> Self {
+        Self::Simulation(e.to_string())
+    }
 }
 
 impl ToolError {
@@ -107,5 +132,26 @@ impl ToolError {
     /// An I/O error on `path`.
     pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
         Self::Io { path: path.into(), source }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn usage_errors_exit_2_and_failures_at_run_time_1() {
+        let usage = [ToolError::Options("x".into()), ToolError::UnknownArena { name: "a".into(), known: "b".into() }];
+        assert!(usage.iter().all(|e| e.exit_code() == 2));
+        let failures = [
+            ToolError::ModuleRun { module: "gs".into(), message: "x".into() },
+            ToolError::Arena { name: "a.toml".into(), message: "line 2".into() },
+            ToolError::Plot(crate::plot::PlotError::Draw("x".into())),
+            ToolError::Simulation("x".into()),
+        ];
+        assert!(failures.iter().all(|e| e.exit_code() == 1));
+        assert_eq!(failures[0].to_string(), "running the gs module: x");
+        assert_eq!(failures[1].to_string(), "arena a.toml: line 2");
+        assert_eq!(failures[2].to_string(), "plot: drawing failed: x");
     }
 }

@@ -257,10 +257,6 @@ fn write_both(stem: &Path, size: (u32, u32), figure: Figure<'_>) -> Result<[Path
     register_font()?;
     let png = stem.with_extension("png");
     let svg = stem.with_extension("svg");
-    let dir = match png.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
     let io = |path: &Path| {
         let path = path.to_path_buf();
         move |source| PlotError::Io { path, source }
@@ -273,17 +269,17 @@ fn write_both(stem: &Path, size: (u32, u32), figure: Figure<'_>) -> Result<[Path
         figure.draw(&root)?;
         root.present().map_err(draw_err)?;
     }
-    crate::report::write_atomic(&svg, text.as_bytes()).map_err(io(&svg))?;
+    crate::atomic::write_file(&svg, text.as_bytes()).map_err(io(&svg))?;
 
-    // PNG: plotters encodes by file extension, so render to a temporary `.png` beside the target.
-    let tmp = tempfile::Builder::new().prefix(".plot-").suffix(".png").tempfile_in(&dir).map_err(io(&png))?;
+    // PNG: plotters encodes by file extension, so it renders into a temporary `.png` beside the
+    // target, which then gets the same permissions, sync and rename as every other output.
+    let tmp = crate::atomic::temp_beside(&png).map_err(io(&png))?;
     {
         let root = BitMapBackend::new(tmp.path(), size).into_drawing_area();
         figure.draw(&root)?;
         root.present().map_err(draw_err)?;
     }
-    tmp.as_file().sync_all().map_err(io(&png))?;
-    tmp.persist(&png).map_err(|e| PlotError::Io { path: png.clone(), source: e.error })?;
+    crate::atomic::persist(tmp, &png).map_err(io(&png))?;
     Ok([png, svg])
 }
 
@@ -575,5 +571,12 @@ mod tests {
         assert_eq!(&std::fs::read(png).unwrap()[..4], b"\x89PNG");
         // No temporaries left behind.
         assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 4);
+        // Ordinary permissions, as every other output (temporary files are created 0600).
+        #[cfg(unix)]
+        for entry in std::fs::read_dir(dir.path()).unwrap() {
+            use std::os::unix::fs::PermissionsExt;
+            let mode = entry.unwrap().metadata().unwrap().permissions().mode() & 0o777;
+            assert_eq!(mode, 0o644);
+        }
     }
 }

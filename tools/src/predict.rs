@@ -55,6 +55,30 @@ impl Prediction {
     }
 }
 
+/// Whether a module of `kind` goes with the first-layer blobs given (`oa`, `gs`): an S&CM needs
+/// both, an OA or GS module neither.
+pub fn check_first_layer(kind: ModuleKind, oa: bool, gs: bool) -> Result<(), ToolError> {
+    match (kind, oa, gs) {
+        (ModuleKind::SwitchCombination, true, true)
+        | (ModuleKind::ObstacleAvoidance | ModuleKind::GoalSeeking, false, false) => Ok(()),
+        (ModuleKind::SwitchCombination, _, _) => {
+            Err(ToolError::Options("predicting with an S&CM blob needs --oa-blob and --gs-blob".into()))
+        }
+        (kind, _, _) => Err(ToolError::Options(format!("--oa-blob/--gs-blob only apply to an S&CM blob, not {kind}"))),
+    }
+}
+
+/// The validation fraction `module` was trained with (its blob's `validation=` option), or
+/// training's default for a blob that does not record it.
+pub fn validation_fraction(module: &DynEsn) -> f64 {
+    module
+        .training()
+        .option("validation")
+        .and_then(|v| v.parse::<f64>().ok())
+        .filter(|v| *v > 0.0 && *v < 1.0)
+        .unwrap_or(crate::train::TrainOptions::default().validation_fraction)
+}
+
 /// Runs `module` from rest over `data`.
 pub fn predict(
     module: &DynEsn,
@@ -64,21 +88,13 @@ pub fn predict(
 ) -> Result<Prediction, ToolError> {
     let mut esn = module.clone();
     esn.reset();
-    let mut layer = match (module.kind(), first_layer) {
-        (ModuleKind::SwitchCombination, None) => {
-            return Err(ToolError::Options("predicting with an S&CM needs --oa-blob and --gs-blob".into()))
-        }
-        (ModuleKind::SwitchCombination, Some(l)) => {
-            let (mut oa, mut gs) = (l.oa.clone(), l.gs.clone());
-            oa.reset();
-            gs.reset();
-            Some((oa, gs))
-        }
-        (_, Some(_)) => {
-            return Err(ToolError::Options("--oa-blob/--gs-blob only apply to an S&CM blob".into()));
-        }
-        (_, None) => None,
-    };
+    check_first_layer(module.kind(), first_layer.is_some(), first_layer.is_some())?;
+    let mut layer = first_layer.map(|l| {
+        let (mut oa, mut gs) = (l.oa.clone(), l.gs.clone());
+        oa.reset();
+        gs.reset();
+        (oa, gs)
+    });
     let targets: Vec<[f32; OUTPUTS]> = data.samples.iter().map(|s| s.speeds_unit()).collect();
     let mut outputs = Vec::with_capacity(data.len());
     let err = |row: usize, e: modrc_core::normalise::InputError| ToolError::DatasetContent {

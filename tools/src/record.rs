@@ -39,15 +39,17 @@ pub fn resolve_arena(name: &str) -> Result<Arena, ToolError> {
     }
     let path = Path::new(name);
     if path.is_file() {
-        return Arena::from_file(path).map_err(|e| ToolError::Simulation(format!("{name}: {e}")));
+        return Arena::from_file(path).map_err(|e| ToolError::Arena { name: name.to_owned(), message: e.to_string() });
     }
     Err(ToolError::UnknownArena { name: name.to_owned(), known: builtin::names().collect::<Vec<_>>().join(", ") })
 }
 
 /// The seeded random room `room-<seed>` ([`modrc_sim::rooms`]).
 pub fn room(seed: u64) -> Result<Arena, ToolError> {
-    modrc_sim::rooms::room(seed)
-        .map_err(|e| ToolError::Simulation(format!("{}{seed}: {e}", modrc_sim::rooms::ROOM_PREFIX)))
+    modrc_sim::rooms::room(seed).map_err(|e| ToolError::Arena {
+        name: format!("{}{seed}", modrc_sim::rooms::ROOM_PREFIX),
+        message: e.to_string(),
+    })
 }
 
 /// The dataset row of one trace step.
@@ -190,7 +192,7 @@ pub fn record_with(
             Box::new(RedSwitch::new(options.oa_teacher.controller(), RedSeeker::default(), options.switch))
         }
     };
-    let mut sim = Simulation::with_config(&arena, seed, options.sim);
+    let mut sim = Simulation::with_config(&arena, seed, options.sim)?;
     let mut noise = OrnsteinUhlenbeck::new(options.action_noise, sim.config().robot.control_step, seed);
     let bar = progress.bar(steps as u64, &format!("recording {kind} in {}", arena.name));
     let mut samples = Vec::with_capacity(steps);

@@ -1,31 +1,20 @@
 //! The reproduction's written outputs: `report.md` (Markdown, each result beside the paper's) and
 //! `results.json` (machine-readable), both written atomically.
 //!
-//! [`Markdown`] is a small builder for headings, paragraphs, tables and images; [`write_atomic`]
-//! and [`write_json`] write a file through a temporary file in the same directory and a rename,
-//! so a reader never sees a half-written file.
+//! [`Markdown`] is a small builder for headings, paragraphs, tables and images; it and
+//! [`write_json`] write through [`crate::atomic`], so a reader never sees a half-written file.
 
 use std::fmt::Write as _;
-use std::io::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-/// Writes `bytes` to `path` atomically: a temporary file in the same directory, synced, renamed.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let mut tmp = tempfile::Builder::new().prefix(".modrc-").tempfile_in(dir)?;
-    tmp.write_all(bytes)?;
-    tmp.as_file().sync_all()?;
-    tmp.persist(path).map(|_| ()).map_err(|e| e.error)
-}
+use crate::atomic::write_bytes;
+use crate::error::ToolError;
 
 /// Serialises `value` as pretty JSON and writes it atomically.
-pub fn write_json<T: serde::Serialize>(path: &Path, value: &T) -> std::io::Result<()> {
-    let mut text = serde_json::to_string_pretty(value).map_err(std::io::Error::other)?;
+pub fn write_json<T: serde::Serialize>(path: &Path, value: &T) -> Result<(), ToolError> {
+    let mut text = serde_json::to_string_pretty(value).map_err(|e| ToolError::io(path, std::io::Error::other(e)))?;
     text.push('\n');
-    write_atomic(path, text.as_bytes())
+    write_bytes(path, text.as_bytes())
 }
 
 /// A Markdown document built piece by piece.
@@ -91,8 +80,8 @@ impl Markdown {
     }
 
     /// Writes the document atomically.
-    pub fn write(&self, path: &Path) -> std::io::Result<()> {
-        write_atomic(path, self.text.as_bytes())
+    pub fn write(&self, path: &Path) -> Result<(), ToolError> {
+        write_bytes(path, self.text.as_bytes())
     }
 }
 
@@ -150,6 +139,13 @@ mod tests {
         write_json(&p, &vec![3]).unwrap();
         let v: Vec<i32> = serde_json::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap();
         assert_eq!(v, vec![3]);
-        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+        let md = dir.path().join("r.md");
+        Markdown::new().paragraph("x").write(&md).unwrap();
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 2);
+        #[cfg(unix)]
+        for path in [p, md] {
+            use std::os::unix::fs::PermissionsExt;
+            assert_eq!(std::fs::metadata(&path).unwrap().permissions().mode() & 0o777, 0o644, "{path:?}");
+        }
     }
 }

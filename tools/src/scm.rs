@@ -197,7 +197,9 @@ fn run_module(module: &DynEsn, rows: &[[f32; 8]]) -> Result<Vec<[f32; OUTPUTS]>,
     esn.reset();
     rows.iter()
         .map(|raw| {
-            let y = esn.step(raw).map_err(|e| ToolError::Options(format!("module {}: {e}", module.kind())))?;
+            let y = esn
+                .step(raw)
+                .map_err(|e| ToolError::ModuleRun { module: module.kind().to_string(), message: e.to_string() })?;
             Ok(speed_input(&[y[0], y[1]]))
         })
         .collect()
@@ -462,7 +464,10 @@ fn red_gated_sequences(
     for row in oa_part.inputs.chunks_mut(SCM_INPUTS) {
         row[..CAMERA_BLOCKS].fill(0.0);
         if let Some(m) = gs_module.as_mut() {
-            let y = m.step(&[0.0; CAMERA_BLOCKS]).map_err(|e| ToolError::Options(format!("GS module: {e}")))?;
+            let y = m.step(&[0.0; CAMERA_BLOCKS]).map_err(|e| ToolError::ModuleRun {
+                module: ModuleKind::GoalSeeking.to_string(),
+                message: e.to_string(),
+            })?;
             row[SPEED_INPUTS + 2..SCM_INPUTS].copy_from_slice(&speed_input(&[y[0], y[1]]));
         }
     }

@@ -30,6 +30,7 @@
 use std::sync::Arc;
 
 use indicatif::ProgressBar;
+use modrc_core::definition::{DefinitionError, MAX_NEURONS};
 use modrc_core::kernel;
 use modrc_core::normalise::DEFAULT_CLIP;
 use modrc_core::rng::{mix64, normal_f32};
@@ -156,9 +157,28 @@ impl ReservoirOverrides {
         if let Some(v) = self.input_magnitude {
             def.input_magnitude = v;
         }
-        def.validate().map_err(|e| ToolError::Options(e.to_string()))?;
+        def.validate().map_err(|e| flag_error(e, &def))?;
         Ok(def)
     }
+}
+
+/// A definition's range error in terms of the flag that set the value (`--neurons 100000 is out
+/// of range: 1 to 8192`); errors no flag sets keep the definition's wording.
+fn flag_error(e: DefinitionError, def: &ReservoirDef) -> ToolError {
+    let DefinitionError::OutOfRange(field) = e else {
+        return ToolError::Options(e.to_string());
+    };
+    let (flag, value, range) = match field {
+        "neurons" => ("--neurons", def.neurons.to_string(), format!("1 to {MAX_NEURONS}")),
+        "spectral_radius" => ("--spectral-radius", def.spectral_radius.to_string(), "finite and ≥ 0".into()),
+        "connection_fraction" => ("--connection-fraction", def.connection_fraction.to_string(), "0 to 1".into()),
+        "input_magnitude" => ("--input-magnitude", def.input_magnitude.to_string(), "finite".into()),
+        "bias_value" => ("--bias", def.bias_value.to_string(), "finite".into()),
+        "bias_fraction" => ("--bias-fraction", def.bias_fraction.to_string(), "0 to 1".into()),
+        "leak_rate" => ("--leak", def.leak_rate.to_string(), "above 0, at most 1".into()),
+        _ => return ToolError::Options(e.to_string()),
+    };
+    ToolError::Options(format!("{flag} {value} is out of range: it must be {range}"))
 }
 
 /// How the readout is fitted and judged.
@@ -669,7 +689,8 @@ pub fn nrmse(outputs: &[[f32; OUTPUTS]], targets: &[[f32; OUTPUTS]], deviation: 
     e.nrmse(deviation)
 }
 
-/// Teacher-forced NRMSE over rows `[from, to)` of every sequence, with the f32 readout.
+/// Teacher-forced NRMSE, with the f32 readout, over every sequence's training rows
+/// (`washout..split`, `train`) or its held-out tail (`split..`, not `train`).
 fn forced_nrmse(
     driven: &[Driven],
     readout: &DynReadout,
@@ -796,7 +817,8 @@ pub fn fit(
             )));
         }
         let split = split_point(s.len(), options.validation_fraction);
-        if split < options.washout + 10 || split == s.len() {
+        // Saturating: a washout near usize::MAX is "too few rows", not an overflow.
+        if split < options.washout.saturating_add(10) || split == s.len() {
             return Err(ToolError::DatasetContent {
                 what: format!("{kind} sequence {k}"),
                 message: format!(

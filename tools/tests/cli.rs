@@ -328,6 +328,21 @@ fn every_error_path_is_specific_and_non_zero() {
     assert!(e.contains("--dagger is for `train oa`"), "{e}");
     let e = fails(&["train", "oa", "--data", "w.csv", "--teacher", "smooth", "-q"], p);
     assert!(e.contains("--teacher goes with --dagger"), "{e}");
+    // The other DAgger flags are refused without --dagger N too, for both commands.
+    for flags in [["--dagger-share", "0.7"], ["--dagger-steps", "5"], ["--dagger-arena", "nowhere"]] {
+        for cmd in
+            [&["train", "oa", "--data", "w.csv"][..], &["train", "scm", "--oa-data", "w.csv", "--gs-data", "w.csv"]]
+        {
+            let out = modrc(&[cmd, &flags[..], &["-q"]].concat(), p);
+            let e = String::from_utf8_lossy(&out.stderr);
+            assert_eq!(out.status.code(), Some(2), "{cmd:?} {flags:?}: {e}");
+            assert!(e.contains("--dagger <DAGGER>"), "{cmd:?} {flags:?}: {e}");
+        }
+    }
+    // A missing flag is reported before a missing file.
+    let args = ["train", "scm", "--construction", "demonstrated", "--demo", "missing.csv", "--speed-source", "modules"];
+    let e = fails(&[&args[..], &["-q"]].concat(), p);
+    assert!(e.contains("needs --oa-blob and --gs-blob") && !e.contains("missing.csv"), "{e}");
     let e = fails(&["record", "gs", "--teacher", "smooth", "--steps", "50", "-q"], p);
     assert!(e.contains("--teacher chooses the OA teacher"), "{e}");
     // Contradictory flags.
@@ -344,7 +359,17 @@ fn every_error_path_is_specific_and_non_zero() {
     let e = fails(&["train", "oa", "--data", "oa.csv", "--validation", "1.5", "-q"], p);
     assert!(e.contains("--validation 1.5"), "{e}");
     let e = fails(&["train", "oa", "--data", "oa.csv", "--bias", "1", "--bias-fraction", "1.5", "-q"], p);
-    assert!(e.contains("bias_fraction"), "{e}");
+    assert!(e.contains("--bias-fraction 1.5 is out of range: it must be 0 to 1"), "{e}");
+    let e = fails(&["train", "oa", "--data", "oa.csv", "--neurons", "100000", "-q"], p);
+    assert!(e.contains("--neurons 100000 is out of range: it must be 1 to 8192"), "{e}");
+    // A washout that would overflow a row count is too long, not a crash.
+    let out = modrc(&["train", "oa", "--data", "oa.csv", "--washout", "18446744073709551610", "-q"], p);
+    let e = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{e}");
+    assert!(e.contains("too few for a washout of 18446744073709551610") && !e.contains("panicked"), "{e}");
+    // No connections: a spectral radius of 0 is an error (it used to hang the eigensolver).
+    let e = fails(&["train", "oa", "--data", "oa.csv", "--neurons", "50", "--connection-fraction", "0", "-q"], p);
+    assert!(e.contains("spectral radius 0"), "{e}");
     // The bias override reaches the blob's definition.
     let args = ["train", "oa", "--data", "oa.csv", "--neurons", "20", "--washout", "20", "--out", "biased.blob"];
     ok(&[&args[..], &["--bias", "1", "--bias-fraction", "0.5", "-q"]].concat(), p);
@@ -374,4 +399,29 @@ fn every_error_path_is_specific_and_non_zero() {
     // Usage errors exit with 2, others with 1.
     assert_eq!(modrc(&["record", "gs", "--arena", "atlantis", "-q"], p).status.code(), Some(2));
     assert_eq!(modrc(&["inspect", "corrupt.blob"], p).status.code(), Some(1));
+}
+
+#[test]
+fn predict_splits_where_training_did_and_refuses_a_dataset_the_washout_swallows() {
+    let f = Fixture::new();
+    let p = f.path();
+    ok(&["record", "oa", "--steps", "400", "--seed", "2", "--out", "oa.csv", "-q"], p);
+    let train = ["train", "oa", "--data", "oa.csv", "--neurons", "20", "--washout", "50", "--out", "oa.blob"];
+    let trained = ok(&[&train[..], &["--validation", "0.5"]].concat(), p);
+    assert!(trained.contains("(150 training rows, 200 held out)"), "{trained}");
+    let out = ok(&["predict", "--blob", "oa.blob", "--data", "oa.csv", "--out", "pred.csv"], p);
+    // Teacher-forced over the training data, predict's two figures are training's.
+    let figure = |text: &str, after: &str| text.split(after).nth(1).unwrap()[..6].to_string();
+    let (fit, held_out) = (figure(&trained, "NRMSE: train "), figure(&trained, ", validation "));
+    assert!(out.contains(&format!("rows 50..200 {fit}, 200.. {held_out}")), "{out}\n{trained}");
+    // A header-only dataset and one no longer than the washout leave nothing to predict.
+    let csv = std::fs::read_to_string(f.file("oa.csv")).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    std::fs::write(f.file("empty.csv"), format!("{}\n", lines[0])).unwrap();
+    std::fs::write(f.file("short.csv"), lines[..51].join("\n") + "\n").unwrap();
+    for (data, rows) in [("empty.csv", 0), ("short.csv", 50)] {
+        let e = fails(&["predict", "--blob", "oa.blob", "--data", data, "--out", "o.csv"], p);
+        assert!(e.contains(&format!("{rows} rows leave none after the blob's washout of 50")), "{e}");
+    }
+    assert!(!f.file("o.csv").exists());
 }

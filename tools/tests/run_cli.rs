@@ -128,8 +128,11 @@ fn the_switch_teacher_wanders_then_catches_in_the_red_period() {
 
 #[test]
 fn run_rejects_bad_input_with_specific_errors() {
-    let cases: [(&[&str], &str); 6] = [
+    let cases: [(&[&str], &str); 9] = [
         (&["run", "--controller", "teacher-gs", "--teacher", "smooth"], "--teacher goes with"),
+        (&["run", "--controller", "teacher-oa", "--blob", "oa.blob"], "--blob goes with --controller module"),
+        (&["run", "--controller", "module", "--blob", "oa.blob", "--scm-blob", "s.blob"], "--scm-blob goes with"),
+        (&["run", "--controller", "teacher-oa", "--oa-blob", "gs.blob"], "--oa-blob goes with --controller hierarchy"),
         (&["run", "--arena", "nowhere"], "nowhere"),
         (&["run", "--arena", "room-x"], "room-<seed>"),
         (&["run", "--controller", "module"], "--blob"),
@@ -161,4 +164,37 @@ fn run_rejects_bad_input_with_specific_errors() {
         assert!(!o.status.success());
         assert!(String::from_utf8_lossy(&o.stderr).contains("20..=1000"), "--seeds {seeds}");
     }
+}
+
+#[test]
+fn arena_and_plot_failures_are_named_as_such() {
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.toml");
+    std::fs::write(&bad, "name = \"bad\"\nwalls = [[\n").unwrap();
+    let o = modrc(&["-q", "run", "--arena", bad.to_str().unwrap(), "--steps", "10"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains(&format!("error: arena {}: ", bad.display())) && !err.contains("simulation"), "{err}");
+    // A directory where the plot goes: the plot cannot be written, and says so.
+    let out = dir.path().join("out");
+    std::fs::create_dir_all(out.join("plot.svg")).unwrap();
+    let o = modrc(&["-q", "run", "--steps", "20", "--out", out.to_str().unwrap(), "--plot"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains(&format!("error: plot: cannot write {}", out.join("plot.svg").display())), "{err}");
+}
+
+#[test]
+fn an_output_directory_that_is_a_file_is_refused_by_name() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("afile");
+    std::fs::write(&file, "x").unwrap();
+    let f = file.to_str().unwrap();
+    for args in [&["-q", "run", "--steps", "10", "--out", f][..], &["-q", "reproduce", "--quick", "--out", f]] {
+        let o = modrc(args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(&format!("--out must be a directory: {f} is a file")), "{args:?}: {err}");
+    }
+    assert_eq!(std::fs::read(&file).unwrap(), b"x");
 }

@@ -1,7 +1,6 @@
 //! The S&CM's own teacher: switch to goal seeking while red is in view and the way ahead is clear.
 
 use crate::controller::{ControlError, Controller, Observation, WheelSpeeds};
-use crate::normalise::check_finite;
 
 use super::{logistic, FRONT, FRONT_LEFT, FRONT_RIGHT};
 
@@ -65,8 +64,7 @@ impl<A, G> RedSwitch<A, G> {
 impl<A: Controller, G: Controller> Controller for RedSwitch<A, G> {
     /// Steps both controllers; fails if either fails or a sense is not finite.
     fn control(&mut self, observation: &Observation) -> Result<WheelSpeeds, ControlError> {
-        check_finite(&observation.distances)?;
-        check_finite(&observation.camera)?;
+        observation.check()?;
         let avoid = self.avoid.control(observation);
         let seek = self.seek.control(observation);
         let (avoid, seek) = (avoid?, seek?);

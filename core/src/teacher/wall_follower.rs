@@ -7,7 +7,7 @@
 
 use super::{logistic, soft_limited, FRONT, FRONT_LEFT, FRONT_RIGHT, LEFT, REAR, REAR_LEFT, REAR_RIGHT, RIGHT};
 use crate::controller::{ControlError, Controller, Observation, WheelSpeeds};
-use crate::normalise::{check_finite, MAX_WHEEL_SPEED};
+use crate::normalise::MAX_WHEEL_SPEED;
 
 /// Parameters of [`WallFollower`]. Speeds in steps/s; sensor values on the raw 0..255 scale.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -118,7 +118,7 @@ impl WallFollower {
 
 impl Controller for WallFollower {
     fn control(&mut self, observation: &Observation) -> Result<WheelSpeeds, ControlError> {
-        check_finite(&observation.distances)?;
+        observation.check_distances()?;
         Ok(self.speeds(&observation.distances))
     }
 }

@@ -11,7 +11,6 @@ use cortex_m_rt::entry;
 use modrc_core::camera::{CameraImage, RedThreshold};
 use modrc_core::hierarchy::{scm_input, HierarchyOutputs};
 use modrc_core::kernel;
-use modrc_core::normalise::check_finite;
 use modrc_core::rng::{hash, Stream};
 use modrc_core::{ControlError, Controller, WheelSpeeds};
 use modrc_firmware::blobs::{self, Shipped, GS_NEURONS, OA_NEURONS, SCM_NEURONS};
@@ -242,8 +241,8 @@ fn exercise(hierarchy: &mut Shipped, counter: &InstructionCounter) -> bool {
     for k in 0..steps {
         let Ok(observation) = control::sense(&mut board, &mut image, &red);
         let Some(record) = board.current() else { break };
-        let outcome = if check_finite(&observation.distances).is_err() || check_finite(&observation.camera).is_err() {
-            Err(ControlError::Input(modrc_core::normalise::InputError::NonFinite { channel: 0 }))
+        let outcome = if let Err(e) = observation.check() {
+            Err(ControlError::Input(e))
         } else {
             let (t_oa, oa) = counter.measure(|| hierarchy.oa.step(&observation.distances));
             let (t_gs, gs) = counter.measure(|| hierarchy.gs.step(&observation.camera));

@@ -15,6 +15,7 @@ use modrc_sim::geometry::Vec2;
 use modrc_sim::{Arena, Pose, RobotSpec, SimConfig, Simulation, Trace};
 
 use crate::dyn_esn::{DynHierarchy, DynModuleController};
+use crate::error::ToolError;
 use crate::record::OaTeacher;
 
 /// Which first-layer behaviour the S&CM's output was closer to at a step (Fig. 8's black/gray).
@@ -199,16 +200,17 @@ pub struct Episode {
     pub catch_distance_m: f64,
 }
 
-/// Runs `agent` (reset first) in `arena` with `config` and `seed` until `stop`.
+/// Runs `agent` (reset first) in `arena` with `config` and `seed` until `stop`. Fails on an
+/// invalid `config` or a controller error (with the step).
 pub fn run_episode(
     arena: &Arena,
     config: SimConfig,
     seed: u64,
     agent: &mut Agent,
     stop: Stop,
-) -> Result<Episode, modrc_sim::RunError> {
+) -> Result<Episode, ToolError> {
     agent.reset();
-    let mut sim = Simulation::with_config(arena, seed, config);
+    let mut sim = Simulation::with_config(arena, seed, config)?;
     let mut trace =
         Trace { arena: arena.name.clone(), seed, steps: Vec::with_capacity(stop.max_steps), final_pose: sim.pose() };
     let mut probes = Vec::new();
@@ -221,7 +223,8 @@ pub fn run_episode(
             }
             Err(error) => {
                 trace.final_pose = sim.pose();
-                return Err(modrc_sim::RunError { step: sim.step_index(), error, partial: trace });
+                let failed = modrc_sim::RunError { step: sim.step_index(), error, partial: trace };
+                return Err(ToolError::Simulation(failed.to_string()));
             }
         }
         if stop.after_catches.is_some_and(|n| sim.catches() >= n) {

@@ -116,7 +116,11 @@ fn need(path: &Option<PathBuf>, flag: &str, controller: &str) -> Result<PathBuf,
 
 /// Runs `modrc run`.
 pub fn run_command(args: &RunArgs, progress: &Progress) -> Result<(), ToolError> {
-    let arena = crate::record::resolve_arena(&args.arena)?;
+    use ControllerChoice::{Hierarchy, Module, VectorModules};
+    // A file where the output directory should be is refused before the run, not after it.
+    if let Some(out) = &args.out {
+        crate::atomic::check_out_dir(out)?;
+    }
     let oa_teacher = args.teacher.unwrap_or_default();
     let takes_teacher = matches!(
         args.controller,
@@ -130,6 +134,27 @@ pub fn run_command(args: &RunArgs, progress: &Progress) -> Result<(), ToolError>
     if args.search_share.is_some() && args.controller != ControllerChoice::TeacherSwitch {
         return Err(ToolError::Options("--search-share goes with --controller teacher-switch".into()));
     }
+    for (given, flag, takes, controllers) in [
+        (args.blob.is_some(), "--blob", args.controller == Module, "module"),
+        (
+            args.oa_blob.is_some(),
+            "--oa-blob",
+            matches!(args.controller, Hierarchy | VectorModules),
+            "hierarchy or vector-modules",
+        ),
+        (
+            args.gs_blob.is_some(),
+            "--gs-blob",
+            matches!(args.controller, Hierarchy | VectorModules),
+            "hierarchy or vector-modules",
+        ),
+        (args.scm_blob.is_some(), "--scm-blob", args.controller == Hierarchy, "hierarchy"),
+    ] {
+        if given && !takes {
+            return Err(ToolError::Options(format!("{flag} goes with --controller {controllers}")));
+        }
+    }
+    let arena = crate::record::resolve_arena(&args.arena)?;
     let agent = match args.controller {
         ControllerChoice::TeacherOa => teacher_oa(oa_teacher),
         ControllerChoice::TeacherGs => teacher_gs(),
@@ -174,9 +199,8 @@ pub fn run_command(args: &RunArgs, progress: &Progress) -> Result<(), ToolError>
         println!("{}", metrics.describe());
     }
     if let Some(out) = &args.out {
-        std::fs::create_dir_all(out).map_err(|e| ToolError::io(out, e))?;
-        let path = out.join("metrics.json");
-        crate::report::write_json(&path, &metrics).map_err(|e| ToolError::io(&path, e))?;
+        crate::atomic::create_out_dir(out)?;
+        crate::report::write_json(&out.join("metrics.json"), &metrics)?;
         if args.trace {
             let path = out.join("trace.csv");
             crate::atomic::write_bytes(&path, trace_csv(&episode).as_bytes())?;
@@ -188,11 +212,10 @@ pub fn run_command(args: &RunArgs, progress: &Progress) -> Result<(), ToolError>
             } else {
                 scene.trajectories = behaviour_trajectories(&episode);
                 let ts = fig9_series(&episode, "S&CM states and coordinates");
-                crate::plot::write_time_series(&ts, &out.join("states"))
-                    .map_err(|e| ToolError::Simulation(e.to_string()))?;
+                crate::plot::write_time_series(&ts, &out.join("states"))?;
             }
             scene.crosses = collision_points(&episode);
-            crate::plot::write_scene(&scene, &out.join("plot")).map_err(|e| ToolError::Simulation(e.to_string()))?;
+            crate::plot::write_scene(&scene, &out.join("plot"))?;
         }
         progress.note(&format!("wrote {}", out.display()));
     }

@@ -27,7 +27,7 @@ pub fn run_seeded(
     let mut config = SimConfig::default();
     config.sensors.noise_std = perturbation.sensor_noise;
     let mut agent = agent.clone();
-    run_episode(&arena, config, seed, &mut agent, stop).map_err(|e| ToolError::Simulation(e.to_string()))
+    run_episode(&arena, config, seed, &mut agent, stop)
 }
 
 /// Runs `agent` for every seed in `seeds` on both cores; metrics in seed order.

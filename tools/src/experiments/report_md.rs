@@ -49,7 +49,7 @@ fn image(md: &mut Markdown, r: &Results, stem: &str, alt: &str) {
 }
 
 /// Writes the report of `r` to `path` atomically.
-pub fn write_report(r: &Results, path: &Path) -> std::io::Result<()> {
+pub fn write_report(r: &Results, path: &Path) -> Result<(), crate::error::ToolError> {
     let mut md = Markdown::new();
     let size = if r.quick { "quick size (small reservoirs, short demonstrations)" } else { "the paper's sizes" };
     md.heading(1, "modrc reproduce — Modular RC networks for imitation learning of multiple robot behaviours");

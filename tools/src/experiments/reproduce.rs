@@ -440,15 +440,14 @@ struct Plots<'a> {
 
 impl Plots<'_> {
     fn scene(&mut self, scene: &crate::plot::Scene, name: &str) -> Result<(), ToolError> {
-        let [png, svg] = write_scene(scene, &self.out.join(name)).map_err(|e| ToolError::Simulation(e.to_string()))?;
+        let [png, svg] = write_scene(scene, &self.out.join(name))?;
         self.push(&png);
         self.push(&svg);
         Ok(())
     }
 
     fn series(&mut self, ts: &crate::plot::TimeSeries, name: &str) -> Result<(), ToolError> {
-        let [png, svg] =
-            write_time_series(ts, &self.out.join(name)).map_err(|e| ToolError::Simulation(e.to_string()))?;
+        let [png, svg] = write_time_series(ts, &self.out.join(name))?;
         self.push(&png);
         self.push(&svg);
         Ok(())
@@ -461,7 +460,7 @@ impl Plots<'_> {
 }
 
 fn arena(name: &str) -> Result<modrc_sim::Arena, ToolError> {
-    builtin::arena(name).map_err(|e| ToolError::Simulation(e.to_string()))
+    builtin::arena(name).map_err(|e| ToolError::Arena { name: name.to_owned(), message: e.to_string() })
 }
 
 /// Names of `arena`'s boxes with a side below [`modrc_sim::rooms::MIN_BOX_SIDE`].
@@ -945,7 +944,7 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
     }
     let reported = seeds(0, options.seeds.max(20));
     let selection = seeds(SELECTION_SEEDS_FROM, reported.len());
-    std::fs::create_dir_all(&options.out).map_err(|e| ToolError::io(&options.out, e))?;
+    crate::atomic::create_out_dir(&options.out)?;
     let plots = Plots { out: &options.out, written: Vec::new() };
     let mut run = Reproduction { options, progress, scale, reported, selection, plots };
 
@@ -1034,10 +1033,8 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
         firmware_blobs: firmware.blobs,
         wall_clock_s: started.elapsed().as_secs_f64(),
     };
-    write_json(&options.out.join("results.json"), &results)
-        .map_err(|e| ToolError::io(options.out.join("results.json"), e))?;
-    super::report_md::write_report(&results, &options.out.join("report.md"))
-        .map_err(|e| ToolError::io(options.out.join("report.md"), e))?;
+    write_json(&options.out.join("results.json"), &results)?;
+    super::report_md::write_report(&results, &options.out.join("report.md"))?;
     Ok(results)
 }
 
