@@ -4,6 +4,9 @@
 //! The reproduction runs once per test binary (a `OnceLock`); each test reads its results. It
 //! writes into `target/tmp/reproduce-quick/` (Cargo's `CARGO_TARGET_TMPDIR`), replaced on every
 //! run, so the last run's report and plots stay there to look at and nothing is left in `/tmp`.
+//!
+//! The checks hold for pipeline seed 1, the default. `MODRC_E2E_SEED=N` runs them on another
+//! pipeline seed; at quick size some fail there (`docs/placements.md` lists which on seeds 1–4).
 
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
@@ -25,14 +28,11 @@ fn run() -> &'static Run {
     RUN.get_or_init(|| {
         let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("reproduce-quick");
         let _ = std::fs::remove_dir_all(&dir);
-        let cli = modrc_tools::cli::Cli::parse_from([
-            "modrc",
-            "--quiet",
-            "reproduce",
-            "--quick",
-            "--out",
-            dir.to_str().expect("utf-8 temp dir"),
-        ]);
+        let mut args = vec!["modrc", "--quiet", "reproduce", "--quick", "--out", dir.to_str().expect("utf-8 temp dir")];
+        // Unset, the command line's default seed runs.
+        let seed = std::env::var("MODRC_E2E_SEED").ok();
+        args.extend(seed.iter().flat_map(|s| ["--seed", s.as_str()]));
+        let cli = modrc_tools::cli::Cli::parse_from(args);
         modrc_tools::cli::run(&cli).expect("reproduce --quick succeeds");
         let text = std::fs::read_to_string(dir.join("results.json")).expect("results.json written");
         let results = serde_json::from_str(&text).expect("results.json is JSON");
@@ -108,8 +108,10 @@ fn writes_results_report_and_valid_plots() {
     }
     assert!(report.contains("4m 11s") && report.contains("9m 38s"), "the paper's Table I is quoted");
     assert!(r.results["seeds"].as_u64().unwrap() >= 20);
-    assert_eq!(r.results["pipeline_seed"].as_u64(), Some(1), "the command line's default `--seed`");
-    assert!(report.contains("from pipeline seed 1 "), "report.md names its pipeline seed");
+    let seed = std::env::var("MODRC_E2E_SEED").map_or(Some(1), |s| s.parse().ok());
+    assert_eq!(r.results["pipeline_seed"].as_u64(), seed, "the command line's default `--seed`, or the one given");
+    let seed = seed.expect("MODRC_E2E_SEED is a seed");
+    assert!(report.contains(&format!("from pipeline seed {seed} ")), "report.md names its pipeline seed");
     // No temporary files left behind.
     for entry in std::fs::read_dir(&r.dir).unwrap() {
         let name = entry.unwrap().file_name().into_string().unwrap();
