@@ -33,9 +33,9 @@ pub enum EventKind {
         /// The object's name.
         object: String,
     },
-    /// A placement was postponed because its spot is blocked (by the robot, or by another
-    /// object; see [`crate::supervisor`]); it is retried every step until it succeeds. A caught
-    /// target waiting for its next spot is out of the arena meanwhile (a `Removed` comes first).
+    /// A placement was postponed because its spot would leave too little room around the robot
+    /// (see [`crate::supervisor`]); it is retried every step until it succeeds. A caught target
+    /// waiting for its next spot stays where it was meanwhile (a known limit, `docs/placements.md`).
     Deferred {
         /// The object's name.
         object: String,
