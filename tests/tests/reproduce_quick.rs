@@ -119,6 +119,8 @@ fn writes_results_report_and_valid_plots() {
     }
 }
 
+/// Holds on quick seed 1; on 9 of the quick seeds 1–10 the module collides (`docs/placements.md`),
+/// and the paper-size module collides on seed 1 (README: Fig. 5a still collides).
 #[test]
 fn learned_oa_drives_4000_steps_in_the_unseen_room_without_collisions() {
     let runs = run().results["fig5a"].as_array().unwrap();
@@ -129,6 +131,8 @@ fn learned_oa_drives_4000_steps_in_the_unseen_room_without_collisions() {
     }
 }
 
+/// The distance clause holds on quick seed 1 and fails on 8 of the quick seeds 1–10: there the
+/// paper's recipe does not stall either (19–21 m against 24 m on seeds 2–4; `docs/placements.md`).
 #[test]
 fn exploring_oa_recipe_keeps_moving_in_the_unseen_room() {
     let r = &run().results;
