@@ -70,7 +70,8 @@ pub fn goal_seeking(steps: usize, seed: u64) -> Dataset {
             (0.0, 0.0)
         } else {
             let centre = red.iter().sum::<usize>() as f32 / red.len() as f32 - 3.5;
-            (200.0 + 40.0 * centre, 200.0 - 40.0 * centre)
+            // Centre −3.5..3.5: the outer wheel reaches the e-puck's 300 steps/s at the edge.
+            (160.0 + 40.0 * centre, 160.0 - 40.0 * centre)
         };
         let mut event = String::new();
         // Kinematics: turning changes the bearing, driving forward closes the distance.
@@ -80,7 +81,7 @@ pub fn goal_seeking(steps: usize, seed: u64) -> Dataset {
         if red.len() >= 6 {
             distance = 0.6 + uniform(&mut rng);
             bearing = std::f32::consts::PI * (2.0 * uniform(&mut rng) - 1.0);
-            event = "target_caught".into();
+            event = "catch:red".into();
         }
         samples.push(Sample {
             time_s: k as f64 * STEP_S,
@@ -110,5 +111,15 @@ mod tests {
         let oa = obstacle_avoidance(3000, 1);
         assert!(oa.samples.iter().any(|s| s.distances.iter().any(|&d| d > 100.0)));
         assert!(oa.samples.iter().any(|s| s.left_steps_s != s.right_steps_s));
+    }
+
+    #[test]
+    fn wheel_speeds_stay_within_what_a_dataset_file_may_hold() {
+        let max = modrc_core::normalise::MAX_WHEEL_SPEED;
+        for data in [obstacle_avoidance(3000, 1), goal_seeking(3000, 1), goal_seeking(3000, 2)] {
+            for s in &data.samples {
+                assert!(s.left_steps_s.abs() <= max && s.right_steps_s.abs() <= max, "{s:?}");
+            }
+        }
     }
 }
