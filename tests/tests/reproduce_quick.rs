@@ -6,7 +6,7 @@
 //! run, so the last run's report and plots stay there to look at and nothing is left in `/tmp`.
 //!
 //! The checks hold for pipeline seed 1, the default. `MODRC_E2E_SEED=N` runs them on another
-//! pipeline seed; at quick size some fail there (`docs/placements.md` lists which on seeds 1–4).
+//! pipeline seed; at quick size some fail there (`docs/placements.md` lists which on seeds 1–10).
 
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
