@@ -134,21 +134,13 @@ pub fn run_command(args: &RunArgs, progress: &Progress) -> Result<(), ToolError>
     if args.search_share.is_some() && args.controller != ControllerChoice::TeacherSwitch {
         return Err(ToolError::Options("--search-share goes with --controller teacher-switch".into()));
     }
-    for (given, flag, takes, controllers) in [
-        (args.blob.is_some(), "--blob", args.controller == Module, "module"),
-        (
-            args.oa_blob.is_some(),
-            "--oa-blob",
-            matches!(args.controller, Hierarchy | VectorModules),
-            "hierarchy or vector-modules",
-        ),
-        (
-            args.gs_blob.is_some(),
-            "--gs-blob",
-            matches!(args.controller, Hierarchy | VectorModules),
-            "hierarchy or vector-modules",
-        ),
-        (args.scm_blob.is_some(), "--scm-blob", args.controller == Hierarchy, "hierarchy"),
+    // A blob flag the controller does not read is refused, not ignored.
+    let first_layer = (matches!(args.controller, Hierarchy | VectorModules), "hierarchy or vector-modules");
+    for (given, flag, (takes, controllers)) in [
+        (args.blob.is_some(), "--blob", (args.controller == Module, "module")),
+        (args.oa_blob.is_some(), "--oa-blob", first_layer),
+        (args.gs_blob.is_some(), "--gs-blob", first_layer),
+        (args.scm_blob.is_some(), "--scm-blob", (args.controller == Hierarchy, "hierarchy")),
     ] {
         if given && !takes {
             return Err(ToolError::Options(format!("{flag} goes with --controller {controllers}")));
