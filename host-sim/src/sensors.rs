@@ -6,11 +6,18 @@
 //! The paper models each sensor as a **single ray** ([`DistanceSensorSpec::PAPER`], the default).
 //! A single ray makes a reading jump (e.g. 230 ↔ 5) whenever it grazes an edge, so a reading is
 //! not continuous in the pose, and a memoryless controller can lock into a step-to-step flicker
-//! there. [`DistanceSensorSpec::CONE`] is a narrow beam instead, as on the real robot:
-//! [`DistanceSensorSpec::rays`] rays fanned evenly over ±[`DistanceSensorSpec::cone_half_angle`]
-//! from the sensor, the value the mean of their values, so an edge entering the beam moves the
-//! reading in steps of 1/7. Noise, if enabled, is seeded Gaussian added to that value before
-//! clamping to 0..255.
+//! there. Eight single rays also leave blind wedges between them: a 2 cm board's tip ahead of
+//! the robot, 1–2 cm off its axis, falls between the forward ray and the 45° rays until contact.
+//! A sensor can instead be a beam of [`DistanceSensorSpec::rays`] rays fanned evenly over
+//! ±[`DistanceSensorSpec::cone_half_angle`] from its axis, read in one of two ways ([`Beam`]):
+//! - [`DistanceSensorSpec::CONE`], 7 rays over ±10°, reads the **mean** of its rays' values, so an
+//!   edge entering the beam moves the reading in steps of 1/7 (but a thin object is diluted);
+//! - [`DistanceSensorSpec::LOBE`], 9 rays over ±30°, reads the **nearest** surface in a
+//!   sensitivity lobe whose range shrinks off the axis (80 cm on it, 16 cm at ±30°), as a real
+//!   infrared or ultrasonic beam does. The eight lobes overlap and leave no blind wedge, while a
+//!   passage's side walls, seen far off the axis, stay out of the forward reading.
+//!
+//! Noise, if enabled, is seeded Gaussian added to the reading before clamping to 0..255.
 //!
 //! **Camera.** A pinhole camera with a 99.5° horizontal field of view [`CameraSpec::offset`] ahead
 //! of the centre, rendering 120 columns (one ray per column through the column's centre on the
@@ -37,14 +44,40 @@ pub struct DistanceSensorSpec {
     pub rays: usize,
     /// Half the beam's opening angle, radians (the outer rays' bearing from the sensor's axis).
     pub cone_half_angle: f64,
+    /// How a beam's rays make one reading (irrelevant for a single ray).
+    pub beam: Beam,
+}
+
+/// How the rays of one sensor's beam make its reading.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Beam {
+    /// The mean of the rays' values.
+    Mean,
+    /// The largest of the rays' values, each ray's range scaled by the lobe
+    /// `1 − (1 − edge_reach)·(θ / cone_half_angle)²` at bearing `θ` from the axis: the nearest
+    /// surface in the lobe, a surface at distance `d` on a ray of reach `k` reading as `d / k`.
+    Lobe {
+        /// The range at the beam's edge as a fraction of the range on its axis, in (0, 1].
+        edge_reach: f64,
+    },
 }
 
 impl DistanceSensorSpec {
     /// The paper's sensors: 4–80 cm, single rays, no noise.
-    pub const PAPER: Self = Self { min_range: 0.04, max_range: 0.80, noise_std: 0.0, rays: 1, cone_half_angle: 0.0 };
+    pub const PAPER: Self =
+        Self { min_range: 0.04, max_range: 0.80, noise_std: 0.0, rays: 1, cone_half_angle: 0.0, beam: Beam::Mean };
 
     /// The paper's range and response with each sensor a beam of 7 rays over ±10°.
     pub const CONE: Self = Self { rays: 7, cone_half_angle: 10.0 * std::f64::consts::PI / 180.0, ..Self::PAPER };
+
+    /// The paper's range and response with each sensor the nearest surface in a lobe of 9 rays
+    /// over ±30° whose reach falls to a fifth (16 cm) at the edge.
+    pub const LOBE: Self = Self {
+        rays: 9,
+        cone_half_angle: 30.0 * std::f64::consts::PI / 180.0,
+        beam: Beam::Lobe { edge_reach: 0.2 },
+        ..Self::PAPER
+    };
 
     /// The noise-free value (0..255) of one ray whose surface is `d` metres from the body surface
     /// (`None` = nothing within range).
@@ -65,7 +98,18 @@ impl DistanceSensorSpec {
         self.cone_half_angle * (2.0 * j as f64 / (self.rays - 1) as f64 - 1.0)
     }
 
-    /// The noise-free values (0..255) of the 8 sensors, each the mean over its rays.
+    /// Reach of ray `j` as a fraction of the range on the axis (1 unless the beam is a lobe).
+    pub fn ray_reach(&self, j: usize) -> f64 {
+        match self.beam {
+            Beam::Lobe { edge_reach } if self.rays > 1 && self.cone_half_angle > 0.0 => {
+                let relative = self.ray_offset(j) / self.cone_half_angle;
+                1.0 - (1.0 - edge_reach) * relative * relative
+            }
+            _ => 1.0,
+        }
+    }
+
+    /// The noise-free values (0..255) of the 8 sensors, each its beam's reading ([`Beam`]).
     pub fn values(&self, world: &World, pose: Pose, body_radius: f64) -> [f64; SENSOR_COUNT] {
         let rays = self.rays.max(1);
         let forward = Vec2::from_angle(pose.heading);
@@ -73,12 +117,15 @@ impl DistanceSensorSpec {
         for (i, v) in out.iter_mut().enumerate() {
             let axis = to_world(SENSOR_DIRECTIONS[i], forward);
             let origin = pose.position + axis * body_radius;
-            let sum: f64 = (0..rays)
-                .map(|j| {
-                    self.value(world.cast(origin, axis.rotated(self.ray_offset(j)), self.max_range).map(|h| h.distance))
-                })
-                .sum();
-            *v = sum / rays as f64;
+            let ray = |j| {
+                let reach = self.ray_reach(j);
+                let hit = world.cast(origin, axis.rotated(self.ray_offset(j)), self.max_range * reach);
+                self.value(hit.map(|h| h.distance / reach))
+            };
+            *v = match self.beam {
+                Beam::Mean => (0..rays).map(ray).sum::<f64>() / rays as f64,
+                Beam::Lobe { .. } => (0..rays).map(ray).fold(0.0, f64::max),
+            };
         }
         out
     }
@@ -293,6 +340,53 @@ mod tests {
         assert_eq!(s.value(Some(0.80)), 0.0);
         assert_eq!(s.value(None), 0.0);
         assert!((s.value(Some(0.42)) - 127.5).abs() < 1e-9);
+    }
+
+    /// A board seen end-on, 2 cm wide: its long side `y = 0.015` runs from 6 cm ahead of the front
+    /// sensor away from the robot, parallel to the heading.
+    fn board_tip_ahead(r: f64) -> World {
+        use crate::geometry::Segment;
+        World::new(vec![Segment { a: Vec2::new(r + 0.06, 0.015), b: Vec2::new(r + 0.5, 0.015) }], Vec::new())
+    }
+
+    #[test]
+    fn a_lobe_sees_a_thin_boards_tip_that_falls_between_the_single_rays() {
+        let r = 0.037;
+        let world = board_tip_ahead(r);
+        let pose = Pose { position: Vec2::ZERO, heading: 0.0 };
+        assert_eq!(DistanceSensorSpec::PAPER.values(&world, pose, r), [0.0; SENSOR_COUNT], "no ray sees it");
+        let lobe = DistanceSensorSpec::LOBE;
+        // The nearest hit is on the ray 7.5° to the left (j = 5 of 9), 1.5 cm / sin 7.5° away.
+        assert!((lobe.ray_offset(5) - 7.5f64.to_radians()).abs() < 1e-12);
+        let d = 0.015 / libm::sin(lobe.ray_offset(5));
+        let want = lobe.value(Some(d / lobe.ray_reach(5)));
+        let got = lobe.values(&world, pose, r);
+        assert!((got[0] - want).abs() < 1e-9, "{} against {want}", got[0]);
+        assert!(got[0] > 200.0, "the tip reads as near: {}", got[0]);
+    }
+
+    #[test]
+    fn a_lobes_reach_falls_to_its_edge_reach_off_the_axis() {
+        use crate::geometry::Segment;
+        let lobe = DistanceSensorSpec::LOBE;
+        let Beam::Lobe { edge_reach } = lobe.beam else { panic!("LOBE is a lobe") };
+        assert_eq!(lobe.ray_reach(4), 1.0);
+        assert!((lobe.ray_reach(0) - edge_reach).abs() < 1e-12 && (lobe.ray_reach(8) - edge_reach).abs() < 1e-12);
+        assert_eq!(lobe.ray_reach(2), lobe.ray_reach(6));
+        assert_eq!(DistanceSensorSpec::CONE.ray_reach(0), 1.0, "a mean beam has no lobe");
+        // A 1 mm mark across the beam's edge ray: seen within the edge's reach, and as if
+        // `1 / edge_reach` times as far; beyond that reach, not at all.
+        let r = 0.037;
+        let pose = Pose { position: Vec2::ZERO, heading: 0.0 };
+        let edge = Vec2::from_angle(lobe.ray_offset(8));
+        let mark = |d: f64| {
+            let c = Vec2::new(r, 0.0) + edge * d;
+            let across = Vec2::new(-edge.y, edge.x) * 0.0005;
+            World::new(vec![Segment { a: c - across, b: c + across }], Vec::new())
+        };
+        let near = lobe.values(&mark(0.1), pose, r)[0];
+        assert!((near - lobe.value(Some(0.1 / edge_reach))).abs() < 1e-6, "{near}");
+        assert_eq!(lobe.values(&mark(0.3), pose, r)[0], 0.0, "0.3 m is beyond the edge's reach");
     }
 
     #[test]

@@ -11,7 +11,7 @@ use rand_core::RngCore;
 
 use crate::arena::Arena;
 use crate::robot::{integrate, Pose, RobotSpec};
-use crate::sensors::{CameraRenderer, CameraSpec, DistanceSensorSpec, SENSOR_COUNT};
+use crate::sensors::{Beam, CameraRenderer, CameraSpec, DistanceSensorSpec, SENSOR_COUNT};
 use crate::supervisor::Supervisor;
 use crate::trace::{Collision, StepRecord, Trace};
 use crate::world::World;
@@ -66,6 +66,8 @@ pub enum ConfigError {
     SensorRange,
     /// The distance sensors have no rays.
     NoRays,
+    /// A lobe's `edge_reach` is not in (0, 1].
+    EdgeReach(f64),
     /// The camera's field of view is not below 180°.
     FieldOfView(f64),
     /// A wheel at full speed travels as far as the body radius in one control step, so the body
@@ -93,6 +95,7 @@ impl std::fmt::Display for ConfigError {
             Self::Negative { field, value } => write!(f, "`{field}` must be a finite number ≥ 0, found {value}"),
             Self::SensorRange => f.write_str("the distance sensors' `min_range` must be below `max_range`"),
             Self::NoRays => f.write_str("the distance sensors need at least one ray each"),
+            Self::EdgeReach(v) => write!(f, "a sensor lobe's `edge_reach` must lie in (0, 1], found {v}"),
             Self::FieldOfView(v) => write!(f, "the camera's `field_of_view` must be below π rad (180°), found {v}"),
             Self::TooFast { travel, body_radius } => write!(
                 f,
@@ -148,6 +151,11 @@ impl SimConfig {
         not_negative("cone_half_angle", s.cone_half_angle)?;
         if s.rays == 0 {
             return Err(ConfigError::NoRays);
+        }
+        if let Beam::Lobe { edge_reach } = s.beam {
+            if !(edge_reach > 0.0 && edge_reach <= 1.0) {
+                return Err(ConfigError::EdgeReach(edge_reach));
+            }
         }
         positive("field_of_view", self.camera.field_of_view)?;
         if self.camera.field_of_view >= std::f64::consts::PI {
@@ -385,6 +393,8 @@ mod tests {
         assert_eq!(SimConfig::default().validate(), Ok(()));
         let cone = SimConfig { sensors: DistanceSensorSpec::CONE, catch_distance: Some(0.1), ..SimConfig::default() };
         assert_eq!(cone.validate(), Ok(()));
+        let lobe = SimConfig { sensors: DistanceSensorSpec::LOBE, ..SimConfig::default() };
+        assert_eq!(lobe.validate(), Ok(()));
     }
 
     #[test]
@@ -405,6 +415,17 @@ mod tests {
             ),
             (SimConfig { sensors: DistanceSensorSpec { noise_std: -1.0, ..d.sensors }, ..d }, "`noise_std`"),
             (SimConfig { sensors: DistanceSensorSpec { rays: 0, ..d.sensors }, ..d }, "at least one ray"),
+            (
+                SimConfig { sensors: DistanceSensorSpec { beam: Beam::Lobe { edge_reach: 0.0 }, ..d.sensors }, ..d },
+                "(0, 1]",
+            ),
+            (
+                SimConfig {
+                    sensors: DistanceSensorSpec { beam: Beam::Lobe { edge_reach: f64::NAN }, ..d.sensors },
+                    ..d
+                },
+                "(0, 1]",
+            ),
             (SimConfig { camera: CameraSpec { field_of_view: 4.0, ..d.camera }, ..d }, "`field_of_view` must be below"),
         ];
         for (config, needle) in cases {

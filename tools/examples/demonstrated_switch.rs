@@ -33,7 +33,7 @@
 
 use modrc_core::teacher::RedSwitchParams;
 use modrc_core::ModuleKind;
-use modrc_sim::{builtin, Arena};
+use modrc_sim::{builtin, Arena, SimConfig};
 use modrc_tools::experiments::closed_loop::{teacher_switch, vector_teachers, Agent, Stop};
 use modrc_tools::experiments::evaluate::{sweep, sweep_map, ReachSummary};
 use modrc_tools::experiments::pipeline::{
@@ -163,8 +163,11 @@ fn main() {
     let demos = record_demonstrations(&sizes, seed, &quiet).expect("recordable demonstrations");
     let (default_oa, gs) = train_first_layer(&demos, &sizes, Scheme::NormalF32, seed, &quiet).expect("trainable");
     let exploring = |teacher| {
-        let data = record_exploring_oa(teacher, &sizes, seed, &quiet).expect("recordable demonstration");
-        train_exploring_oa(teacher, &data, &sizes, Scheme::NormalF32, seed, &quiet).expect("trainable").esn
+        let data = record_exploring_oa(teacher, &sizes, &SimConfig::default(), seed, &quiet)
+            .expect("recordable demonstration");
+        train_exploring_oa(teacher, &data, &sizes, &SimConfig::default(), Scheme::NormalF32, seed, &quiet)
+            .expect("trainable")
+            .esn
     };
     let wall_follower = exploring(OaTeacher::WallFollower);
     let switch = |search_share| RedSwitchParams { search_share, ..RedSwitchParams::DEFAULT };

@@ -9,24 +9,28 @@
 //! about 1–2 cm of it no ray of the octagon sees the tip (the forward ray passes beside it and reads
 //! the far wall), so every teacher touches it. `docs/oa-teacher.md` discusses the numbers.
 //!
+//! With `lobe` (or `cone`) as the second argument the same runs use those sensors instead of the
+//! paper's single rays, for the demonstration, the DAgger rounds and the test runs alike.
+//!
 //! ```text
-//! cargo run --release -p modrc-tools --example oa_collisions [-- SEEDS]
+//! cargo run --release -p modrc-tools --example oa_collisions [-- SEEDS [single-ray|cone|lobe]]
 //! ```
-//! (default: pipeline seeds 1–6; about 30 s on two cores).
+//! (default: pipeline seeds 1–6 with single rays; about 30 s on two cores).
 
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
 
+use clap::ValueEnum;
 use modrc_sim::geometry::Vec2;
 use modrc_sim::{builtin, Pose};
 use modrc_tools::experiments::closed_loop::{teacher_oa, Perturbation, Stop};
-use modrc_tools::experiments::evaluate::run_seeded;
+use modrc_tools::experiments::evaluate::run_seeded_with;
 use modrc_tools::experiments::metrics::collisions_by_solid;
 use modrc_tools::experiments::pipeline::{
     module_agent, record_exploring_oa, train_exploring_oa, Sizes, EXPLORING_OA_TEACHER,
 };
 use modrc_tools::progress::Progress;
-use modrc_tools::record::OaTeacher;
+use modrc_tools::record::{OaTeacher, SensorModel};
 use modrc_tools::train::Scheme;
 use rayon::prelude::*;
 
@@ -37,33 +41,45 @@ const STEPS: usize = 4000;
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let seeds: u64 = match args.iter().map(|s| s.parse::<u64>()).collect::<Result<Vec<_>, _>>().as_deref() {
-        Ok([]) => 6,
-        Ok([n]) if *n > 0 => *n,
-        _ => {
-            eprintln!("usage: oa_collisions [SEEDS] (a positive integer; default 6)");
-            std::process::exit(2);
-        }
+    let usage = || -> ! {
+        eprintln!(
+            "usage: oa_collisions [SEEDS [single-ray|cone|lobe]] (SEEDS a positive integer; default 6 single-ray)"
+        );
+        std::process::exit(2);
     };
+    let seeds: u64 = match args.first().map(|s| s.parse::<u64>()) {
+        None => 6,
+        Some(Ok(n)) if n > 0 => n,
+        _ => usage(),
+    };
+    let sensors = match args.get(1).map(|s| SensorModel::from_str(s, false)) {
+        None => SensorModel::SingleRay,
+        Some(Ok(m)) if args.len() == 2 => m,
+        _ => usage(),
+    };
+    let sim = sensors.sim();
     let room = builtin::arena("oa-test").expect("built-in");
     let per_seed: Vec<BTreeMap<String, usize>> = (1..=seeds)
         .into_par_iter()
         .map(|seed| {
             let p = Progress::hidden();
-            let data = record_exploring_oa(EXPLORING_OA_TEACHER, &Sizes::PAPER, seed, &p).expect("recorded");
-            let oa = train_exploring_oa(EXPLORING_OA_TEACHER, &data, &Sizes::PAPER, Scheme::NormalF32, seed, &p)
+            let data = record_exploring_oa(EXPLORING_OA_TEACHER, &Sizes::PAPER, &sim, seed, &p).expect("recorded");
+            let oa = train_exploring_oa(EXPLORING_OA_TEACHER, &data, &Sizes::PAPER, &sim, Scheme::NormalF32, seed, &p)
                 .expect("trained");
             let agent = module_agent(&oa.esn).expect("an OA module");
             let runs: Vec<_> = (0..RUNS)
                 .map(|start| {
                     let spread = if start == 0 { Perturbation::NONE } else { FIG5A_STARTS };
-                    run_seeded(&room, &agent, start, &spread, Stop::steps(STEPS)).expect("finite senses")
+                    run_seeded_with(&sim, &room, &agent, start, &spread, Stop::steps(STEPS)).expect("finite senses")
                 })
                 .collect();
             collisions_by_solid(&room, &runs)
         })
         .collect();
-    println!("Exploring OA module (300 neurons), {RUNS} runs of {STEPS} steps in oa-test per pipeline seed:\n");
+    println!(
+        "Exploring OA module (300 neurons), {RUNS} runs of {STEPS} steps in oa-test per pipeline seed, {} sensors:\n",
+        sensors.to_possible_value().expect("no skipped values").get_name()
+    );
     println!("| pipeline seed | collisions | by obstacle |");
     println!("|---|---|---|");
     for (seed, by) in (1..).zip(&per_seed) {
@@ -84,7 +100,7 @@ fn main() {
             .map(|o| {
                 let mut arena = room.clone();
                 arena.start = Pose { position: Vec2::new(tip + 0.15, -o / 100.0), heading: PI };
-                let run = run_seeded(&arena, &teacher_oa(teacher), 0, &Perturbation::NONE, Stop::steps(400))
+                let run = run_seeded_with(&sim, &arena, &teacher_oa(teacher), 0, &Perturbation::NONE, Stop::steps(400))
                     .expect("finite senses");
                 run.trace.collisions().count().to_string()
             })

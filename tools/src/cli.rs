@@ -16,7 +16,7 @@ use crate::dyn_esn::DynEsn;
 use crate::error::ToolError;
 use crate::predict::{check_first_layer, predict, validation_fraction, write_prediction, Feedback, FirstLayerModules};
 use crate::progress::Progress;
-use crate::record::{ActionNoise, OaTeacher, RecordOptions};
+use crate::record::{ActionNoise, OaTeacher, RecordOptions, SensorModel};
 use crate::scm::{train_scm, Construction, Fill, FirstLayer, ScmData, ScmOptions, SpeedSource};
 use crate::train::{log_grid, split_point, train_module, ReservoirOverrides, Scheme, TrainOptions, TrainReport};
 
@@ -109,6 +109,9 @@ pub struct RecordArgs {
     /// (default 0.1; `record scm` only).
     #[arg(long)]
     pub search_share: Option<f32>,
+    /// The distance sensors' model.
+    #[arg(long, value_enum, default_value_t = SensorModel::SingleRay)]
+    pub sensors: SensorModel,
 }
 
 /// `modrc train …`.
@@ -250,6 +253,9 @@ pub struct DaggerArgs {
     /// Probability that a step executes the teacher's command instead of the module's (β).
     #[arg(long, default_value_t = TEACHER_SHARE, requires = "dagger")]
     pub dagger_share: f64,
+    /// The distance sensors' model of the module's runs (that of `record --sensors`).
+    #[arg(long, value_enum, default_value_t = SensorModel::SingleRay, requires = "dagger")]
+    pub sensors: SensorModel,
 }
 
 /// `modrc train scm`.
@@ -477,7 +483,7 @@ fn record(args: &RecordArgs, progress: &Progress) -> Result<(), ToolError> {
         oa_teacher: args.teacher.unwrap_or_default(),
         switch,
         action_noise: ActionNoise { std_steps_s: args.action_noise, correlation_s: args.action_noise_time },
-        ..RecordOptions::default()
+        sim: args.sensors.sim(),
     };
     let data = crate::record::record_with(args.behaviour.module(), arena, args.steps, args.seed, &options, progress)?;
     let out = default_path(&args.out, &format!("{}.csv", args.behaviour.module()));
@@ -529,7 +535,7 @@ fn train_single(kind: ModuleKind, args: &ModuleArgs, progress: &Progress) -> Res
             teacher,
             switch: RedSwitchParams::DEFAULT,
             teacher_share: args.dagger.dagger_share,
-            sim: modrc_sim::SimConfig::default(),
+            sim: args.dagger.sensors.sim(),
             seed: args.reservoir.seed,
         };
         train_with_dagger(&data, &args.reservoir.overrides(), &options, &dagger, progress)?.0
@@ -628,7 +634,7 @@ fn train_switch(args: &ScmArgs, progress: &Progress) -> Result<(), ToolError> {
                 teacher,
                 switch,
                 teacher_share: args.dagger.dagger_share,
-                sim: modrc_sim::SimConfig::default(),
+                sim: args.dagger.sensors.sim(),
                 seed: args.reservoir.seed,
             };
             let overrides = args.reservoir.overrides();

@@ -21,6 +21,7 @@ use modrc_core::teacher::{
     AnyAvoidance, BraitenbergAvoidance, RedSeeker, RedSwitch, RedSwitchParams, SmoothAvoidance, WallFollower,
 };
 use modrc_core::{Controller, ModuleKind, WheelSpeeds};
+use modrc_sim::sensors::DistanceSensorSpec;
 use modrc_sim::trace::{EventKind, StepRecord};
 use modrc_sim::{builtin, Arena, SimConfig, Simulation};
 
@@ -91,6 +92,35 @@ pub enum OaTeacher {
     Smooth,
     /// `WallFollower`: memoryless, reacts late and follows walls on its left.
     WallFollower,
+}
+
+/// The distance sensors' model (`modrc_sim::sensors`); the `--sensors` value of `record`, `train`
+/// (its DAgger runs) and `run`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum SensorModel {
+    /// The paper's eight single rays (the default; a thin board's tip can fall between them).
+    #[default]
+    SingleRay,
+    /// Each sensor the mean of 7 rays over ±10° (`DistanceSensorSpec::CONE`).
+    Cone,
+    /// Each sensor the nearest surface in a lobe of 9 rays over ±30° (`DistanceSensorSpec::LOBE`).
+    Lobe,
+}
+
+impl SensorModel {
+    /// The sensors' specification.
+    pub fn spec(self) -> DistanceSensorSpec {
+        match self {
+            Self::SingleRay => DistanceSensorSpec::PAPER,
+            Self::Cone => DistanceSensorSpec::CONE,
+            Self::Lobe => DistanceSensorSpec::LOBE,
+        }
+    }
+
+    /// The default simulator with these sensors.
+    pub fn sim(self) -> SimConfig {
+        SimConfig { sensors: self.spec(), ..SimConfig::default() }
+    }
 }
 
 impl OaTeacher {

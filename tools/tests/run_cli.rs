@@ -126,10 +126,59 @@ fn the_switch_teacher_wanders_then_catches_in_the_red_period() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("--search-share goes with --controller teacher-switch"));
 }
 
+/// An arena with one 2 cm board seen end-on, its tip 15 cm ahead of the robot and
+/// `offset_m` off the robot's axis.
+fn board_tip_arena(offset_m: f64) -> String {
+    format!(
+        "name = \"board-tip\"\n\
+         [robot]\nposition = [0.025, {}]\nheading = 3.14159\n\
+         [border]\nmin = [-0.8, -0.5]\nmax = [0.8, 0.5]\n\
+         [[obstacle]]\nname = \"board\"\ncenter = [-0.3, 0.0]\nsize = [0.35, 0.02]\n",
+        -offset_m
+    )
+}
+
+/// A thin board's tip 1–2 cm off the robot's axis falls between the paper's single rays, so the
+/// teachers touch it; the lobe sensors see it and the same teachers turn away in time.
+#[test]
+fn lobe_sensors_see_a_boards_tip_that_single_rays_miss() {
+    let dir = tempfile::tempdir().unwrap();
+    for offset in [0.011, 0.016] {
+        let arena = dir.path().join(format!("tip-{offset}.toml"));
+        std::fs::write(&arena, board_tip_arena(offset)).unwrap();
+        for teacher in ["braitenberg", "wall-follower"] {
+            for (sensors, touches) in [("single-ray", true), ("lobe", false)] {
+                let out = dir.path().join(format!("{offset}-{teacher}-{sensors}"));
+                let o = modrc(&[
+                    "-q",
+                    "run",
+                    "--arena",
+                    arena.to_str().unwrap(),
+                    "--teacher",
+                    teacher,
+                    "--steps",
+                    "400",
+                    "--sensors",
+                    sensors,
+                    "--out",
+                    out.to_str().unwrap(),
+                ]);
+                assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+                let m: serde_json::Value =
+                    serde_json::from_slice(&std::fs::read(out.join("metrics.json")).unwrap()).unwrap();
+                let collisions = m["collisions"].as_u64().unwrap();
+                assert_eq!(collisions > 0, touches, "{teacher} with {sensors} sensors, offset {offset} m: {m}");
+            }
+        }
+    }
+}
+
 #[test]
 fn run_rejects_bad_input_with_specific_errors() {
-    let cases: [(&[&str], &str); 9] = [
+    let cases: [(&[&str], &str); 11] = [
         (&["run", "--controller", "teacher-gs", "--teacher", "smooth"], "--teacher goes with"),
+        (&["run", "--sensors", "sonar"], "single-ray, cone, lobe"),
+        (&["train", "oa", "--data", "oa.csv", "--sensors", "lobe"], "--dagger"),
         (&["run", "--controller", "teacher-oa", "--blob", "oa.blob"], "--blob goes with --controller module"),
         (&["run", "--controller", "module", "--blob", "oa.blob", "--scm-blob", "s.blob"], "--scm-blob goes with"),
         (&["run", "--controller", "teacher-oa", "--oa-blob", "gs.blob"], "--oa-blob goes with --controller hierarchy"),

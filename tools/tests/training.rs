@@ -3,6 +3,7 @@
 //! the S&CM's degenerate fit is detected.
 
 use modrc_core::ModuleKind;
+use modrc_sim::SimConfig;
 use modrc_tools::experiments::pipeline::{
     record_demonstrations, train_exploring_oa, train_first_layer, train_scm_variant, ScmVariant, Sizes,
     EXPLORING_OA_TEACHER,
@@ -95,8 +96,16 @@ fn training_gives_the_same_bits_on_every_platform() {
     let (sizes, seed, p) = (Sizes::QUICK, 1, Progress::hidden());
     let demos = record_demonstrations(&sizes, seed, &p).unwrap();
     let (paper_oa, gs) = train_first_layer(&demos, &sizes, Scheme::NormalF32, seed, &p).unwrap();
-    let exploring_oa =
-        train_exploring_oa(EXPLORING_OA_TEACHER, &demos.exploring.oa, &sizes, Scheme::NormalF32, seed, &p).unwrap();
+    let exploring_oa = train_exploring_oa(
+        EXPLORING_OA_TEACHER,
+        &demos.exploring.oa,
+        &sizes,
+        &SimConfig::default(),
+        Scheme::NormalF32,
+        seed,
+        &p,
+    )
+    .unwrap();
     let scm =
         train_scm_variant(&demos, &paper_oa.esn, &gs.esn, &ScmVariant::paper(sizes.scm_neurons), seed, &p).unwrap();
     let got = [

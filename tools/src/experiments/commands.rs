@@ -9,7 +9,7 @@ use modrc_core::ModuleKind;
 
 use super::ablation::Ablation;
 use super::closed_loop::{teacher_gs, teacher_oa, teacher_switch, vector_teachers, Perturbation, Stop};
-use super::evaluate::run_seeded;
+use super::evaluate::run_seeded_with;
 use super::figures::{arena_scene, behaviour_trajectories, collision_points, fig9_series, trajectory};
 use super::metrics::{trace_csv, RunMetrics};
 use super::pipeline::{hierarchy_agent, module_agent, vector_modules_agent};
@@ -18,7 +18,7 @@ use crate::cli::{load_blob, switch_params};
 use crate::error::ToolError;
 use crate::plot::Shade;
 use crate::progress::Progress;
-use crate::record::OaTeacher;
+use crate::record::{OaTeacher, SensorModel};
 
 /// Which controller drives the robot in `modrc run`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -79,6 +79,9 @@ pub struct RunArgs {
     /// Vary the start pose (±5 cm, ±0.25 rad) and add sensor noise (σ = 2) by seed, as Table I.
     #[arg(long)]
     pub perturb: bool,
+    /// The distance sensors' model (a learned module's blob should come from data recorded with it).
+    #[arg(long, value_enum, default_value_t = SensorModel::SingleRay)]
+    pub sensors: SensorModel,
     /// Output directory for metrics.json (and trace.csv, plot.png/svg on request).
     #[arg(long, short)]
     pub out: Option<PathBuf>,
@@ -185,7 +188,7 @@ pub fn run_command(args: &RunArgs, progress: &Progress) -> Result<(), ToolError>
     }
     let perturbation = if args.perturb { super::reproduce::PERTURBATION } else { Perturbation::NONE };
     let stop = Stop { max_steps: args.steps, after_catches: args.stop_after_catches };
-    let episode = run_seeded(&arena, &agent, args.seed, &perturbation, stop)?;
+    let episode = run_seeded_with(&args.sensors.sim(), &arena, &agent, args.seed, &perturbation, stop)?;
     let metrics = RunMetrics::of(&episode, agent.name());
     if !progress.is_quiet() {
         println!("{}", metrics.describe());

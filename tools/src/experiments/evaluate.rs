@@ -15,7 +15,7 @@ use super::stats::{PairedTimes, SuccessRate, Summary};
 use crate::error::ToolError;
 use crate::progress::Progress;
 
-/// Runs `agent` once with `seed`'s perturbation.
+/// Runs `agent` once with `seed`'s perturbation, in the default simulator ([`SimConfig::default`]).
 pub fn run_seeded(
     arena: &Arena,
     agent: &Agent,
@@ -23,8 +23,21 @@ pub fn run_seeded(
     perturbation: &Perturbation,
     stop: Stop,
 ) -> Result<Episode, ToolError> {
+    run_seeded_with(&SimConfig::default(), arena, agent, seed, perturbation, stop)
+}
+
+/// Runs `agent` once with `seed`'s perturbation in the simulator `sim` (its sensor noise replaced
+/// by the perturbation's).
+pub fn run_seeded_with(
+    sim: &SimConfig,
+    arena: &Arena,
+    agent: &Agent,
+    seed: u64,
+    perturbation: &Perturbation,
+    stop: Stop,
+) -> Result<Episode, ToolError> {
     let arena = perturbed_start(arena, seed, perturbation);
-    let mut config = SimConfig::default();
+    let mut config = *sim;
     config.sensors.noise_std = perturbation.sensor_noise;
     let mut agent = agent.clone();
     run_episode(&arena, config, seed, &mut agent, stop)

@@ -5,6 +5,7 @@
 
 use modrc_core::teacher::RedSwitchParams;
 use modrc_core::ModuleKind;
+use modrc_sim::SimConfig;
 use serde::Serialize;
 
 use crate::dataset::Dataset;
@@ -121,22 +122,28 @@ pub fn record_demonstrations(sizes: &Sizes, seed: u64, progress: &Progress) -> R
     };
     let paper = OaDemonstrations { oa, switch: switch(OaRecipe::Paper.teacher())? };
     let exploring = OaDemonstrations {
-        oa: record_exploring_oa(EXPLORING_OA_TEACHER, sizes, seed, progress)?,
+        oa: record_exploring_oa(EXPLORING_OA_TEACHER, sizes, &SimConfig::default(), seed, progress)?,
         switch: switch(EXPLORING_OA_TEACHER)?,
     };
     Ok(Demonstrations { paper, exploring, gs })
 }
 
 /// The exploring OA recipe's demonstration: `teacher` in `oa-train` with
-/// [`ActionNoise::RECOVERY`], labelled with the teacher's own commands.
+/// [`ActionNoise::RECOVERY`], labelled with the teacher's own commands, simulated with `sim`
+/// (`reproduce`: [`SimConfig::default`]).
 pub fn record_exploring_oa(
     teacher: OaTeacher,
     sizes: &Sizes,
+    sim: &SimConfig,
     seed: u64,
     progress: &Progress,
 ) -> Result<Dataset, ToolError> {
-    let options =
-        RecordOptions { oa_teacher: teacher, action_noise: ActionNoise::RECOVERY, ..RecordOptions::default() };
+    let options = RecordOptions {
+        oa_teacher: teacher,
+        action_noise: ActionNoise::RECOVERY,
+        sim: *sim,
+        ..RecordOptions::default()
+    };
     crate::record::record_with(ModuleKind::ObstacleAvoidance, "oa-train", sizes.oa_rows, seed, &options, progress)
 }
 
@@ -156,16 +163,16 @@ pub const EXPLORING_RECIPE_SEEDS_FROM: u64 = 1_000_000;
 /// trained with a bias of [`EXPLORING_OA_BIAS`] on half the neurons and noise
 /// [`EXPLORING_OA_FEEDBACK_NOISE`] on `y_prev`, then [`EXPLORING_OA_DAGGER_ROUNDS`] rounds of
 /// DAgger in `oa-train` ([`crate::dagger`]), each as long as the demonstration, half of the steps
-/// driven by the teacher.
+/// driven by the teacher, simulated with `sim` (as the demonstration was).
 pub fn train_exploring_oa(
     teacher: OaTeacher,
     data: &Dataset,
     sizes: &Sizes,
+    sim: &SimConfig,
     scheme: Scheme,
     seed: u64,
     progress: &Progress,
 ) -> Result<TrainedModule, ToolError> {
-    let sim = RecordOptions::default().sim;
     let over = ReservoirOverrides {
         neurons: Some(sizes.oa_neurons),
         bias: Some(EXPLORING_OA_BIAS),
@@ -182,7 +189,7 @@ pub fn train_exploring_oa(
         teacher,
         switch: modrc_core::teacher::RedSwitchParams::DEFAULT,
         teacher_share: TEACHER_SHARE,
-        sim,
+        sim: *sim,
         seed,
     };
     let (trained, _) = train_with_dagger(data, &over, &fit, &dagger, progress)?;
@@ -467,7 +474,17 @@ impl Modules {
         seed: u64,
         progress: &Progress,
     ) -> Result<Self, ToolError> {
-        let exploring = || train_exploring_oa(EXPLORING_OA_TEACHER, &demos.exploring.oa, sizes, scheme, seed, progress);
+        let exploring = || {
+            train_exploring_oa(
+                EXPLORING_OA_TEACHER,
+                &demos.exploring.oa,
+                sizes,
+                &SimConfig::default(),
+                scheme,
+                seed,
+                progress,
+            )
+        };
         let paper_and_gs = || train_first_layer(demos, sizes, scheme, seed, progress);
         let (exploring_oa, paper_and_gs) = rayon::join(exploring, paper_and_gs);
         let (paper_oa, gs) = paper_and_gs?;

@@ -36,7 +36,7 @@ use std::time::Instant;
 use modrc_core::teacher::RedSwitchParams;
 use modrc_sim::geometry::{wrap_angle, Vec2};
 use modrc_sim::world::Shape;
-use modrc_sim::{builtin, Pose};
+use modrc_sim::{builtin, Pose, SimConfig};
 use serde::Serialize;
 
 use super::ablation::{
@@ -610,6 +610,7 @@ impl Reproduction<'_> {
             EXPLORING_OA_TEACHER,
             &demos.exploring.oa,
             &sizes,
+            &SimConfig::default(),
             Scheme::NormalF32,
             seed,
             self.progress,
@@ -622,8 +623,9 @@ impl Reproduction<'_> {
         let bar = self.progress.bar(FIG5A_RECIPE_SEEDS as u64, "Fig. 5a, exploring recipe over more seeds");
         let fig5a_exploring_over_seeds = map_ordered(&exploring_recipe_seeds(seed, FIG5A_RECIPE_SEEDS), &bar, |&s| {
             let quiet = Progress::hidden();
-            let data = record_exploring_oa(EXPLORING_OA_TEACHER, &sizes, s, &quiet)?;
-            let module = train_exploring_oa(EXPLORING_OA_TEACHER, &data, &sizes, Scheme::NormalF32, s, &quiet)?;
+            let sim = SimConfig::default();
+            let data = record_exploring_oa(EXPLORING_OA_TEACHER, &sizes, &sim, s, &quiet)?;
+            let module = train_exploring_oa(EXPLORING_OA_TEACHER, &data, &sizes, &sim, Scheme::NormalF32, s, &quiet)?;
             Ok(RecipeSeedFig5a::of(s, &fig5a_runs(&module.esn)?))
         })
         .into_iter()
