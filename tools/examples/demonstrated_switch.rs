@@ -84,13 +84,21 @@ fn score(agent: &Agent) -> Score {
     let red = arena("hierarchy");
     let period = red_period(&red).expect("a red period");
     let hidden = quiet.bar(0, "");
-    let phases = sweep_map(&red, agent, &seeds, &PERTURBATION, Stop::steps(RED_PERIOD_STEPS), &hidden, |e| {
-        PhaseMetrics::of(e, period)
-    })
+    let phases = sweep_map(
+        &SimConfig::default(),
+        &red,
+        agent,
+        &seeds,
+        &PERTURBATION,
+        Stop::steps(RED_PERIOD_STEPS),
+        &hidden,
+        |e| PhaseMetrics::of(e, period),
+    )
     .expect("finite senses");
     // Each experiment's summary and its collisions.
     let reach = |name, stop: Stop| {
-        let runs = sweep(&arena(name), agent, &seeds, &PERTURBATION, stop, &quiet, "").expect("finite senses");
+        let runs = sweep(&SimConfig::default(), &arena(name), agent, &seeds, &PERTURBATION, stop, &quiet, "")
+            .expect("finite senses");
         (ReachSummary::of(&runs, stop), runs.iter().map(|r| r.collisions).sum::<usize>())
     };
     let to_first_catch = Stop::first_catch(REACH_STEPS);
@@ -160,7 +168,7 @@ fn main() {
     }
     let sizes = if paper { Sizes::PAPER } else { Sizes::QUICK };
     let quiet = Progress::hidden();
-    let demos = record_demonstrations(&sizes, seed, &quiet).expect("recordable demonstrations");
+    let demos = record_demonstrations(&sizes, &SimConfig::default(), seed, &quiet).expect("recordable demonstrations");
     let (default_oa, gs) = train_first_layer(&demos, &sizes, Scheme::NormalF32, seed, &quiet).expect("trainable");
     let exploring = |teacher| {
         let data = record_exploring_oa(teacher, &sizes, &SimConfig::default(), seed, &quiet)

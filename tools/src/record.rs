@@ -96,7 +96,8 @@ pub enum OaTeacher {
 
 /// The distance sensors' model (`modrc_sim::sensors`); the `--sensors` value of `record`, `train`
 /// (its DAgger runs) and `run`.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum SensorModel {
     /// The paper's eight single rays (the default; a thin board's tip can fall between them).
     #[default]

@@ -7,6 +7,7 @@
 //! configuration and seeded rooms and scores its [`AblationRow`]; [`finalists`] and
 //! [`keep_first_best`] rank them, [`best_row`] names the one that ships.
 
+use modrc_sim::SimConfig;
 use serde::Serialize;
 
 use super::closed_loop::Stop;
@@ -261,6 +262,7 @@ fn score(row: &AblationRow) -> f64 {
 /// Evaluates one trained variant on `seed_list`: its ablation row, and its runs in the rooms
 /// `room-<seed>` of `seed_list` (the row keeps only their summary).
 pub fn evaluate_variant(
+    sim: &SimConfig,
     variant: &ScmVariant,
     scm: &TrainedScm,
     layer: FirstLayer<'_>,
@@ -272,12 +274,13 @@ pub fn evaluate_variant(
     let red = resolve_arena("hierarchy")?;
     let period = red_period(&red).unwrap_or((0, u64::MAX));
     let bar = progress.bar(seed_list.len() as u64, &format!("ablation {}: red period", variant.name));
-    let phases = sweep_map(&red, &agent, seed_list, &PERTURBATION, Stop::steps(scale.red_period_steps), &bar, |e| {
-        (PhaseMetrics::of(e, period), RunMetrics::of(e, "hierarchy"))
-    })?;
+    let phases =
+        sweep_map(sim, &red, &agent, seed_list, &PERTURBATION, Stop::steps(scale.red_period_steps), &bar, |e| {
+            (PhaseMetrics::of(e, period), RunMetrics::of(e, "hierarchy"))
+        })?;
     let reach = |name: &str, stop: Stop| -> Result<(Vec<RunMetrics>, ReachSummary), ToolError> {
         let label = format!("ablation {}: {name}", variant.name);
-        let runs = sweep(&resolve_arena(name)?, &agent, seed_list, &PERTURBATION, stop, progress, &label)?;
+        let runs = sweep(sim, &resolve_arena(name)?, &agent, seed_list, &PERTURBATION, stop, progress, &label)?;
         let summary = ReachSummary::of(&runs, stop);
         Ok((runs, summary))
     };
@@ -287,7 +290,7 @@ pub fn evaluate_variant(
     // The rooms run as long as the reported ones (step 9), so that the two sets compare.
     let room_label = format!("ablation {}: rooms", variant.name);
     let room_runs =
-        sweep_rooms(seed_list, &agent, PERTURBATION.sensor_noise, scale.reach_stop(), progress, &room_label)?;
+        sweep_rooms(sim, seed_list, &agent, PERTURBATION.sensor_noise, scale.reach_stop(), progress, &room_label)?;
     let rooms = ReachSummary::of(&room_runs, scale.reach_stop());
     let all: Vec<&RunMetrics> = phases.iter().map(|(_, r)| r).chain(&s1_runs).chain(&s2_runs).collect();
     let mut row = AblationRow {

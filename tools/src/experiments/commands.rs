@@ -111,6 +111,9 @@ pub struct ReproduceArgs {
     /// Ablation list (default: full at the paper's sizes, short with --quick)
     #[arg(long, value_enum)]
     pub ablation: Option<Ablation>,
+    /// The distance sensors of every recording and run (the paper's: single-ray).
+    #[arg(long, value_enum, default_value_t = SensorModel::SingleRay)]
+    pub sensors: SensorModel,
 }
 
 fn need(path: &Option<PathBuf>, flag: &str, controller: &str) -> Result<PathBuf, ToolError> {
@@ -220,8 +223,14 @@ pub fn run_command(args: &RunArgs, progress: &Progress) -> Result<(), ToolError>
 /// Runs `modrc reproduce`.
 pub fn reproduce_command(args: &ReproduceArgs, progress: &Progress) -> Result<(), ToolError> {
     let ablation = args.ablation.unwrap_or(if args.quick { Ablation::Short } else { Ablation::Full });
-    let options =
-        ReproduceOptions { quick: args.quick, out: args.out.clone(), seeds: args.seeds, seed: args.seed, ablation };
+    let options = ReproduceOptions {
+        quick: args.quick,
+        out: args.out.clone(),
+        seeds: args.seeds,
+        seed: args.seed,
+        ablation,
+        sensors: args.sensors,
+    };
     let results = reproduce(&options, progress)?;
     if !progress.is_quiet() {
         let t = &results.table1;

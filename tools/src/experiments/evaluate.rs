@@ -43,8 +43,11 @@ pub fn run_seeded_with(
     run_episode(&arena, config, seed, &mut agent, stop)
 }
 
-/// Runs `agent` for every seed in `seeds` on both cores; metrics in seed order.
+/// Runs `agent` for every seed in `seeds` in the simulator `sim`, on both cores; metrics in seed
+/// order.
+#[allow(clippy::too_many_arguments)] // what runs, where, how often and how it is shown: all independent
 pub fn sweep(
+    sim: &SimConfig,
     arena: &Arena,
     agent: &Agent,
     seeds: &[u64],
@@ -55,12 +58,14 @@ pub fn sweep(
 ) -> Result<Vec<RunMetrics>, ToolError> {
     let name = agent.name();
     let bar = progress.bar(seeds.len() as u64, label);
-    sweep_map(arena, agent, seeds, perturbation, stop, &bar, |e| RunMetrics::of(e, name))
+    sweep_map(sim, arena, agent, seeds, perturbation, stop, &bar, |e| RunMetrics::of(e, name))
 }
 
-/// Runs `agent` for every seed and maps each episode with `measure`, on both cores, in seed order,
-/// advancing `bar` once per run.
+/// Runs `agent` for every seed in the simulator `sim` and maps each episode with `measure`, on
+/// both cores, in seed order, advancing `bar` once per run.
+#[allow(clippy::too_many_arguments)] // as `sweep`, with the bar and the measure instead of a label
 pub fn sweep_map<T, F>(
+    sim: &SimConfig,
     arena: &Arena,
     agent: &Agent,
     seeds: &[u64],
@@ -73,17 +78,18 @@ where
     T: Send,
     F: Fn(&Episode) -> T + Sync + Send,
 {
-    map_ordered(seeds, bar, |&seed| run_seeded(arena, agent, seed, perturbation, stop).map(|e| measure(&e)))
+    map_ordered(seeds, bar, |&seed| run_seeded_with(sim, arena, agent, seed, perturbation, stop).map(|e| measure(&e)))
         .into_iter()
         .collect()
 }
 
-/// Runs `agent` once in each seeded random room `room-<seed>` of `rooms` ([`modrc_sim::rooms`]),
-/// on both cores; metrics in room order.
+/// Runs `agent` once in each seeded random room `room-<seed>` of `rooms` ([`modrc_sim::rooms`])
+/// in the simulator `sim`, on both cores; metrics in room order.
 ///
 /// The room is the variation, so the start pose is the room's own; the run's seed (the room's)
 /// draws the distance sensors' noise σ = `sensor_noise` and seeds the simulator.
 pub fn sweep_rooms(
+    sim: &SimConfig,
     rooms: &[u64],
     agent: &Agent,
     sensor_noise: f64,
@@ -94,7 +100,7 @@ pub fn sweep_rooms(
     let noise_only = Perturbation { sensor_noise, ..Perturbation::NONE };
     let bar = progress.bar(rooms.len() as u64, label);
     map_ordered(rooms, &bar, |&seed| {
-        run_seeded(&crate::record::room(seed)?, agent, seed, &noise_only, stop)
+        run_seeded_with(sim, &crate::record::room(seed)?, agent, seed, &noise_only, stop)
             .map(|e| RunMetrics::of(&e, agent.name()))
     })
     .into_iter()
@@ -176,7 +182,8 @@ mod tests {
         let arena = modrc_sim::builtin::arena("scenario1").expect("a built-in arena");
         let agent = vector_teachers(OaTeacher::default());
         let runs = |seeds: &[u64]| {
-            sweep(&arena, &agent, seeds, &Perturbation::NONE, Stop::steps(5), &Progress::hidden(), "pairing")
+            let sim = SimConfig::default();
+            sweep(&sim, &arena, &agent, seeds, &Perturbation::NONE, Stop::steps(5), &Progress::hidden(), "pairing")
                 .expect("five steps run")
         };
         let (a, other) = (runs(&[0, 1]), runs(&[0, 2]));

@@ -99,6 +99,8 @@ pub struct Demonstrations {
     pub exploring: OaDemonstrations,
     /// GS teacher in `gs-train`.
     pub gs: Dataset,
+    /// The simulator they were recorded in, which their DAgger rounds run in too.
+    pub sim: SimConfig,
 }
 
 impl Demonstrations {
@@ -112,20 +114,27 @@ impl Demonstrations {
 }
 
 /// Records the teachers in their training arenas (§IV, Fig. 4; `scm-train` is ours), for both
-/// OA recipes.
-pub fn record_demonstrations(sizes: &Sizes, seed: u64, progress: &Progress) -> Result<Demonstrations, ToolError> {
-    let oa = crate::record::record(ModuleKind::ObstacleAvoidance, "oa-train", sizes.oa_rows, seed, progress)?;
-    let gs = crate::record::record(ModuleKind::GoalSeeking, "gs-train", sizes.gs_rows, seed, progress)?;
+/// OA recipes, in the simulator `sim` (`reproduce`: [`SimConfig::default`] unless `--sensors`).
+pub fn record_demonstrations(
+    sizes: &Sizes,
+    sim: &SimConfig,
+    seed: u64,
+    progress: &Progress,
+) -> Result<Demonstrations, ToolError> {
+    let in_sim = RecordOptions { sim: *sim, ..RecordOptions::default() };
+    let record = |kind, arena, rows| crate::record::record_with(kind, arena, rows, seed, &in_sim, progress);
+    let oa = record(ModuleKind::ObstacleAvoidance, "oa-train", sizes.oa_rows)?;
+    let gs = record(ModuleKind::GoalSeeking, "gs-train", sizes.gs_rows)?;
     let switch = |teacher| {
-        let options = RecordOptions { oa_teacher: teacher, ..RecordOptions::default() };
+        let options = RecordOptions { oa_teacher: teacher, ..in_sim };
         crate::record::record_with(ModuleKind::SwitchCombination, "scm-train", sizes.oa_rows, seed, &options, progress)
     };
     let paper = OaDemonstrations { oa, switch: switch(OaRecipe::Paper.teacher())? };
     let exploring = OaDemonstrations {
-        oa: record_exploring_oa(EXPLORING_OA_TEACHER, sizes, &SimConfig::default(), seed, progress)?,
+        oa: record_exploring_oa(EXPLORING_OA_TEACHER, sizes, sim, seed, progress)?,
         switch: switch(EXPLORING_OA_TEACHER)?,
     };
-    Ok(Demonstrations { paper, exploring, gs })
+    Ok(Demonstrations { paper, exploring, gs, sim: *sim })
 }
 
 /// The exploring OA recipe's demonstration: `teacher` in `oa-train` with
@@ -407,7 +416,7 @@ pub fn train_scm_variant(
                 teacher: variant.oa_recipe.teacher(),
                 switch: RedSwitchParams::DEFAULT,
                 teacher_share: TEACHER_SHARE,
-                sim: RecordOptions::default().sim,
+                sim: demos.sim,
                 seed,
             };
             train_scm_with_dagger(&switch_data, &over, &options, &scm, layer, &dagger, progress)?.0
@@ -474,17 +483,8 @@ impl Modules {
         seed: u64,
         progress: &Progress,
     ) -> Result<Self, ToolError> {
-        let exploring = || {
-            train_exploring_oa(
-                EXPLORING_OA_TEACHER,
-                &demos.exploring.oa,
-                sizes,
-                &SimConfig::default(),
-                scheme,
-                seed,
-                progress,
-            )
-        };
+        let exploring =
+            || train_exploring_oa(EXPLORING_OA_TEACHER, &demos.exploring.oa, sizes, &demos.sim, scheme, seed, progress);
         let paper_and_gs = || train_first_layer(demos, sizes, scheme, seed, progress);
         let (exploring_oa, paper_and_gs) = rayon::join(exploring, paper_and_gs);
         let (paper_oa, gs) = paper_and_gs?;
@@ -574,7 +574,7 @@ mod tests {
     fn hierarchy_refuses_a_variant_of_another_scheme_and_builds_one_of_its_own() {
         let sizes = Sizes { oa_neurons: 12, gs_neurons: 10, scm_neurons: 16, oa_rows: 600, gs_rows: 400 };
         let progress = Progress::hidden();
-        let demos = record_demonstrations(&sizes, 5, &progress).unwrap();
+        let demos = record_demonstrations(&sizes, &SimConfig::default(), 5, &progress).unwrap();
         let modules = Modules::train(&demos, &sizes, Scheme::NormalF32, 5, &progress).unwrap();
         let own = ScmVariant::paper(sizes.scm_neurons);
         let other = ScmVariant { q15: true, ..own.clone() };

@@ -11,6 +11,7 @@ use super::pipeline::OaRecipe;
 use super::red_period::PhaseMetrics;
 use super::reproduce::{paper, time_pm, RecipeSeedFig5a, Results, Scenario1Placement, Table1, FIRMWARE_DIR};
 use super::stats::PairedTimes;
+use crate::record::SensorModel;
 use crate::report::{minutes_seconds, p_value, Markdown};
 
 fn reach_cells(r: &ReachSummary) -> Vec<String> {
@@ -72,6 +73,22 @@ pub fn write_report(r: &Results, path: &Path) -> Result<(), crate::error::ToolEr
         selection_seeds(r),
         reported_seeds(r),
     ));
+    md.paragraph(match r.sensors {
+        SensorModel::SingleRay => {
+            "**Distance sensors**: the paper's, eight single rays (`--sensors single-ray`). A 2 cm board's tip ahead \
+             of the robot and 1–2 cm off its axis falls between them; `--sensors lobe` runs everything with beams \
+             that see it (`docs/oa-teacher.md`)."
+        }
+        SensorModel::Cone => {
+            "**Distance sensors**: not the paper's single rays but 7-ray cones over ±10°, each reading the mean of its \
+             rays (`--sensors cone`)."
+        }
+        SensorModel::Lobe => {
+            "**Distance sensors**: not the paper's single rays but lobes, each the nearest surface among 9 rays over \
+             ±30° whose reach falls from 80 cm on the axis to 16 cm at the edge (`--sensors lobe`; the paper's \
+             model is `--sensors single-ray`, the default). Demonstrations, DAgger rounds and every run use them."
+        }
+    });
     if r.quick {
         md.paragraph(
             "**Quick mode**: the numbers below come from small networks and are a smoke test of the pipeline, \
@@ -115,7 +132,7 @@ pub fn write_report(r: &Results, path: &Path) -> Result<(), crate::error::ToolEr
         format!(
             "**Differs from the paper**: {total} collisions in total over the starts (by obstacle: {}).{}",
             by_obstacle(&r.fig5a_touched),
-            on_thin_boards("this module", &r.fig5a_touched, &r.fig5a_thin_boards)
+            on_thin_boards("this module", &r.fig5a_touched, &r.fig5a_thin_boards, r.sensors)
         )
     });
     image(&mut md, r, "fig5a_oa", "Fig. 5a");
@@ -145,7 +162,7 @@ pub fn write_report(r: &Results, path: &Path) -> Result<(), crate::error::ToolEr
         total,
         stalled(&r.fig5a),
         distance(&r.fig5a),
-        on_thin_boards("the exploring module", &r.fig5a_exploring_touched, &r.fig5a_thin_boards),
+        on_thin_boards("the exploring module", &r.fig5a_exploring_touched, &r.fig5a_thin_boards, r.sensors),
     ));
     if !r.fig5a_exploring_over_seeds.is_empty() {
         md.paragraph(&over_seeds(&r.fig5a_exploring_over_seeds));
@@ -260,11 +277,17 @@ pub fn write_report(r: &Results, path: &Path) -> Result<(), crate::error::ToolEr
         "Over {n} seeds: a catch in the red period in {caught}/{n} runs, kept moving before and after it in \
          {moving}/{n}, {collisions} collisions in total. The switch teacher (`RedSwitch` over the first layer's \
          OA teacher, what the demonstrated construction imitates) in the same runs: a catch in {}/{}, {} \
-         collisions. (A convex corner or a board's tip beside the path falls between two of the eight single \
-         rays, so hand-written controllers brush too; `docs/oa-teacher.md`.)",
+         collisions.{}",
         teacher.iter().filter(|p| p.catches > 0).count(),
         teacher.len(),
-        teacher.iter().map(|p| p.collisions).sum::<usize>()
+        teacher.iter().map(|p| p.collisions).sum::<usize>(),
+        match r.sensors {
+            SensorModel::SingleRay => {
+                " (A convex corner or a board's tip beside the path falls between two of the eight single rays, so \
+                 hand-written controllers brush too; `docs/oa-teacher.md`.)"
+            }
+            SensorModel::Cone | SensorModel::Lobe => "",
+        }
     ));
     image(&mut md, r, "fig8_hierarchy", "Fig. 8");
     image(&mut md, r, "fig9_states", "Fig. 9");
@@ -750,15 +773,27 @@ fn paired_difference(paired: &PairedTimes) -> String {
     }
 }
 
-/// ` N of <module>'s collisions are on the thin boards (…): …`, or nothing if it touched none.
-fn on_thin_boards(module: &str, touched: &BTreeMap<String, usize>, thin_boards: &[String]) -> String {
+/// ` N of <module>'s collisions are on the thin boards (…)`, with why for the paper's single rays,
+/// or nothing if it touched none.
+fn on_thin_boards(
+    module: &str,
+    touched: &BTreeMap<String, usize>,
+    thin_boards: &[String],
+    sensors: SensorModel,
+) -> String {
     let on_boards: usize = thin_boards.iter().filter_map(|b| touched.get(b)).sum();
     if on_boards == 0 {
         return String::new();
     }
+    let why = match sensors {
+        SensorModel::SingleRay => {
+            ": seen head-on, a board's tip falls between the eight single rays, and every OA teacher touches it \
+             there too (`docs/oa-teacher.md`)"
+        }
+        SensorModel::Cone | SensorModel::Lobe => "",
+    };
     format!(
-        " {on_boards} of {module}'s collisions are on the boards thinner than {:.0} cm ({}): seen head-on, a board's \
-         tip falls between the eight single rays, and every OA teacher touches it there too (`docs/oa-teacher.md`).",
+        " {on_boards} of {module}'s collisions are on the boards thinner than {:.0} cm ({}){why}.",
         100.0 * modrc_sim::rooms::MIN_BOX_SIDE,
         thin_boards.iter().map(|b| format!("`{b}`")).collect::<Vec<_>>().join(", ")
     )

@@ -43,7 +43,7 @@ use super::ablation::{
     ablation_variants, evaluate_variant, finalists, keep_first_best, Ablation, AblationRow, FINALISTS,
 };
 use super::closed_loop::{teacher_oa, teacher_switch, vector_teachers, Agent, Episode, Perturbation, Stop};
-use super::evaluate::{paired_times, run_seeded, sweep, sweep_map, sweep_rooms, ReachSummary};
+use super::evaluate::{paired_times, run_seeded_with, sweep, sweep_map, sweep_rooms, ReachSummary};
 use super::figures::{arena_scene, behaviour_trajectories, collision_points, fig9_series, trajectory};
 use super::metrics::{collisions_by_solid, RunMetrics};
 use super::parallel::map_ordered;
@@ -58,7 +58,7 @@ use crate::dyn_esn::DynEsn;
 use crate::error::ToolError;
 use crate::plot::{write_scene, write_time_series, Shade};
 use crate::progress::Progress;
-use crate::record::OaTeacher;
+use crate::record::{OaTeacher, SensorModel};
 use crate::report::{minutes_seconds, write_json};
 use crate::scm::FirstLayer;
 use crate::train::{Scheme, TrainReport};
@@ -77,6 +77,8 @@ pub struct ReproduceOptions {
     pub seed: u64,
     /// Which ablation list to run.
     pub ablation: Ablation,
+    /// The distance sensors of every recording and run.
+    pub sensors: SensorModel,
 }
 
 /// The paper's own numbers the report compares with.
@@ -236,6 +238,8 @@ pub struct Results {
     pub selection_seeds_from: u64,
     /// The scale used.
     pub scale: Scale,
+    /// The distance sensors of every recording and run (`--sensors`).
+    pub sensors: SensorModel,
     /// How runs vary with the seed.
     pub perturbation: PerturbationJson,
     /// Training figures: OA, GS, the paper's S&CM, the default S&CM.
@@ -511,6 +515,7 @@ struct Contestants {
 /// `arena`'s plan with one run of the vector method (black) and one of the RC method (gray),
 /// seed 0 with `perturbation`, to `stop`; and the RC method's run.
 fn versus_scene(
+    sim: &SimConfig,
     arena: &modrc_sim::Arena,
     c: &Contestants,
     perturbation: &Perturbation,
@@ -518,8 +523,8 @@ fn versus_scene(
     title: &str,
 ) -> Result<(crate::plot::Scene, Episode), ToolError> {
     let mut scene = arena_scene(arena, title);
-    let rc = run_seeded(arena, &c.rc, 0, perturbation, stop)?;
-    let vector = run_seeded(arena, &c.vector, 0, perturbation, stop)?;
+    let rc = run_seeded_with(sim, arena, &c.rc, 0, perturbation, stop)?;
+    let vector = run_seeded_with(sim, arena, &c.vector, 0, perturbation, stop)?;
     scene.trajectories.push(trajectory(&vector, Shade::Black, "vector method"));
     scene.trajectories.push(trajectory(&rc, Shade::Gray, "RC hierarchy"));
     Ok((scene, rc))
@@ -546,6 +551,8 @@ struct Reproduction<'a> {
     options: &'a ReproduceOptions,
     progress: &'a Progress,
     scale: Scale,
+    /// The simulator of every recording and run (`--sensors`).
+    sim: SimConfig,
     /// Seeds of the reported runs, `0..`.
     reported: Vec<u64>,
     /// Seeds of the selection runs, from [`SELECTION_SEEDS_FROM`].
@@ -567,7 +574,7 @@ impl Reproduction<'_> {
         stop: Stop,
         label: &str,
     ) -> Result<Vec<RunMetrics>, ToolError> {
-        sweep(arena, agent, &self.reported, &PERTURBATION, stop, self.progress, label)
+        sweep(&self.sim, arena, agent, &self.reported, &PERTURBATION, stop, self.progress, label)
     }
 
     /// Step 2: Fig. 5a for both OA recipes (and the exploring one over more seeds), Fig. 5b.
@@ -577,7 +584,7 @@ impl Reproduction<'_> {
         paper_oa: &TrainedModule,
         gs: &TrainedModule,
     ) -> Result<(Fig5, TrainedModule), ToolError> {
-        let (sizes, seed, steps) = (self.scale.sizes, self.options.seed, self.scale.fig5_steps);
+        let (sizes, seed, steps, sim) = (self.scale.sizes, self.options.seed, self.scale.fig5_steps, self.sim);
         self.note("Fig. 5a/5b");
         let oa_test = arena("oa-test")?;
         let starts = Perturbation { position_m: 0.45, heading_rad: std::f64::consts::PI, sensor_noise: 0.0 };
@@ -586,7 +593,7 @@ impl Reproduction<'_> {
             (0..4u64)
                 .map(|s| {
                     let p = if s == 0 { Perturbation::NONE } else { starts };
-                    run_seeded(&oa_test, &agent, s, &p, Stop::steps(steps))
+                    run_seeded_with(&sim, &oa_test, &agent, s, &p, Stop::steps(steps))
                 })
                 .collect()
         };
@@ -610,7 +617,7 @@ impl Reproduction<'_> {
             EXPLORING_OA_TEACHER,
             &demos.exploring.oa,
             &sizes,
-            &SimConfig::default(),
+            &sim,
             Scheme::NormalF32,
             seed,
             self.progress,
@@ -623,7 +630,6 @@ impl Reproduction<'_> {
         let bar = self.progress.bar(FIG5A_RECIPE_SEEDS as u64, "Fig. 5a, exploring recipe over more seeds");
         let fig5a_exploring_over_seeds = map_ordered(&exploring_recipe_seeds(seed, FIG5A_RECIPE_SEEDS), &bar, |&s| {
             let quiet = Progress::hidden();
-            let sim = SimConfig::default();
             let data = record_exploring_oa(EXPLORING_OA_TEACHER, &sizes, &sim, s, &quiet)?;
             let module = train_exploring_oa(EXPLORING_OA_TEACHER, &data, &sizes, &sim, Scheme::NormalF32, s, &quiet)?;
             Ok(RecipeSeedFig5a::of(s, &fig5a_runs(&module.esn)?))
@@ -632,7 +638,8 @@ impl Reproduction<'_> {
         .collect::<Result<Vec<_>, ToolError>>()?;
 
         let gs_test = arena("gs-test")?;
-        let fig5b_run = run_seeded(&gs_test, &module_agent(&gs.esn)?, 0, &Perturbation::NONE, Stop::steps(steps))?;
+        let fig5b_run =
+            run_seeded_with(&sim, &gs_test, &module_agent(&gs.esn)?, 0, &Perturbation::NONE, Stop::steps(steps))?;
         let mut scene = arena_scene(&gs_test, "Fig. 5b: learned GS network, target at 1 → 2 → 3 → 4");
         scene.trajectories.push(trajectory(&fig5b_run, Shade::Black, "learned GS"));
         self.plots.scene(&scene, "fig5b_gs")?;
@@ -659,7 +666,8 @@ impl Reproduction<'_> {
         let (oa, gs, seed) = (&modules.paper_oa.esn, &modules.gs.esn, self.options.seed);
         let scm = train_scm_variant(demos, oa, gs, &ScmVariant::paper(neurons), seed, self.progress)?;
         let agent = hierarchy_agent(oa, gs, &scm.esn, seed)?;
-        let run = run_seeded(red, &agent, 0, &Perturbation::NONE, Stop::steps(self.scale.red_period_steps))?;
+        let run =
+            run_seeded_with(&self.sim, red, &agent, 0, &Perturbation::NONE, Stop::steps(self.scale.red_period_steps))?;
         let mut scene = arena_scene(red, "Fig. 8, paper's Fig. 7 protocol (fill 1, teacher speeds)");
         scene.trajectories = behaviour_trajectories(&run);
         self.plots.scene(&scene, "fig8_paper_protocol")?;
@@ -702,13 +710,14 @@ impl Reproduction<'_> {
     /// Step 4: the ablation on the selection seeds, the final round at the shipped size when the
     /// ablation ran below it, and the construction that ships (of equal scores the first).
     fn choose_hierarchy(&mut self, demos: &Demonstrations, modules: &Modules) -> Result<Choice, ToolError> {
-        let (scale, seed, gs, selection) = (self.scale, self.options.seed, &modules.gs.esn, &self.selection);
+        let (scale, seed, gs, selection, sim) =
+            (self.scale, self.options.seed, &modules.gs.esn, &self.selection, self.sim);
         let quiet = Progress::hidden();
         let variants = ablation_variants(scale.ablation_neurons, self.options.ablation);
         let trained = self.for_each_variant("ablation", &variants, |v| {
             let oa = &modules.oa(v.oa_recipe).esn;
             let scm = train_scm_variant(demos, oa, gs, v, seed, &quiet)?;
-            Ok((evaluate_variant(v, &scm, FirstLayer { oa, gs }, &scale, selection, &quiet)?.0, scm))
+            Ok((evaluate_variant(&sim, v, &scm, FirstLayer { oa, gs }, &scale, selection, &quiet)?.0, scm))
         })?;
         let (ablation, ablation_scms): (Vec<AblationRow>, Vec<TrainedScm>) = trained.into_iter().unzip();
         // Below the shipped size the ablation ranks the constructions but does not predict them, so
@@ -727,7 +736,7 @@ impl Reproduction<'_> {
                 None => train_scm_variant(demos, oa, gs, v, seed, &quiet)?,
             };
             let row = if rerun {
-                Some(evaluate_variant(v, &scm, FirstLayer { oa, gs }, &scale, selection, &quiet)?.0)
+                Some(evaluate_variant(&sim, v, &scm, FirstLayer { oa, gs }, &scale, selection, &quiet)?.0)
             } else {
                 None
             };
@@ -775,7 +784,7 @@ impl Reproduction<'_> {
         self.note("Fig. 8/9");
         let period = red_period(red).unwrap_or((0, u64::MAX));
         let stop = Stop::steps(self.scale.red_period_steps);
-        let fig8_run = run_seeded(red, &c.rc, 0, &Perturbation::NONE, stop)?;
+        let fig8_run = run_seeded_with(&self.sim, red, &c.rc, 0, &Perturbation::NONE, stop)?;
         let mut scene = arena_scene(red, "Fig. 8: default hierarchy with a red period (black OA, gray GS)");
         scene.trajectories = behaviour_trajectories(&fig8_run);
         scene.crosses = collision_points(&fig8_run);
@@ -784,7 +793,7 @@ impl Reproduction<'_> {
         self.plots.series(&fig9_series(&fig8_run, title), "fig9_states")?;
         let over_seeds = |agent: &Agent, label: &str| {
             let bar = self.progress.bar(self.reported.len() as u64, label);
-            sweep_map(red, agent, &self.reported, &PERTURBATION, stop, &bar, |e| PhaseMetrics::of(e, period))
+            sweep_map(&self.sim, red, agent, &self.reported, &PERTURBATION, stop, &bar, |e| PhaseMetrics::of(e, period))
         };
         let rc = over_seeds(&c.rc, "red period over seeds")?;
         let switch_teacher = over_seeds(&c.switch_teacher, "red period: switch teacher")?;
@@ -843,7 +852,7 @@ impl Reproduction<'_> {
             (&s1, "fig10a_scenario1", "Fig. 10a, scenario 1: RC (gray) vs vector method (black)"),
             (&s2, "fig10a_scenario2", "Fig. 10a, scenario 2 (obstacle A): RC (gray) vs vector method (black)"),
         ] {
-            self.plots.scene(&versus_scene(a, c, &Perturbation::NONE, stop, title)?.0, name)?;
+            self.plots.scene(&versus_scene(&self.sim, a, c, &Perturbation::NONE, stop, title)?.0, name)?;
         }
         Ok((table1, placements))
     }
@@ -859,7 +868,8 @@ impl Reproduction<'_> {
             vector_modules: self.sweep(&risky_arena, &c.vector_modules, stop, "risky: vector (modules)")?,
         };
         let title = "Fig. 10b: risky configuration, RC (gray) vs vector method (black)";
-        self.plots.scene(&versus_scene(&risky_arena, c, &Perturbation::NONE, stop, title)?.0, "fig10b_risky")?;
+        self.plots
+            .scene(&versus_scene(&self.sim, &risky_arena, c, &Perturbation::NONE, stop, title)?.0, "fig10b_risky")?;
         Ok(risky)
     }
 
@@ -873,12 +883,13 @@ impl Reproduction<'_> {
             q15: true,
             ..shipped_construction(v, &self.scale.sizes)
         });
-        let (scale, seed, selection, quiet) = (self.scale, self.options.seed, &self.selection, Progress::hidden());
+        let (scale, seed, selection, quiet, sim) =
+            (self.scale, self.options.seed, &self.selection, Progress::hidden(), self.sim);
         self.note("the firmware's first layer (uniform Q15)");
         let modules = Modules::train(demos, &scale.sizes, Scheme::UniformQ15, seed, &quiet)?;
         let trained = self.for_each_variant("the firmware's hierarchy", &candidates, |v| {
             let net = modules.hierarchy(demos, v, seed, &quiet)?;
-            Ok((evaluate_variant(v, &net.scm, net.first_layer(), &scale, selection, &quiet)?.0, net))
+            Ok((evaluate_variant(&sim, v, &net.scm, net.first_layer(), &scale, selection, &quiet)?.0, net))
         })?;
         let mut round = Vec::new();
         let mut best: Option<(f64, (AblationRow, TrainedHierarchy))> = None;
@@ -890,8 +901,15 @@ impl Reproduction<'_> {
             best.ok_or_else(|| ToolError::Options("no construction for the firmware's hierarchy".into()))?;
         self.note(&format!("the firmware's hierarchy on the reported seeds: {}", chosen.variant.name));
         // Its rooms are the reported ones (step 9's): the reported seeds are `room-0` onwards.
-        let (row, room_runs) =
-            evaluate_variant(&chosen.variant, &net.scm, net.first_layer(), &scale, &self.reported, self.progress)?;
+        let (row, room_runs) = evaluate_variant(
+            &sim,
+            &chosen.variant,
+            &net.scm,
+            net.first_layer(),
+            &scale,
+            &self.reported,
+            self.progress,
+        )?;
         let dir = self.options.out.join(FIRMWARE_DIR);
         std::fs::create_dir_all(&dir).map_err(|e| ToolError::io(&dir, e))?;
         let blobs = self.write_blobs(FIRMWARE_DIR, [&net.oa.esn, &net.gs.esn, &net.scm.esn])?;
@@ -910,7 +928,7 @@ impl Reproduction<'_> {
         let rooms = &self.reported;
         let (noise, stop) = (PERTURBATION.sensor_noise, self.scale.reach_stop());
         let room_reach = |agent: &Agent, label: &str| -> Result<RoomReach, ToolError> {
-            let runs = sweep_rooms(rooms, agent, noise, stop, self.progress, label)?;
+            let runs = sweep_rooms(&self.sim, rooms, agent, noise, stop, self.progress, label)?;
             Ok(RoomReach { summary: ReachSummary::of(&runs, stop), runs })
         };
         let alone = Stop::steps(self.scale.fig5_steps);
@@ -920,13 +938,29 @@ impl Reproduction<'_> {
             firmware: RoomReach { summary: firmware.row.rooms.clone(), runs: firmware.room_runs.clone() },
             switch_teacher: room_reach(&c.switch_teacher, "unseen rooms: switch teacher")?,
             vector: room_reach(&c.vector, "unseen rooms: vector")?,
-            oa_module: sweep_rooms(rooms, oa_module, noise, alone, self.progress, "unseen rooms: OA module")?,
-            oa_teacher: sweep_rooms(rooms, oa_teacher, noise, alone, self.progress, "unseen rooms: OA teacher")?,
+            oa_module: sweep_rooms(
+                &self.sim,
+                rooms,
+                oa_module,
+                noise,
+                alone,
+                self.progress,
+                "unseen rooms: OA module",
+            )?,
+            oa_teacher: sweep_rooms(
+                &self.sim,
+                rooms,
+                oa_teacher,
+                noise,
+                alone,
+                self.progress,
+                "unseen rooms: OA teacher",
+            )?,
         };
         let room0 = crate::record::room(0)?;
         let title = "An unseen room (room-0): RC (gray) vs vector method (black)";
         let room_noise = Perturbation { sensor_noise: noise, ..Perturbation::NONE };
-        let (mut scene, rc_run) = versus_scene(&room0, c, &room_noise, stop, title)?;
+        let (mut scene, rc_run) = versus_scene(&self.sim, &room0, c, &room_noise, stop, title)?;
         scene.crosses.extend(collision_points(&rc_run));
         self.plots.scene(&scene, "unseen_room0")?;
         Ok(unseen)
@@ -948,11 +982,12 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
     let selection = seeds(SELECTION_SEEDS_FROM, reported.len());
     crate::atomic::create_out_dir(&options.out)?;
     let plots = Plots { out: &options.out, written: Vec::new() };
-    let mut run = Reproduction { options, progress, scale, reported, selection, plots };
+    let sim = options.sensors.sim();
+    let mut run = Reproduction { options, progress, scale, sim, reported, selection, plots };
 
     // 1. Demonstrations and the first layer.
     run.note(&format!("recording demonstrations ({} + {} steps)", sizes.oa_rows, sizes.gs_rows));
-    let demos = record_demonstrations(&sizes, options.seed, progress)?;
+    let demos = record_demonstrations(&sizes, &sim, options.seed, progress)?;
     run.note(&format!("training OA ({}) and GS ({})", sizes.oa_neurons, sizes.gs_neurons));
     let (paper_oa, gs) = train_first_layer(&demos, &sizes, Scheme::NormalF32, options.seed, progress)?;
     // 2. Fig. 5 (and the exploring OA recipe's module).
@@ -1003,6 +1038,7 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
         seeds: run.reported.len(),
         selection_seeds_from: SELECTION_SEEDS_FROM,
         scale,
+        sensors: options.sensors,
         perturbation: PerturbationJson {
             position_m: PERTURBATION.position_m,
             heading_rad: PERTURBATION.heading_rad,
@@ -1077,8 +1113,14 @@ mod tests {
     #[test]
     fn more_seeds_than_the_selection_runs_leave_free_is_an_error_before_anything_is_written() {
         let out = std::env::temp_dir().join(format!("modrc-too-many-seeds-{}", std::process::id()));
-        let options =
-            ReproduceOptions { quick: true, out: out.clone(), seeds: 1001, seed: 1, ablation: Ablation::Short };
+        let options = ReproduceOptions {
+            quick: true,
+            out: out.clone(),
+            seeds: 1001,
+            seed: 1,
+            ablation: Ablation::Short,
+            sensors: SensorModel::SingleRay,
+        };
         let err = reproduce(&options, &Progress::hidden()).expect_err("too many seeds");
         assert!(matches!(err, ToolError::Options(_)), "{err}");
         assert!(!out.exists(), "nothing written");
