@@ -2,20 +2,22 @@
 //!
 //! For each OA teacher (`BraitenbergAvoidance`, the default, which remembers its turn direction;
 //! `SmoothAvoidance`, memoryless and smooth; `WallFollower`, memoryless and exploring) and each
-//! sensor model (the paper's single rays; a 7-ray ±10° cone) this records the teacher for 20 000
-//! steps in `oa-train`, trains the paper's 300-neuron OA reservoir (no bias) and one with a bias of
-//! 1.0 on half its neurons over several reservoir seeds, and drives every module — and the teacher
-//! itself — for 4000 steps from several perturbed starts in five arenas. The wall follower gets a
-//! third recipe on single rays: recorded with action noise (`ActionNoise::RECOVERY`) and trained
-//! with noise 0.6 on `y_prev`, plus the bias; and a fourth, that plus two rounds of DAgger in
-//! `oa-train` (`modrc_tools::dagger`, half the steps driven by the teacher). It prints, per row, the runs, the collisions, the
-//! runs with a stall (< 1 cm and < 0.1 rad in 10 s) and the 10 cm cells visited per run (how much
-//! of the arena it explores). `docs/oa-teacher.md` discusses the numbers.
+//! sensor model (the paper's single rays; a 7-ray ±10° cone; for the memory teacher and the wall
+//! follower also the lobe of `--sensors lobe`, the nearest surface among 9 rays over ±30°) this
+//! records the teacher for 20 000 steps in `oa-train`, trains the paper's 300-neuron OA reservoir
+//! (no bias) and one with a bias of 1.0 on half its neurons over several reservoir seeds, and
+//! drives every module — and the teacher itself — for 4000 steps from several perturbed starts in
+//! five arenas. The wall follower gets a third recipe on single rays and on lobes: recorded with
+//! action noise (`ActionNoise::RECOVERY`) and trained with noise 0.6 on `y_prev`, plus the bias;
+//! and a fourth, that plus two rounds of DAgger in `oa-train` (`modrc_tools::dagger`, half the
+//! steps driven by the teacher). It prints, per row, the runs, the collisions, the runs with a
+//! stall (< 1 cm and < 0.1 rad in 10 s) and the 10 cm cells visited per run (how much of the arena
+//! it explores). `docs/oa-teacher.md` discusses the numbers.
 //!
 //! ```text
 //! cargo run --release -p modrc-tools --example learnable_oa [-- SEEDS [STARTS]]
 //! ```
-//! (defaults: 10 reservoir seeds, 4 starts per arena; about 5 minutes on two cores).
+//! (defaults: 10 reservoir seeds, 4 starts per arena; about 8 minutes on two cores).
 
 use std::collections::HashSet;
 
@@ -116,13 +118,16 @@ fn main() {
     let arenas: Vec<Arena> = ARENAS.iter().map(|n| builtin::arena(n).expect("built-in arena")).collect();
     let single: Sensors = ("single ray", DistanceSensorSpec::PAPER);
     let cone: Sensors = ("cone 7 × ±10°", DistanceSensorSpec::CONE);
-    let rows: [Block; 6] = [
+    let lobe: Sensors = ("lobe 9 × ±30°", DistanceSensorSpec::LOBE);
+    let rows: [Block; 8] = [
         ("BraitenbergAvoidance (memory)", OaTeacher::Braitenberg, single, &[PAPER, BIAS]),
         ("BraitenbergAvoidance (memory)", OaTeacher::Braitenberg, cone, &[PAPER, BIAS]),
         ("SmoothAvoidance", OaTeacher::Smooth, single, &[PAPER, BIAS]),
         ("SmoothAvoidance", OaTeacher::Smooth, cone, &[PAPER, BIAS]),
         ("WallFollower", OaTeacher::WallFollower, single, &[PAPER, BIAS, RECOVERY, DAGGER]),
         ("WallFollower", OaTeacher::WallFollower, cone, &[PAPER, BIAS]),
+        ("BraitenbergAvoidance (memory)", OaTeacher::Braitenberg, lobe, &[PAPER, BIAS]),
+        ("WallFollower", OaTeacher::WallFollower, lobe, &[PAPER, BIAS, RECOVERY, DAGGER]),
     ];
 
     println!("| OA teacher | sensors | driven by | runs | collisions | stalled runs | cells per run |");
