@@ -35,7 +35,7 @@ use modrc_core::teacher::RedSwitchParams;
 use modrc_core::ModuleKind;
 use modrc_sim::{builtin, Arena, SimConfig};
 use modrc_tools::experiments::closed_loop::{teacher_switch, vector_teachers, Agent, Stop};
-use modrc_tools::experiments::evaluate::{sweep, sweep_map, ReachSummary};
+use modrc_tools::experiments::evaluate::{sweep, sweep_map, Conditions, ReachSummary};
 use modrc_tools::experiments::pipeline::{
     hierarchy_agent, record_demonstrations, record_exploring_oa, train_exploring_oa, train_first_layer,
     train_scm_variant, ScmVariant, Sizes,
@@ -84,21 +84,14 @@ fn score(agent: &Agent) -> Score {
     let red = arena("hierarchy");
     let period = red_period(&red).expect("a red period");
     let hidden = quiet.bar(0, "");
-    let phases = sweep_map(
-        &SimConfig::default(),
-        &red,
-        agent,
-        &seeds,
-        &PERTURBATION,
-        Stop::steps(RED_PERIOD_STEPS),
-        &hidden,
-        |e| PhaseMetrics::of(e, period),
-    )
+    let perturbed = Conditions::new(PERTURBATION);
+    let phases = sweep_map(&perturbed, &red, agent, &seeds, Stop::steps(RED_PERIOD_STEPS), &hidden, |e| {
+        PhaseMetrics::of(e, period)
+    })
     .expect("finite senses");
     // Each experiment's summary and its collisions.
     let reach = |name, stop: Stop| {
-        let runs = sweep(&SimConfig::default(), &arena(name), agent, &seeds, &PERTURBATION, stop, &quiet, "")
-            .expect("finite senses");
+        let runs = sweep(&perturbed, &arena(name), agent, &seeds, stop, &quiet, "").expect("finite senses");
         (ReachSummary::of(&runs, stop), runs.iter().map(|r| r.collisions).sum::<usize>())
     };
     let to_first_catch = Stop::first_catch(REACH_STEPS);

@@ -11,7 +11,7 @@ use modrc_sim::SimConfig;
 use serde::Serialize;
 
 use super::closed_loop::Stop;
-use super::evaluate::{sweep, sweep_map, sweep_rooms, ReachSummary};
+use super::evaluate::{sweep, sweep_map, sweep_rooms, Conditions, ReachSummary};
 use super::metrics::RunMetrics;
 use super::pipeline::{hierarchy_agent, OaRecipe, ScmVariant, TrainedScm};
 use super::red_period::{red_period, PhaseMetrics};
@@ -271,16 +271,16 @@ pub fn evaluate_variant(
     progress: &Progress,
 ) -> Result<(AblationRow, Vec<RunMetrics>), ToolError> {
     let agent = hierarchy_agent(layer.oa, layer.gs, &scm.esn, 0)?;
+    let conditions = Conditions { sim: *sim, perturbation: PERTURBATION };
     let red = resolve_arena("hierarchy")?;
     let period = red_period(&red).unwrap_or((0, u64::MAX));
     let bar = progress.bar(seed_list.len() as u64, &format!("ablation {}: red period", variant.name));
-    let phases =
-        sweep_map(sim, &red, &agent, seed_list, &PERTURBATION, Stop::steps(scale.red_period_steps), &bar, |e| {
-            (PhaseMetrics::of(e, period), RunMetrics::of(e, "hierarchy"))
-        })?;
+    let phases = sweep_map(&conditions, &red, &agent, seed_list, Stop::steps(scale.red_period_steps), &bar, |e| {
+        (PhaseMetrics::of(e, period), RunMetrics::of(e, "hierarchy"))
+    })?;
     let reach = |name: &str, stop: Stop| -> Result<(Vec<RunMetrics>, ReachSummary), ToolError> {
         let label = format!("ablation {}: {name}", variant.name);
-        let runs = sweep(sim, &resolve_arena(name)?, &agent, seed_list, &PERTURBATION, stop, progress, &label)?;
+        let runs = sweep(&conditions, &resolve_arena(name)?, &agent, seed_list, stop, progress, &label)?;
         let summary = ReachSummary::of(&runs, stop);
         Ok((runs, summary))
     };

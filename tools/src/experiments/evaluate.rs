@@ -43,33 +43,44 @@ pub fn run_seeded_with(
     run_episode(&arena, config, seed, &mut agent, stop)
 }
 
-/// Runs `agent` for every seed in `seeds` in the simulator `sim`, on both cores; metrics in seed
-/// order.
-#[allow(clippy::too_many_arguments)] // what runs, where, how often and how it is shown: all independent
+/// What every run of a sweep shares: the simulator, and how a run's seed perturbs it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Conditions {
+    /// The simulator (its sensor noise is replaced by the perturbation's).
+    pub sim: SimConfig,
+    /// How seed `s` moves the start and which sensor noise it adds.
+    pub perturbation: Perturbation,
+}
+
+impl Conditions {
+    /// `perturbation` in the default simulator.
+    pub fn new(perturbation: Perturbation) -> Self {
+        Self { sim: SimConfig::default(), perturbation }
+    }
+}
+
+/// Runs `agent` for every seed in `seeds` under `conditions`, on both cores; metrics in seed order.
 pub fn sweep(
-    sim: &SimConfig,
+    conditions: &Conditions,
     arena: &Arena,
     agent: &Agent,
     seeds: &[u64],
-    perturbation: &Perturbation,
     stop: Stop,
     progress: &Progress,
     label: &str,
 ) -> Result<Vec<RunMetrics>, ToolError> {
     let name = agent.name();
     let bar = progress.bar(seeds.len() as u64, label);
-    sweep_map(sim, arena, agent, seeds, perturbation, stop, &bar, |e| RunMetrics::of(e, name))
+    sweep_map(conditions, arena, agent, seeds, stop, &bar, |e| RunMetrics::of(e, name))
 }
 
-/// Runs `agent` for every seed in the simulator `sim` and maps each episode with `measure`, on
-/// both cores, in seed order, advancing `bar` once per run.
-#[allow(clippy::too_many_arguments)] // as `sweep`, with the bar and the measure instead of a label
+/// Runs `agent` for every seed under `conditions` and maps each episode with `measure`, on both
+/// cores, in seed order, advancing `bar` once per run.
 pub fn sweep_map<T, F>(
-    sim: &SimConfig,
+    conditions: &Conditions,
     arena: &Arena,
     agent: &Agent,
     seeds: &[u64],
-    perturbation: &Perturbation,
     stop: Stop,
     bar: &ProgressBar,
     measure: F,
@@ -78,6 +89,7 @@ where
     T: Send,
     F: Fn(&Episode) -> T + Sync + Send,
 {
+    let Conditions { sim, perturbation } = conditions;
     map_ordered(seeds, bar, |&seed| run_seeded_with(sim, arena, agent, seed, perturbation, stop).map(|e| measure(&e)))
         .into_iter()
         .collect()
@@ -182,8 +194,8 @@ mod tests {
         let arena = modrc_sim::builtin::arena("scenario1").expect("a built-in arena");
         let agent = vector_teachers(OaTeacher::default());
         let runs = |seeds: &[u64]| {
-            let sim = SimConfig::default();
-            sweep(&sim, &arena, &agent, seeds, &Perturbation::NONE, Stop::steps(5), &Progress::hidden(), "pairing")
+            let unperturbed = Conditions::new(Perturbation::NONE);
+            sweep(&unperturbed, &arena, &agent, seeds, Stop::steps(5), &Progress::hidden(), "pairing")
                 .expect("five steps run")
         };
         let (a, other) = (runs(&[0, 1]), runs(&[0, 2]));

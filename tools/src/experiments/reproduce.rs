@@ -43,7 +43,7 @@ use super::ablation::{
     ablation_variants, evaluate_variant, finalists, keep_first_best, Ablation, AblationRow, FINALISTS,
 };
 use super::closed_loop::{teacher_oa, teacher_switch, vector_teachers, Agent, Episode, Perturbation, Stop};
-use super::evaluate::{paired_times, run_seeded_with, sweep, sweep_map, sweep_rooms, ReachSummary};
+use super::evaluate::{paired_times, run_seeded_with, sweep, sweep_map, sweep_rooms, Conditions, ReachSummary};
 use super::figures::{arena_scene, behaviour_trajectories, collision_points, fig9_series, trajectory};
 use super::metrics::{collisions_by_solid, RunMetrics};
 use super::parallel::map_ordered;
@@ -574,7 +574,8 @@ impl Reproduction<'_> {
         stop: Stop,
         label: &str,
     ) -> Result<Vec<RunMetrics>, ToolError> {
-        sweep(&self.sim, arena, agent, &self.reported, &PERTURBATION, stop, self.progress, label)
+        let conditions = Conditions { sim: self.sim, perturbation: PERTURBATION };
+        sweep(&conditions, arena, agent, &self.reported, stop, self.progress, label)
     }
 
     /// Step 2: Fig. 5a for both OA recipes (and the exploring one over more seeds), Fig. 5b.
@@ -793,7 +794,8 @@ impl Reproduction<'_> {
         self.plots.series(&fig9_series(&fig8_run, title), "fig9_states")?;
         let over_seeds = |agent: &Agent, label: &str| {
             let bar = self.progress.bar(self.reported.len() as u64, label);
-            sweep_map(&self.sim, red, agent, &self.reported, &PERTURBATION, stop, &bar, |e| PhaseMetrics::of(e, period))
+            let conditions = Conditions { sim: self.sim, perturbation: PERTURBATION };
+            sweep_map(&conditions, red, agent, &self.reported, stop, &bar, |e| PhaseMetrics::of(e, period))
         };
         let rc = over_seeds(&c.rc, "red period over seeds")?;
         let switch_teacher = over_seeds(&c.switch_teacher, "red period: switch teacher")?;
