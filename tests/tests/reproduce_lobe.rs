@@ -27,7 +27,7 @@ fn results() -> (Value, String) {
 fn with_lobe_sensors_the_exploring_oa_recipe_drives_the_unseen_room_without_collisions() {
     let (r, report) = results();
     assert_eq!(r["sensors"], "lobe");
-    assert!(report.contains("`--sensors lobe`"), "report.md names the sensors");
+    assert!(report.contains("not the paper's single rays but lobes"), "report.md names the sensors");
     assert!(!report.contains("falls between the eight single rays"), "no single-ray explanation with lobes");
     let rows = r["fig5a_exploring_over_seeds"].as_array().expect("Fig. 5a over recipe seeds");
     let collisions: Vec<u64> = rows.iter().map(|x| x["collisions"].as_u64().expect("a count")).collect();

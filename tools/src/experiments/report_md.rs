@@ -281,13 +281,11 @@ pub fn write_report(r: &Results, path: &Path) -> Result<(), crate::error::ToolEr
         teacher.iter().filter(|p| p.catches > 0).count(),
         teacher.len(),
         teacher.iter().map(|p| p.collisions).sum::<usize>(),
-        match r.sensors {
-            SensorModel::SingleRay => {
-                " (A convex corner or a board's tip beside the path falls between two of the eight single rays, so \
-                 hand-written controllers brush too; `docs/oa-teacher.md`.)"
-            }
-            SensorModel::Cone | SensorModel::Lobe => "",
-        }
+        with_single_rays(
+            r.sensors,
+            " (A convex corner or a board's tip beside the path falls between two of the eight single rays, so \
+             hand-written controllers brush too; `docs/oa-teacher.md`.)"
+        )
     ));
     image(&mut md, r, "fig8_hierarchy", "Fig. 8");
     image(&mut md, r, "fig9_states", "Fig. 9");
@@ -773,6 +771,15 @@ fn paired_difference(paired: &PairedTimes) -> String {
     }
 }
 
+/// `why`, where it holds: an explanation that blames the paper's single rays, or nothing with beams.
+fn with_single_rays(sensors: SensorModel, why: &str) -> &str {
+    if sensors == SensorModel::SingleRay {
+        why
+    } else {
+        ""
+    }
+}
+
 /// ` N of <module>'s collisions are on the thin boards (…)`, with why for the paper's single rays,
 /// or nothing if it touched none.
 fn on_thin_boards(
@@ -785,13 +792,11 @@ fn on_thin_boards(
     if on_boards == 0 {
         return String::new();
     }
-    let why = match sensors {
-        SensorModel::SingleRay => {
-            ": seen head-on, a board's tip falls between the eight single rays, and every OA teacher touches it \
-             there too (`docs/oa-teacher.md`)"
-        }
-        SensorModel::Cone | SensorModel::Lobe => "",
-    };
+    let why = with_single_rays(
+        sensors,
+        ": seen head-on, a board's tip falls between the eight single rays, and every OA teacher touches it there \
+         too (`docs/oa-teacher.md`)",
+    );
     format!(
         " {on_boards} of {module}'s collisions are on the boards thinner than {:.0} cm ({}){why}.",
         100.0 * modrc_sim::rooms::MIN_BOX_SIDE,

@@ -574,8 +574,12 @@ impl Reproduction<'_> {
         stop: Stop,
         label: &str,
     ) -> Result<Vec<RunMetrics>, ToolError> {
-        let conditions = Conditions { sim: self.sim, perturbation: PERTURBATION };
-        sweep(&conditions, arena, agent, &self.reported, stop, self.progress, label)
+        sweep(&self.perturbed(), arena, agent, &self.reported, stop, self.progress, label)
+    }
+
+    /// The reported and selection runs' conditions: [`PERTURBATION`] in this reproduction's simulator.
+    fn perturbed(&self) -> Conditions {
+        Conditions { sim: self.sim, perturbation: PERTURBATION }
     }
 
     /// Step 2: Fig. 5a for both OA recipes (and the exploring one over more seeds), Fig. 5b.
@@ -794,8 +798,7 @@ impl Reproduction<'_> {
         self.plots.series(&fig9_series(&fig8_run, title), "fig9_states")?;
         let over_seeds = |agent: &Agent, label: &str| {
             let bar = self.progress.bar(self.reported.len() as u64, label);
-            let conditions = Conditions { sim: self.sim, perturbation: PERTURBATION };
-            sweep_map(&conditions, red, agent, &self.reported, stop, &bar, |e| PhaseMetrics::of(e, period))
+            sweep_map(&self.perturbed(), red, agent, &self.reported, stop, &bar, |e| PhaseMetrics::of(e, period))
         };
         let rc = over_seeds(&c.rc, "red period over seeds")?;
         let switch_teacher = over_seeds(&c.switch_teacher, "red period: switch teacher")?;
