@@ -33,7 +33,7 @@
 //! * [`RedSwitch`] is the S&CM's own teacher, for demonstrating the switch rather than building
 //!   it from the two primitive demonstrations (Fig. 7): goal seeking while red is in view and
 //!   nothing is close ahead, avoidance otherwise, with a share of the search turn while no red
-//!   is in view.
+//!   is in view, and a clockwise escape turn where the two would cancel to a standstill.
 //!
 //! All return speeds limited to ±their parameters' `max_speed` ([`MAX_WHEEL_SPEED`] by default),
 //! never panic, and reject non-finite input with [`ControlError`] without changing their memory.

@@ -1,6 +1,7 @@
 //! The S&CM's own teacher: switch to goal seeking while red is in view and the way ahead is clear.
 
 use crate::controller::{ControlError, Controller, Observation, WheelSpeeds};
+use crate::normalise::MAX_WHEEL_SPEED;
 
 use super::{logistic, FRONT, FRONT_LEFT, FRONT_RIGHT};
 
@@ -15,11 +16,27 @@ pub struct RedSwitchParams {
     /// Share of the command given to goal seeking while no red is in view: its search turn
     /// mixed into avoidance, so that the camera sweeps the room ("OA + the searching turn of GS").
     pub search_share: f32,
+    /// Clockwise turn (half the wheel-speed difference) added where the two fight to a standstill:
+    /// red in view, the hand-over half way and the blended command nearly stopped. Without it the
+    /// blend of two controllers that never stand still can: goal seeking pulls towards red behind
+    /// a corner as hard as avoidance pushes back. Clockwise, as [`super::WallFollower`] turns.
+    pub escape_turn: f32,
+    /// Blended forward speed (either sign) at which the escape turn is half on.
+    pub escape_speed: f32,
+    /// Speed units per e-fold of the escape's logistic.
+    pub escape_width: f32,
 }
 
 impl RedSwitchParams {
     /// The defaults measured in `docs/oa-teacher.md`.
-    pub const DEFAULT: Self = Self { danger_centre: 240.0, danger_width: 6.0, search_share: 0.1 };
+    pub const DEFAULT: Self = Self {
+        danger_centre: 240.0,
+        danger_width: 6.0,
+        search_share: 0.1,
+        escape_turn: 250.0,
+        escape_speed: 60.0,
+        escape_width: 20.0,
+    };
 }
 
 impl Default for RedSwitchParams {
@@ -30,8 +47,10 @@ impl Default for RedSwitchParams {
 
 /// Blends an avoidance and a goal-seeking controller: goal seeking while any camera block is red
 /// and nothing is close ahead, avoidance otherwise, and [`RedSwitchParams::search_share`] of goal
-/// seeking while no red is in view. Both are stepped every control step, so each keeps its own
-/// memory current.
+/// seeking while no red is in view. Where the blend would stand still with red in view (goal
+/// seeking towards red behind a corner, avoidance backing away from it) it turns clockwise by
+/// [`RedSwitchParams::escape_turn`], so the robot turns away and avoidance leads it round. Both
+/// controllers are stepped every control step, so each keeps its own memory current.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct RedSwitch<A, G> {
     /// Obstacle avoidance.
@@ -50,15 +69,37 @@ impl<A, G> RedSwitch<A, G> {
 
     /// The share of goal seeking in the command for these senses (0..1).
     pub fn seek_share(&self, observation: &Observation) -> f32 {
+        let clear = self.clear_ahead(observation);
+        let q = self.params;
+        // A NaN share counts as 0 (`clamp` would keep the NaN).
+        let share = if q.search_share.is_nan() { 0.0 } else { q.search_share.clamp(0.0, 1.0) };
+        clear * if red_in_view(observation) { 1.0 } else { share }
+    }
+
+    /// How clear the way ahead is (0..1): 1 − the logistic danger of the nearest front sensor.
+    fn clear_ahead(&self, observation: &Observation) -> f32 {
         let q = self.params;
         let d = &observation.distances;
         let nearest_ahead = d[FRONT].max(d[FRONT_LEFT]).max(d[FRONT_RIGHT]);
-        let clear = 1.0 - logistic((nearest_ahead - q.danger_centre) / q.danger_width.max(f32::MIN_POSITIVE));
-        let red = observation.camera.iter().any(|&c| c > 0.5);
-        // A NaN share counts as 0 (`clamp` would keep the NaN).
-        let share = if q.search_share.is_nan() { 0.0 } else { q.search_share.clamp(0.0, 1.0) };
-        clear * if red { 1.0 } else { share }
+        1.0 - logistic((nearest_ahead - q.danger_centre) / q.danger_width.max(f32::MIN_POSITIVE))
     }
+
+    /// The clockwise escape turn for the blended `forward` speed: full where red is in view, the
+    /// hand-over is half way (`4·clear·(1 − clear)` = 1) and the blend stands still.
+    fn escape(&self, observation: &Observation, forward: f32) -> f32 {
+        if !red_in_view(observation) {
+            return 0.0;
+        }
+        let q = self.params;
+        let clear = self.clear_ahead(observation);
+        let slow = logistic((q.escape_speed - forward.abs()) / q.escape_width.max(f32::MIN_POSITIVE));
+        q.escape_turn * 4.0 * clear * (1.0 - clear) * slow
+    }
+}
+
+/// Whether any camera block sees red.
+fn red_in_view(observation: &Observation) -> bool {
+    observation.camera.iter().any(|&c| c > 0.5)
 }
 
 impl<A: Controller, G: Controller> Controller for RedSwitch<A, G> {
@@ -69,7 +110,9 @@ impl<A: Controller, G: Controller> Controller for RedSwitch<A, G> {
         let seek = self.seek.control(observation);
         let (avoid, seek) = (avoid?, seek?);
         let w = self.seek_share(observation);
-        Ok(WheelSpeeds::new(w * seek.left + (1.0 - w) * avoid.left, w * seek.right + (1.0 - w) * avoid.right))
+        let (left, right) = (w * seek.left + (1.0 - w) * avoid.left, w * seek.right + (1.0 - w) * avoid.right);
+        let turn = self.escape(observation, (left + right) / 2.0);
+        Ok(WheelSpeeds::new(left + turn, right - turn).limited(MAX_WHEEL_SPEED))
     }
 
     fn reset(&mut self) {
@@ -96,10 +139,11 @@ mod tests {
         }
     }
 
+    /// The switch over two fixed commands, without its escape turn.
     fn switch() -> RedSwitch<Fixed, Fixed> {
         let avoid = Fixed { speeds: (100.0, -100.0), calls: 0 };
         let seek = Fixed { speeds: (250.0, 250.0), calls: 0 };
-        RedSwitch::new(avoid, seek, RedSwitchParams::DEFAULT)
+        RedSwitch::new(avoid, seek, RedSwitchParams { escape_turn: 0.0, ..RedSwitchParams::DEFAULT })
     }
 
     fn senses(front: f32, red: bool) -> Observation {
@@ -135,6 +179,25 @@ mod tests {
             s.params.search_share = share;
             assert!(close(s.control(&senses(0.0, false)).unwrap(), (100.0, -100.0)), "share {share}: avoidance alone");
         }
+    }
+
+    #[test]
+    fn turns_clockwise_where_seeking_and_avoiding_cancel() {
+        // Avoidance backs away as fast as goal seeking drives on: halfway through the hand-over
+        // the blend alone stands still, in front of a corner with red beyond it.
+        let avoid = Fixed { speeds: (-150.0, -150.0), calls: 0 };
+        let seek = Fixed { speeds: (150.0, 150.0), calls: 0 };
+        let mut s = RedSwitch::new(avoid, seek, RedSwitchParams::DEFAULT);
+        let y = s.control(&senses(240.0, true)).unwrap();
+        assert!(y.left > 200.0 && y.right < -200.0 && (y.left + y.right).abs() < 1.0, "turns in place: {y:?}");
+        let y = s.control(&senses(0.0, true)).unwrap();
+        assert!(close(y, (150.0, 150.0)), "nothing ahead, no escape: {y:?}");
+        let y = s.control(&senses(240.0, false)).unwrap();
+        assert!((y.left - y.right).abs() < 1e-3, "no red, no conflict, no escape: {y:?}");
+        // Driving on, the blend needs no escape.
+        s.avoid.speeds = (150.0, 150.0);
+        let y = s.control(&senses(240.0, true)).unwrap();
+        assert!((y.left - y.right).abs() < 10.0, "at most a slight turn: {y:?}");
     }
 
     #[test]

@@ -271,6 +271,42 @@ mod tests {
     }
 
     #[test]
+    fn the_switch_teacher_turns_away_where_seeking_and_avoiding_cancel() {
+        // Scenario 2 with lobe sensors: the switch teacher sees red over obstacle A's top and
+        // heads for it past A's north-west corner, which the lobes see. Without its escape turn
+        // seeking and avoiding cancel in front of the corner; with it the robot turns away,
+        // follows A round and reaches the object.
+        let arena = modrc_sim::builtin::arena("scenario2").unwrap();
+        let sim = crate::record::SensorModel::Lobe.sim();
+        let perturbation = crate::experiments::reproduce::PERTURBATION;
+        let reached = |params| {
+            let agent = teacher_switch(OaTeacher::WallFollower, params);
+            (0..10)
+                .filter(|&seed| {
+                    let e = super::super::evaluate::run_seeded_with(
+                        &sim,
+                        &arena,
+                        &agent,
+                        seed,
+                        &perturbation,
+                        Stop::first_catch(4000),
+                    )
+                    .unwrap();
+                    modrc_sim::metrics::catches(&e.trace).len() == 1
+                })
+                .count()
+        };
+        // No search turn, so that every run heads along the north border and meets the corner.
+        let no_search = RedSwitchParams { search_share: 0.0, ..RedSwitchParams::DEFAULT };
+        let with = reached(no_search);
+        let without = reached(RedSwitchParams { escape_turn: 0.0, ..no_search });
+        assert!(
+            with >= 4 && without == 0,
+            "reached in {with} of 10 runs with the escape turn (6 measured), {without} without"
+        );
+    }
+
+    #[test]
     fn perturbed_starts_differ_by_seed_and_stay_clear() {
         let arena = modrc_sim::builtin::arena("scenario2").unwrap();
         let p = Perturbation { position_m: 0.05, heading_rad: 0.3, sensor_noise: 0.0 };
