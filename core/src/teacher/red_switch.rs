@@ -69,37 +69,47 @@ impl<A, G> RedSwitch<A, G> {
 
     /// The share of goal seeking in the command for these senses (0..1).
     pub fn seek_share(&self, observation: &Observation) -> f32 {
-        let clear = self.clear_ahead(observation);
-        let q = self.params;
-        // A NaN share counts as 0 (`clamp` would keep the NaN).
-        let share = if q.search_share.is_nan() { 0.0 } else { q.search_share.clamp(0.0, 1.0) };
-        clear * if red_in_view(observation) { 1.0 } else { share }
+        self.share_in(self.situation(observation))
     }
 
-    /// How clear the way ahead is (0..1): 1 − the logistic danger of the nearest front sensor.
-    fn clear_ahead(&self, observation: &Observation) -> f32 {
+    /// What the switch reads from the senses.
+    fn situation(&self, observation: &Observation) -> Situation {
         let q = self.params;
         let d = &observation.distances;
         let nearest_ahead = d[FRONT].max(d[FRONT_LEFT]).max(d[FRONT_RIGHT]);
-        1.0 - logistic((nearest_ahead - q.danger_centre) / q.danger_width.max(f32::MIN_POSITIVE))
+        Situation {
+            clear: 1.0 - logistic((nearest_ahead - q.danger_centre) / q.danger_width.max(f32::MIN_POSITIVE)),
+            red: observation.camera.iter().any(|&c| c > 0.5),
+        }
+    }
+
+    /// The share of goal seeking in situation `s` (0..1).
+    fn share_in(&self, s: Situation) -> f32 {
+        let q = self.params;
+        // A NaN share counts as 0 (`clamp` would keep the NaN).
+        let share = if q.search_share.is_nan() { 0.0 } else { q.search_share.clamp(0.0, 1.0) };
+        s.clear * if s.red { 1.0 } else { share }
     }
 
     /// The clockwise escape turn for the blended `forward` speed: full where red is in view, the
     /// hand-over is half way (`4·clear·(1 − clear)` = 1) and the blend stands still.
-    fn escape(&self, observation: &Observation, forward: f32) -> f32 {
-        if !red_in_view(observation) {
+    fn escape_in(&self, s: Situation, forward: f32) -> f32 {
+        if !s.red {
             return 0.0;
         }
         let q = self.params;
-        let clear = self.clear_ahead(observation);
         let slow = logistic((q.escape_speed - forward.abs()) / q.escape_width.max(f32::MIN_POSITIVE));
-        q.escape_turn * 4.0 * clear * (1.0 - clear) * slow
+        q.escape_turn * 4.0 * s.clear * (1.0 - s.clear) * slow
     }
 }
 
-/// Whether any camera block sees red.
-fn red_in_view(observation: &Observation) -> bool {
-    observation.camera.iter().any(|&c| c > 0.5)
+/// What the switch reads from the senses, once per step.
+#[derive(Clone, Copy, Debug)]
+struct Situation {
+    /// How clear the way ahead is (0..1): 1 − the logistic danger of the nearest front sensor.
+    clear: f32,
+    /// Whether any camera block sees red.
+    red: bool,
 }
 
 impl<A: Controller, G: Controller> Controller for RedSwitch<A, G> {
@@ -109,9 +119,10 @@ impl<A: Controller, G: Controller> Controller for RedSwitch<A, G> {
         let avoid = self.avoid.control(observation);
         let seek = self.seek.control(observation);
         let (avoid, seek) = (avoid?, seek?);
-        let w = self.seek_share(observation);
+        let situation = self.situation(observation);
+        let w = self.share_in(situation);
         let (left, right) = (w * seek.left + (1.0 - w) * avoid.left, w * seek.right + (1.0 - w) * avoid.right);
-        let turn = self.escape(observation, (left + right) / 2.0);
+        let turn = self.escape_in(situation, (left + right) / 2.0);
         Ok(WheelSpeeds::new(left + turn, right - turn).limited(MAX_WHEEL_SPEED))
     }
 
