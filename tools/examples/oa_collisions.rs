@@ -24,7 +24,7 @@ use clap::ValueEnum;
 use modrc_sim::geometry::Vec2;
 use modrc_sim::{builtin, Pose};
 use modrc_tools::experiments::closed_loop::{teacher_oa, Perturbation, Stop};
-use modrc_tools::experiments::evaluate::run_seeded_with;
+use modrc_tools::experiments::evaluate::{run_seeded_with, Conditions};
 use modrc_tools::experiments::metrics::collisions_by_solid;
 use modrc_tools::experiments::pipeline::{
     module_agent, record_exploring_oa, train_exploring_oa, Sizes, EXPLORING_OA_TEACHER,
@@ -70,7 +70,8 @@ fn main() {
             let runs: Vec<_> = (0..RUNS)
                 .map(|start| {
                     let spread = if start == 0 { Perturbation::NONE } else { FIG5A_STARTS };
-                    run_seeded_with(&sim, &room, &agent, start, &spread, Stop::steps(STEPS)).expect("finite senses")
+                    run_seeded_with(&Conditions { sim, perturbation: spread }, &room, &agent, start, Stop::steps(STEPS))
+                        .expect("finite senses")
                 })
                 .collect();
             collisions_by_solid(&room, &runs)
@@ -100,8 +101,14 @@ fn main() {
             .map(|o| {
                 let mut arena = room.clone();
                 arena.start = Pose { position: Vec2::new(tip + 0.15, -o / 100.0), heading: PI };
-                let run = run_seeded_with(&sim, &arena, &teacher_oa(teacher), 0, &Perturbation::NONE, Stop::steps(400))
-                    .expect("finite senses");
+                let run = run_seeded_with(
+                    &Conditions { sim, perturbation: Perturbation::NONE },
+                    &arena,
+                    &teacher_oa(teacher),
+                    0,
+                    Stop::steps(400),
+                )
+                .expect("finite senses");
                 run.trace.collisions().count().to_string()
             })
             .collect();

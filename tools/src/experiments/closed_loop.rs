@@ -258,6 +258,7 @@ pub fn vector_teachers(teacher: OaTeacher) -> Agent {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::experiments::evaluate::{run_seeded_with, Conditions};
 
     #[test]
     fn episodes_are_deterministic_and_stop_on_catch() {
@@ -277,21 +278,15 @@ mod tests {
         // seeking and avoiding cancel in front of the corner; with it the robot turns away,
         // follows A round and reaches the object.
         let arena = modrc_sim::builtin::arena("scenario2").unwrap();
-        let sim = crate::record::SensorModel::Lobe.sim();
-        let perturbation = crate::experiments::reproduce::PERTURBATION;
+        let lobes = Conditions {
+            sim: crate::record::SensorModel::Lobe.sim(),
+            perturbation: crate::experiments::reproduce::PERTURBATION,
+        };
         let reached = |params| {
             let agent = teacher_switch(OaTeacher::WallFollower, params);
             (0..10)
                 .filter(|&seed| {
-                    let e = super::super::evaluate::run_seeded_with(
-                        &sim,
-                        &arena,
-                        &agent,
-                        seed,
-                        &perturbation,
-                        Stop::first_catch(4000),
-                    )
-                    .unwrap();
+                    let e = run_seeded_with(&lobes, &arena, &agent, seed, Stop::first_catch(4000)).unwrap();
                     modrc_sim::metrics::catches(&e.trace).len() == 1
                 })
                 .count()

@@ -9,7 +9,7 @@ use modrc_core::ModuleKind;
 
 use super::ablation::Ablation;
 use super::closed_loop::{teacher_gs, teacher_oa, teacher_switch, vector_teachers, Perturbation, Stop};
-use super::evaluate::run_seeded_with;
+use super::evaluate::{run_seeded_with, Conditions};
 use super::figures::{arena_scene, behaviour_trajectories, collision_points, fig9_series, trajectory};
 use super::metrics::{trace_csv, RunMetrics};
 use super::pipeline::{hierarchy_agent, module_agent, vector_modules_agent};
@@ -191,7 +191,8 @@ pub fn run_command(args: &RunArgs, progress: &Progress) -> Result<(), ToolError>
     }
     let perturbation = if args.perturb { super::reproduce::PERTURBATION } else { Perturbation::NONE };
     let stop = Stop { max_steps: args.steps, after_catches: args.stop_after_catches };
-    let episode = run_seeded_with(&args.sensors.sim(), &arena, &agent, args.seed, &perturbation, stop)?;
+    let conditions = Conditions { sim: args.sensors.sim(), perturbation };
+    let episode = run_seeded_with(&conditions, &arena, &agent, args.seed, stop)?;
     let metrics = RunMetrics::of(&episode, agent.name());
     if !progress.is_quiet() {
         println!("{}", metrics.describe());

@@ -15,34 +15,6 @@ use super::stats::{PairedTimes, SuccessRate, Summary};
 use crate::error::ToolError;
 use crate::progress::Progress;
 
-/// Runs `agent` once with `seed`'s perturbation, in the default simulator ([`SimConfig::default`]).
-pub fn run_seeded(
-    arena: &Arena,
-    agent: &Agent,
-    seed: u64,
-    perturbation: &Perturbation,
-    stop: Stop,
-) -> Result<Episode, ToolError> {
-    run_seeded_with(&SimConfig::default(), arena, agent, seed, perturbation, stop)
-}
-
-/// Runs `agent` once with `seed`'s perturbation in the simulator `sim` (its sensor noise replaced
-/// by the perturbation's).
-pub fn run_seeded_with(
-    sim: &SimConfig,
-    arena: &Arena,
-    agent: &Agent,
-    seed: u64,
-    perturbation: &Perturbation,
-    stop: Stop,
-) -> Result<Episode, ToolError> {
-    let arena = perturbed_start(arena, seed, perturbation);
-    let mut config = *sim;
-    config.sensors.noise_std = perturbation.sensor_noise;
-    let mut agent = agent.clone();
-    run_episode(&arena, config, seed, &mut agent, stop)
-}
-
 /// What every run of a sweep shares: the simulator, and how a run's seed perturbs it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Conditions {
@@ -57,6 +29,32 @@ impl Conditions {
     pub fn new(perturbation: Perturbation) -> Self {
         Self { sim: SimConfig::default(), perturbation }
     }
+}
+
+/// Runs `agent` once with `seed`'s perturbation, in the default simulator ([`SimConfig::default`]).
+pub fn run_seeded(
+    arena: &Arena,
+    agent: &Agent,
+    seed: u64,
+    perturbation: &Perturbation,
+    stop: Stop,
+) -> Result<Episode, ToolError> {
+    run_seeded_with(&Conditions::new(*perturbation), arena, agent, seed, stop)
+}
+
+/// Runs `agent` once under `conditions` with `seed`'s perturbation.
+pub fn run_seeded_with(
+    conditions: &Conditions,
+    arena: &Arena,
+    agent: &Agent,
+    seed: u64,
+    stop: Stop,
+) -> Result<Episode, ToolError> {
+    let arena = perturbed_start(arena, seed, &conditions.perturbation);
+    let mut config = conditions.sim;
+    config.sensors.noise_std = conditions.perturbation.sensor_noise;
+    let mut agent = agent.clone();
+    run_episode(&arena, config, seed, &mut agent, stop)
 }
 
 /// Runs `agent` for every seed in `seeds` under `conditions`, on both cores; metrics in seed order.
@@ -89,8 +87,7 @@ where
     T: Send,
     F: Fn(&Episode) -> T + Sync + Send,
 {
-    let Conditions { sim, perturbation } = conditions;
-    map_ordered(seeds, bar, |&seed| run_seeded_with(sim, arena, agent, seed, perturbation, stop).map(|e| measure(&e)))
+    map_ordered(seeds, bar, |&seed| run_seeded_with(conditions, arena, agent, seed, stop).map(|e| measure(&e)))
         .into_iter()
         .collect()
 }
@@ -109,10 +106,10 @@ pub fn sweep_rooms(
     progress: &Progress,
     label: &str,
 ) -> Result<Vec<RunMetrics>, ToolError> {
-    let noise_only = Perturbation { sensor_noise, ..Perturbation::NONE };
+    let noise_only = Conditions { sim: *sim, perturbation: Perturbation { sensor_noise, ..Perturbation::NONE } };
     let bar = progress.bar(rooms.len() as u64, label);
     map_ordered(rooms, &bar, |&seed| {
-        run_seeded_with(sim, &crate::record::room(seed)?, agent, seed, &noise_only, stop)
+        run_seeded_with(&noise_only, &crate::record::room(seed)?, agent, seed, stop)
             .map(|e| RunMetrics::of(&e, agent.name()))
     })
     .into_iter()

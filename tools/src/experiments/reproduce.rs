@@ -513,18 +513,17 @@ struct Contestants {
 }
 
 /// `arena`'s plan with one run of the vector method (black) and one of the RC method (gray),
-/// seed 0 with `perturbation`, to `stop`; and the RC method's run.
+/// seed 0 under `conditions`, to `stop`; and the RC method's run.
 fn versus_scene(
-    sim: &SimConfig,
+    conditions: &Conditions,
     arena: &modrc_sim::Arena,
     c: &Contestants,
-    perturbation: &Perturbation,
     stop: Stop,
     title: &str,
 ) -> Result<(crate::plot::Scene, Episode), ToolError> {
     let mut scene = arena_scene(arena, title);
-    let rc = run_seeded_with(sim, arena, &c.rc, 0, perturbation, stop)?;
-    let vector = run_seeded_with(sim, arena, &c.vector, 0, perturbation, stop)?;
+    let rc = run_seeded_with(conditions, arena, &c.rc, 0, stop)?;
+    let vector = run_seeded_with(conditions, arena, &c.vector, 0, stop)?;
     scene.trajectories.push(trajectory(&vector, Shade::Black, "vector method"));
     scene.trajectories.push(trajectory(&rc, Shade::Gray, "RC hierarchy"));
     Ok((scene, rc))
@@ -582,6 +581,11 @@ impl Reproduction<'_> {
         Conditions { sim: self.sim, perturbation: PERTURBATION }
     }
 
+    /// The single figure runs' conditions: this reproduction's simulator, unperturbed.
+    fn unperturbed(&self) -> Conditions {
+        Conditions { sim: self.sim, perturbation: Perturbation::NONE }
+    }
+
     /// Step 2: Fig. 5a for both OA recipes (and the exploring one over more seeds), Fig. 5b.
     fn fig5(
         &mut self,
@@ -598,7 +602,7 @@ impl Reproduction<'_> {
             (0..4u64)
                 .map(|s| {
                     let p = if s == 0 { Perturbation::NONE } else { starts };
-                    run_seeded_with(&sim, &oa_test, &agent, s, &p, Stop::steps(steps))
+                    run_seeded_with(&Conditions { sim, perturbation: p }, &oa_test, &agent, s, Stop::steps(steps))
                 })
                 .collect()
         };
@@ -643,8 +647,7 @@ impl Reproduction<'_> {
         .collect::<Result<Vec<_>, ToolError>>()?;
 
         let gs_test = arena("gs-test")?;
-        let fig5b_run =
-            run_seeded_with(&sim, &gs_test, &module_agent(&gs.esn)?, 0, &Perturbation::NONE, Stop::steps(steps))?;
+        let fig5b_run = run_seeded_with(&self.unperturbed(), &gs_test, &module_agent(&gs.esn)?, 0, Stop::steps(steps))?;
         let mut scene = arena_scene(&gs_test, "Fig. 5b: learned GS network, target at 1 → 2 → 3 → 4");
         scene.trajectories.push(trajectory(&fig5b_run, Shade::Black, "learned GS"));
         self.plots.scene(&scene, "fig5b_gs")?;
@@ -671,8 +674,7 @@ impl Reproduction<'_> {
         let (oa, gs, seed) = (&modules.paper_oa.esn, &modules.gs.esn, self.options.seed);
         let scm = train_scm_variant(demos, oa, gs, &ScmVariant::paper(neurons), seed, self.progress)?;
         let agent = hierarchy_agent(oa, gs, &scm.esn, seed)?;
-        let run =
-            run_seeded_with(&self.sim, red, &agent, 0, &Perturbation::NONE, Stop::steps(self.scale.red_period_steps))?;
+        let run = run_seeded_with(&self.unperturbed(), red, &agent, 0, Stop::steps(self.scale.red_period_steps))?;
         let mut scene = arena_scene(red, "Fig. 8, paper's Fig. 7 protocol (fill 1, teacher speeds)");
         scene.trajectories = behaviour_trajectories(&run);
         self.plots.scene(&scene, "fig8_paper_protocol")?;
@@ -789,7 +791,7 @@ impl Reproduction<'_> {
         self.note("Fig. 8/9");
         let period = red_period(red).unwrap_or((0, u64::MAX));
         let stop = Stop::steps(self.scale.red_period_steps);
-        let fig8_run = run_seeded_with(&self.sim, red, &c.rc, 0, &Perturbation::NONE, stop)?;
+        let fig8_run = run_seeded_with(&self.unperturbed(), red, &c.rc, 0, stop)?;
         let mut scene = arena_scene(red, "Fig. 8: default hierarchy with a red period (black OA, gray GS)");
         scene.trajectories = behaviour_trajectories(&fig8_run);
         scene.crosses = collision_points(&fig8_run);
@@ -857,7 +859,7 @@ impl Reproduction<'_> {
             (&s1, "fig10a_scenario1", "Fig. 10a, scenario 1: RC (gray) vs vector method (black)"),
             (&s2, "fig10a_scenario2", "Fig. 10a, scenario 2 (obstacle A): RC (gray) vs vector method (black)"),
         ] {
-            self.plots.scene(&versus_scene(&self.sim, a, c, &Perturbation::NONE, stop, title)?.0, name)?;
+            self.plots.scene(&versus_scene(&self.unperturbed(), a, c, stop, title)?.0, name)?;
         }
         Ok((table1, placements))
     }
@@ -873,8 +875,7 @@ impl Reproduction<'_> {
             vector_modules: self.sweep(&risky_arena, &c.vector_modules, stop, "risky: vector (modules)")?,
         };
         let title = "Fig. 10b: risky configuration, RC (gray) vs vector method (black)";
-        self.plots
-            .scene(&versus_scene(&self.sim, &risky_arena, c, &Perturbation::NONE, stop, title)?.0, "fig10b_risky")?;
+        self.plots.scene(&versus_scene(&self.unperturbed(), &risky_arena, c, stop, title)?.0, "fig10b_risky")?;
         Ok(risky)
     }
 
@@ -964,8 +965,9 @@ impl Reproduction<'_> {
         };
         let room0 = crate::record::room(0)?;
         let title = "An unseen room (room-0): RC (gray) vs vector method (black)";
-        let room_noise = Perturbation { sensor_noise: noise, ..Perturbation::NONE };
-        let (mut scene, rc_run) = versus_scene(&self.sim, &room0, c, &room_noise, stop, title)?;
+        let room_noise =
+            Conditions { sim: self.sim, perturbation: Perturbation { sensor_noise: noise, ..Perturbation::NONE } };
+        let (mut scene, rc_run) = versus_scene(&room_noise, &room0, c, stop, title)?;
         scene.crosses.extend(collision_points(&rc_run));
         self.plots.scene(&scene, "unseen_room0")?;
         Ok(unseen)
