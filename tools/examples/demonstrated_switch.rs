@@ -161,7 +161,8 @@ fn main() {
     }
     let sizes = if paper { Sizes::PAPER } else { Sizes::QUICK };
     let quiet = Progress::hidden();
-    let demos = record_demonstrations(&sizes, &SimConfig::default(), seed, &quiet).expect("recordable demonstrations");
+    let demos = record_demonstrations(&sizes, &SimConfig::default(), RedSwitchParams::DEFAULT, seed, &quiet)
+        .expect("recordable demonstrations");
     let (default_oa, gs) = train_first_layer(&demos, &sizes, Scheme::NormalF32, seed, &quiet).expect("trainable");
     let exploring = |teacher| {
         let data = record_exploring_oa(teacher, &sizes, &SimConfig::default(), seed, &quiet)

@@ -124,6 +124,27 @@ impl SensorModel {
     }
 }
 
+/// The switch teacher's search turn while no red is in view; the `--search` value of `reproduce`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SearchTurn {
+    /// One share of goal seeking everywhere, 0.1 (the default; `RedSwitchParams::DEFAULT`).
+    #[default]
+    Constant,
+    /// 0.2 along a wall on the left, 0.06 in the open (`RedSwitchParams::WALL_GATED_SEARCH`).
+    WallGated,
+}
+
+impl SearchTurn {
+    /// The switch teacher's parameters with this search turn.
+    pub fn switch(self) -> RedSwitchParams {
+        match self {
+            Self::Constant => RedSwitchParams::DEFAULT,
+            Self::WallGated => RedSwitchParams::WALL_GATED_SEARCH,
+        }
+    }
+}
+
 impl OaTeacher {
     /// A fresh teacher with default parameters.
     pub fn controller(self) -> AnyAvoidance {

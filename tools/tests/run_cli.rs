@@ -175,7 +175,7 @@ fn lobe_sensors_see_a_boards_tip_that_single_rays_miss() {
 
 #[test]
 fn run_rejects_bad_input_with_specific_errors() {
-    let cases: [(&[&str], &str); 11] = [
+    let cases: [(&[&str], &str); 12] = [
         (&["run", "--controller", "teacher-gs", "--teacher", "smooth"], "--teacher goes with"),
         (&["run", "--sensors", "sonar"], "single-ray, cone, lobe"),
         (&["train", "oa", "--data", "oa.csv", "--sensors", "lobe"], "--dagger"),
@@ -200,6 +200,7 @@ fn run_rejects_bad_input_with_specific_errors() {
             "oa.blob",
         ),
         (&["run", "--trace"], "--out"),
+        (&["reproduce", "--search", "sideways"], "constant, wall-gated"),
     ];
     for (args, needle) in cases {
         let o = modrc(args);

@@ -2,6 +2,7 @@
 //! bits on any number of threads and on every platform, `predict` reproduces the training fit, and
 //! the S&CM's degenerate fit is detected.
 
+use modrc_core::teacher::RedSwitchParams;
 use modrc_core::ModuleKind;
 use modrc_sim::SimConfig;
 use modrc_tools::experiments::pipeline::{
@@ -94,7 +95,7 @@ fn blob_digest(blob: &[u8]) -> u64 {
 #[test]
 fn training_gives_the_same_bits_on_every_platform() {
     let (sizes, seed, p) = (Sizes::QUICK, 1, Progress::hidden());
-    let demos = record_demonstrations(&sizes, &SimConfig::default(), seed, &p).unwrap();
+    let demos = record_demonstrations(&sizes, &SimConfig::default(), RedSwitchParams::DEFAULT, seed, &p).unwrap();
     let (paper_oa, gs) = train_first_layer(&demos, &sizes, Scheme::NormalF32, seed, &p).unwrap();
     let exploring_oa = train_exploring_oa(
         EXPLORING_OA_TEACHER,

@@ -3,7 +3,7 @@
 use crate::controller::{ControlError, Controller, Observation, WheelSpeeds};
 use crate::normalise::MAX_WHEEL_SPEED;
 
-use super::{logistic, FRONT, FRONT_LEFT, FRONT_RIGHT};
+use super::{logistic, FRONT, FRONT_LEFT, FRONT_RIGHT, LEFT};
 
 /// Parameters of [`RedSwitch`]. Sensor values on the raw 0..255 scale.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -13,9 +13,19 @@ pub struct RedSwitchParams {
     pub danger_centre: f32,
     /// Width of that logistic hand-over, raw units.
     pub danger_width: f32,
-    /// Share of the command given to goal seeking while no red is in view: its search turn
-    /// mixed into avoidance, so that the camera sweeps the room ("OA + the searching turn of GS").
+    /// Share of the command given to goal seeking while no red is in view and a wall is on the
+    /// left: its search turn mixed into avoidance, so that the camera sweeps the room ("OA + the
+    /// searching turn of GS").
     pub search_share: f32,
+    /// Fraction of [`Self::search_share`] kept in the open, away from a wall on the left (0..1;
+    /// 1 = the same share everywhere). A weak search turn in the open lets the robot cross a room
+    /// between walls instead of circling in it; along a wall the full share sweeps the camera.
+    pub search_open: f32,
+    /// Raw left reading at which the search share is half way from open to along a wall (205 ≈
+    /// 19 cm, where [`super::WallFollower`] starts to follow a wall).
+    pub search_wall_centre: f32,
+    /// Raw units per e-fold of that logistic.
+    pub search_wall_width: f32,
     /// Clockwise turn (half the wheel-speed difference) added where the two fight to a standstill:
     /// red in view, the hand-over half way and the blended command nearly stopped. Without it the
     /// blend of two controllers that never stand still can: goal seeking pulls towards red behind
@@ -33,10 +43,20 @@ impl RedSwitchParams {
         danger_centre: 240.0,
         danger_width: 6.0,
         search_share: 0.1,
+        search_open: 1.0,
+        search_wall_centre: 205.0,
+        search_wall_width: 8.0,
         escape_turn: 250.0,
         escape_speed: 60.0,
         escape_width: 20.0,
     };
+}
+
+impl RedSwitchParams {
+    /// A search turn strong along a wall (0.2) and weak in the open (0.06), for sensors that see
+    /// a wide lobe: the robot crosses an open room between walls instead of circling in it, and
+    /// sweeps the camera along the walls (measured in `docs/oa-teacher.md`).
+    pub const WALL_GATED_SEARCH: Self = Self { search_share: 0.2, search_open: 0.3, ..Self::DEFAULT };
 }
 
 impl Default for RedSwitchParams {
@@ -47,7 +67,7 @@ impl Default for RedSwitchParams {
 
 /// Blends an avoidance and a goal-seeking controller: goal seeking while any camera block is red
 /// and nothing is close ahead, avoidance otherwise, and [`RedSwitchParams::search_share`] of goal
-/// seeking while no red is in view. Where the blend would stand still with red in view (goal
+/// seeking while no red is in view (less in the open, [`RedSwitchParams::search_open`]). Where the blend would stand still with red in view (goal
 /// seeking towards red behind a corner, avoidance backing away from it) it turns clockwise by
 /// [`RedSwitchParams::escape_turn`], so the robot turns away and avoidance leads it round. Both
 /// controllers are stepped every control step, so each keeps its own memory current.
@@ -80,14 +100,14 @@ impl<A, G> RedSwitch<A, G> {
         Situation {
             clear: 1.0 - logistic((nearest_ahead - q.danger_centre) / q.danger_width.max(f32::MIN_POSITIVE)),
             red: observation.camera.iter().any(|&c| c > 0.5),
+            along_wall: logistic((d[LEFT] - q.search_wall_centre) / q.search_wall_width.max(f32::MIN_POSITIVE)),
         }
     }
 
     /// The share of goal seeking in situation `s` (0..1).
     fn share_in(&self, s: Situation) -> f32 {
         let q = self.params;
-        // A NaN share counts as 0 (`clamp` would keep the NaN).
-        let share = if q.search_share.is_nan() { 0.0 } else { q.search_share.clamp(0.0, 1.0) };
+        let share = unit(q.search_share) * (unit(q.search_open) + (1.0 - unit(q.search_open)) * s.along_wall);
         s.clear * if s.red { 1.0 } else { share }
     }
 
@@ -103,6 +123,15 @@ impl<A, G> RedSwitch<A, G> {
     }
 }
 
+/// `x` clamped to 0..1; NaN counts as 0 (`clamp` would keep the NaN).
+fn unit(x: f32) -> f32 {
+    if x.is_nan() {
+        0.0
+    } else {
+        x.clamp(0.0, 1.0)
+    }
+}
+
 /// What the switch reads from the senses, once per step.
 #[derive(Clone, Copy, Debug)]
 struct Situation {
@@ -110,6 +139,8 @@ struct Situation {
     clear: f32,
     /// Whether any camera block sees red.
     red: bool,
+    /// How surely a wall is on the left (0..1), for the search share.
+    along_wall: f32,
 }
 
 impl<A: Controller, G: Controller> Controller for RedSwitch<A, G> {
@@ -183,12 +214,21 @@ mod tests {
     #[test]
     fn mixes_in_the_search_share_without_red() {
         let mut s = switch();
-        let share = RedSwitchParams::DEFAULT.search_share;
-        let y = s.control(&senses(0.0, false)).unwrap();
-        assert!(close(y, (100.0 + share * 150.0, -100.0 + share * 350.0)), "{y:?}");
+        s.params = RedSwitchParams { escape_turn: 0.0, ..RedSwitchParams::WALL_GATED_SEARCH };
+        let q = s.params;
+        let searching = |share: f32| (100.0 + share * 150.0, -100.0 + share * 350.0);
+        let open = s.control(&senses(0.0, false)).unwrap();
+        assert!(close(open, searching(q.search_share * q.search_open)), "in the open: {open:?}");
+        let mut along_wall = senses(0.0, false);
+        along_wall.distances[LEFT] = 240.0;
+        let y = s.control(&along_wall).unwrap();
+        assert!(close(y, searching(q.search_share)), "a wall on the left: the full share, {y:?}");
+        s.params.search_open = 1.0;
+        assert!(close(s.control(&senses(0.0, false)).unwrap(), searching(q.search_share)), "the same share everywhere");
+        assert_eq!(RedSwitchParams::DEFAULT.search_open, 1.0, "the default: one share everywhere");
         for share in [0.0, -1.0, f32::NAN] {
             s.params.search_share = share;
-            assert!(close(s.control(&senses(0.0, false)).unwrap(), (100.0, -100.0)), "share {share}: avoidance alone");
+            assert!(close(s.control(&along_wall).unwrap(), (100.0, -100.0)), "share {share}: avoidance alone");
         }
     }
 

@@ -18,7 +18,7 @@ use crate::cli::{load_blob, switch_params};
 use crate::error::ToolError;
 use crate::plot::Shade;
 use crate::progress::Progress;
-use crate::record::{OaTeacher, SensorModel};
+use crate::record::{OaTeacher, SearchTurn, SensorModel};
 
 /// Which controller drives the robot in `modrc run`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -114,6 +114,9 @@ pub struct ReproduceArgs {
     /// The distance sensors of every recording and run (the paper's: single-ray).
     #[arg(long, value_enum, default_value_t = SensorModel::SingleRay)]
     pub sensors: SensorModel,
+    /// The switch teacher's search turn while no red is in view.
+    #[arg(long, value_enum, default_value_t = SearchTurn::Constant)]
+    pub search: SearchTurn,
 }
 
 fn need(path: &Option<PathBuf>, flag: &str, controller: &str) -> Result<PathBuf, ToolError> {
@@ -231,6 +234,7 @@ pub fn reproduce_command(args: &ReproduceArgs, progress: &Progress) -> Result<()
         seed: args.seed,
         ablation,
         sensors: args.sensors,
+        search: args.search,
     };
     let results = reproduce(&options, progress)?;
     if !progress.is_quiet() {

@@ -101,6 +101,8 @@ pub struct Demonstrations {
     pub gs: Dataset,
     /// The simulator they were recorded in, which their DAgger rounds run in too.
     pub sim: SimConfig,
+    /// The switch teacher's parameters they were recorded with, which labels their DAgger rounds.
+    pub switch: RedSwitchParams,
 }
 
 impl Demonstrations {
@@ -114,27 +116,29 @@ impl Demonstrations {
 }
 
 /// Records the teachers in their training arenas (§IV, Fig. 4; `scm-train` is ours), for both
-/// OA recipes, in the simulator `sim` (`reproduce`: [`SimConfig::default`] unless `--sensors`).
+/// OA recipes, in the simulator `sim` (`reproduce`: [`SimConfig::default`] unless `--sensors`),
+/// the switch teacher with `switch` (`reproduce`: [`RedSwitchParams::DEFAULT`] unless `--search`).
 pub fn record_demonstrations(
     sizes: &Sizes,
     sim: &SimConfig,
+    switch: RedSwitchParams,
     seed: u64,
     progress: &Progress,
 ) -> Result<Demonstrations, ToolError> {
-    let in_sim = RecordOptions { sim: *sim, ..RecordOptions::default() };
+    let in_sim = RecordOptions { sim: *sim, switch, ..RecordOptions::default() };
     let record = |kind, arena, rows| crate::record::record_with(kind, arena, rows, seed, &in_sim, progress);
     let oa = record(ModuleKind::ObstacleAvoidance, "oa-train", sizes.oa_rows)?;
     let gs = record(ModuleKind::GoalSeeking, "gs-train", sizes.gs_rows)?;
-    let switch = |teacher| {
+    let switched_over = |teacher| {
         let options = RecordOptions { oa_teacher: teacher, ..in_sim };
         crate::record::record_with(ModuleKind::SwitchCombination, "scm-train", sizes.oa_rows, seed, &options, progress)
     };
-    let paper = OaDemonstrations { oa, switch: switch(OaRecipe::Paper.teacher())? };
+    let paper = OaDemonstrations { oa, switch: switched_over(OaRecipe::Paper.teacher())? };
     let exploring = OaDemonstrations {
         oa: record_exploring_oa(EXPLORING_OA_TEACHER, sizes, sim, seed, progress)?,
-        switch: switch(EXPLORING_OA_TEACHER)?,
+        switch: switched_over(EXPLORING_OA_TEACHER)?,
     };
-    Ok(Demonstrations { paper, exploring, gs, sim: *sim })
+    Ok(Demonstrations { paper, exploring, gs, sim: *sim, switch })
 }
 
 /// The exploring OA recipe's demonstration: `teacher` in `oa-train` with
@@ -414,7 +418,7 @@ pub fn train_scm_variant(
                 steps: switch_data.len(),
                 arena: "scm-train".into(),
                 teacher: variant.oa_recipe.teacher(),
-                switch: RedSwitchParams::DEFAULT,
+                switch: demos.switch,
                 teacher_share: TEACHER_SHARE,
                 sim: demos.sim,
                 seed,
@@ -574,7 +578,8 @@ mod tests {
     fn hierarchy_refuses_a_variant_of_another_scheme_and_builds_one_of_its_own() {
         let sizes = Sizes { oa_neurons: 12, gs_neurons: 10, scm_neurons: 16, oa_rows: 600, gs_rows: 400 };
         let progress = Progress::hidden();
-        let demos = record_demonstrations(&sizes, &SimConfig::default(), 5, &progress).unwrap();
+        let demos =
+            record_demonstrations(&sizes, &SimConfig::default(), RedSwitchParams::DEFAULT, 5, &progress).unwrap();
         let modules = Modules::train(&demos, &sizes, Scheme::NormalF32, 5, &progress).unwrap();
         let own = ScmVariant::paper(sizes.scm_neurons);
         let other = ScmVariant { q15: true, ..own.clone() };

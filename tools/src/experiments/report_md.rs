@@ -11,7 +11,7 @@ use super::pipeline::OaRecipe;
 use super::red_period::PhaseMetrics;
 use super::reproduce::{paper, time_pm, RecipeSeedFig5a, Results, Scenario1Placement, Table1, FIRMWARE_DIR};
 use super::stats::PairedTimes;
-use crate::record::SensorModel;
+use crate::record::{SearchTurn, SensorModel};
 use crate::report::{minutes_seconds, p_value, Markdown};
 
 fn reach_cells(r: &ReachSummary) -> Vec<String> {
@@ -89,6 +89,13 @@ pub fn write_report(r: &Results, path: &Path) -> Result<(), crate::error::ToolEr
              model is `--sensors single-ray`, the default). Demonstrations, DAgger rounds and every run use them."
         }
     });
+    if r.search == SearchTurn::WallGated {
+        md.paragraph(
+            "**Search turn**: the switch teacher mixes 0.2 of goal seeking's search turn into avoidance along a wall \
+             on the left and 0.06 in the open (`--search wall-gated`; the default is 0.1 everywhere), in its \
+             demonstrations, its DAgger labels and its own runs.",
+        );
+    }
     if r.quick {
         md.paragraph(
             "**Quick mode**: the numbers below come from small networks and are a smoke test of the pipeline, \

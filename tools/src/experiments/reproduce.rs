@@ -33,7 +33,6 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use modrc_core::teacher::RedSwitchParams;
 use modrc_sim::geometry::{wrap_angle, Vec2};
 use modrc_sim::world::Shape;
 use modrc_sim::{builtin, Pose, SimConfig};
@@ -58,7 +57,7 @@ use crate::dyn_esn::DynEsn;
 use crate::error::ToolError;
 use crate::plot::{write_scene, write_time_series, Shade};
 use crate::progress::Progress;
-use crate::record::{OaTeacher, SensorModel};
+use crate::record::{OaTeacher, SearchTurn, SensorModel};
 use crate::report::{minutes_seconds, write_json};
 use crate::scm::FirstLayer;
 use crate::train::{Scheme, TrainReport};
@@ -79,6 +78,8 @@ pub struct ReproduceOptions {
     pub ablation: Ablation,
     /// The distance sensors of every recording and run.
     pub sensors: SensorModel,
+    /// The switch teacher's search turn (its demonstrations, DAgger labels and own runs).
+    pub search: SearchTurn,
 }
 
 /// The paper's own numbers the report compares with.
@@ -240,6 +241,8 @@ pub struct Results {
     pub scale: Scale,
     /// The distance sensors of every recording and run (`--sensors`).
     pub sensors: SensorModel,
+    /// The switch teacher's search turn (`--search`).
+    pub search: SearchTurn,
     /// How runs vary with the seed.
     pub perturbation: PerturbationJson,
     /// Training figures: OA, GS, the paper's S&CM, the default S&CM.
@@ -994,7 +997,7 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
 
     // 1. Demonstrations and the first layer.
     run.note(&format!("recording demonstrations ({} + {} steps)", sizes.oa_rows, sizes.gs_rows));
-    let demos = record_demonstrations(&sizes, &sim, options.seed, progress)?;
+    let demos = record_demonstrations(&sizes, &sim, options.search.switch(), options.seed, progress)?;
     run.note(&format!("training OA ({}) and GS ({})", sizes.oa_neurons, sizes.gs_neurons));
     let (paper_oa, gs) = train_first_layer(&demos, &sizes, Scheme::NormalF32, options.seed, progress)?;
     // 2. Fig. 5 (and the exploring OA recipe's module).
@@ -1025,7 +1028,7 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
         vector: vector_teachers(OaTeacher::default()),
         vector_modules: vector_modules_agent(shipped_oa, &modules.gs.esn)?,
         paper_protocol: paper_agent,
-        switch_teacher: teacher_switch(choice.variant.oa_recipe.teacher(), RedSwitchParams::DEFAULT),
+        switch_teacher: teacher_switch(choice.variant.oa_recipe.teacher(), demos.switch),
     };
     // 5. Fig. 8/9.
     let (fig8, red_period_over_seeds, switch_teacher_red_period) = run.red_periods(&red, &contestants)?;
@@ -1046,6 +1049,7 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
         selection_seeds_from: SELECTION_SEEDS_FROM,
         scale,
         sensors: options.sensors,
+        search: options.search,
         perturbation: PerturbationJson {
             position_m: PERTURBATION.position_m,
             heading_rad: PERTURBATION.heading_rad,
@@ -1127,6 +1131,7 @@ mod tests {
             seed: 1,
             ablation: Ablation::Short,
             sensors: SensorModel::SingleRay,
+            search: SearchTurn::Constant,
         };
         let err = reproduce(&options, &Progress::hidden()).expect_err("too many seeds");
         assert!(matches!(err, ToolError::Options(_)), "{err}");
