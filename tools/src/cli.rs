@@ -16,7 +16,7 @@ use crate::dyn_esn::DynEsn;
 use crate::error::ToolError;
 use crate::predict::{check_first_layer, predict, validation_fraction, write_prediction, Feedback, FirstLayerModules};
 use crate::progress::Progress;
-use crate::record::{ActionNoise, OaTeacher, RecordOptions, SensorModel};
+use crate::record::{ActionNoise, OaTeacher, RecordOptions, SearchTurn, SensorModel};
 use crate::scm::{train_scm, Construction, Fill, FirstLayer, ScmData, ScmOptions, SpeedSource};
 use crate::train::{log_grid, split_point, train_module, ReservoirOverrides, Scheme, TrainOptions, TrainReport};
 
@@ -105,10 +105,9 @@ pub struct RecordArgs {
     /// Correlation time of that noise, s.
     #[arg(long, default_value_t = 1.0)]
     pub action_noise_time: f32,
-    /// Share (0..1) of the search turn the switch teacher mixes in while no red is in view
-    /// (default 0.1; `record scm` only).
-    #[arg(long)]
-    pub search_share: Option<f32>,
+    /// The switch teacher's search turn (`record scm` only).
+    #[command(flatten)]
+    pub search: SearchArgs,
     /// The distance sensors' model.
     #[arg(long, value_enum, default_value_t = SensorModel::SingleRay)]
     pub sensors: SensorModel,
@@ -300,9 +299,9 @@ pub struct ScmArgs {
     #[command(flatten)]
     pub dagger: DaggerArgs,
 
-    /// With `--dagger`: the switch teacher's search share, as given to `record scm` (0..1).
-    #[arg(long)]
-    pub search_share: Option<f32>,
+    /// With `--dagger`: the switch teacher's search turn, as given to `record scm`.
+    #[command(flatten)]
+    pub search: SearchArgs,
 }
 
 /// `modrc predict`.
@@ -472,13 +471,10 @@ fn record(args: &RecordArgs, progress: &Progress) -> Result<(), ToolError> {
                 .into(),
         ));
     }
-    let switch = match (args.search_share, args.behaviour) {
-        (None, _) => RedSwitchParams::DEFAULT,
-        (Some(share), Behaviour::Scm) => switch_params(share)?,
-        (Some(_), _) => {
-            return Err(ToolError::Options("--search-share sets the switch teacher of `record scm`".into()));
-        }
-    };
+    if args.search.given() && args.behaviour != Behaviour::Scm {
+        return Err(ToolError::Options("--search and --search-share set the switch teacher of `record scm`".into()));
+    }
+    let switch = args.search.params()?;
     let options = RecordOptions {
         oa_teacher: args.teacher.unwrap_or_default(),
         switch,
@@ -500,12 +496,35 @@ fn record(args: &RecordArgs, progress: &Progress) -> Result<(), ToolError> {
     Ok(())
 }
 
-/// The switch teacher's default setting with search share `share`, which must lie in 0..1.
-pub fn switch_params(share: f32) -> Result<RedSwitchParams, ToolError> {
-    if !(0.0..=1.0).contains(&share) {
-        return Err(ToolError::Options(format!("--search-share must lie in 0..1, not {share}")));
+/// The switch teacher's search turn: its shape and strength (`record scm`, `train scm --dagger`,
+/// `run --controller teacher-switch`).
+#[derive(Debug, Clone, Copy, Default, Args)]
+pub struct SearchArgs {
+    /// Where the switch teacher mixes in goal seeking's search turn while no red is in view
+    /// (default: constant).
+    #[arg(long, value_enum)]
+    pub search: Option<SearchTurn>,
+    /// Share (0..1) of that search turn (along a wall, with `--search wall-gated`); default 0.1,
+    /// 0.2 with `--search wall-gated`.
+    #[arg(long)]
+    pub search_share: Option<f32>,
+}
+
+impl SearchArgs {
+    /// Whether either flag was given.
+    pub fn given(&self) -> bool {
+        self.search.is_some() || self.search_share.is_some()
     }
-    Ok(RedSwitchParams { search_share: share, ..RedSwitchParams::DEFAULT })
+
+    /// The switch teacher's parameters; the share must lie in 0..1.
+    pub fn params(&self) -> Result<RedSwitchParams, ToolError> {
+        let base = self.search.unwrap_or_default().switch();
+        let share = self.search_share.unwrap_or(base.search_share);
+        if !(0.0..=1.0).contains(&share) {
+            return Err(ToolError::Options(format!("--search-share must lie in 0..1, not {share}")));
+        }
+        Ok(RedSwitchParams { search_share: share, ..base })
+    }
 }
 
 fn train_single(kind: ModuleKind, args: &ModuleArgs, progress: &Progress) -> Result<(), ToolError> {
@@ -570,12 +589,11 @@ fn train_switch(args: &ScmArgs, progress: &Progress) -> Result<(), ToolError> {
         return Err(ToolError::Options("--demo is the switch demonstration of --construction demonstrated".into()));
     }
     let dagger_teacher = match (args.dagger.dagger, args.dagger.teacher) {
-        (0, None) if args.search_share.is_none() => None,
-        (0, _) => {
-            return Err(ToolError::Options(
-                "--teacher and --search-share go with --dagger N (the switch teacher labels the DAgger rounds)".into(),
-            ))
-        }
+        (0, None) if !args.search.given() => None,
+        (0, _) => return Err(ToolError::Options(
+            "--teacher, --search and --search-share go with --dagger N (the switch teacher labels the DAgger rounds)"
+                .into(),
+        )),
         _ if !demonstrated => {
             return Err(ToolError::Options(
                 "--dagger is for --construction demonstrated: the switch teacher labels the hierarchy's runs".into(),
@@ -588,7 +606,7 @@ fn train_switch(args: &ScmArgs, progress: &Progress) -> Result<(), ToolError> {
         }
         (_, Some(teacher)) => Some(teacher),
     };
-    let switch = switch_params(args.search_share.unwrap_or(RedSwitchParams::DEFAULT.search_share))?;
+    let switch = args.search.params()?;
     let uses_modules = args.speed_source == SpeedSource::Modules || fill == Fill::Module;
     if !uses_modules && (args.oa_blob.is_some() || args.gs_blob.is_some()) {
         return Err(ToolError::Options(

@@ -124,7 +124,8 @@ impl SensorModel {
     }
 }
 
-/// The switch teacher's search turn while no red is in view; the `--search` value of `reproduce`.
+/// The switch teacher's search turn while no red is in view; the `--search` value of `reproduce`,
+/// `record scm`, `train scm --dagger` and `run --controller teacher-switch`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum, serde::Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum SearchTurn {

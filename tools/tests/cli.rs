@@ -183,8 +183,10 @@ fn record_train_inspect_predict_and_scm() {
 
     // The demonstrated construction: record the switch teacher, train on it alone.
     ok(&["record", "scm", "--steps", "1500", "--seed", "5", "--out", "switch.csv", "-q"], p);
-    let e = fails(&["record", "oa", "--search-share", "0.2", "--steps", "10", "-q"], p);
-    assert!(e.contains("--search-share sets the switch teacher of `record scm`"), "{e}");
+    for flag in [&["--search-share", "0.2"], &["--search", "wall-gated"]] {
+        let e = fails(&[&["record", "oa", "--steps", "10", "-q"][..], flag].concat(), p);
+        assert!(e.contains("--search and --search-share set the switch teacher of `record scm`"), "{e}");
+    }
     let e = fails(&["record", "scm", "--search-share=-0.1", "--steps", "10", "-q"], p);
     assert!(e.contains("--search-share must lie in 0..1"), "{e}");
     let modules = ["--speed-source", "modules", "--oa-blob", "oa.blob", "--gs-blob", "gs.blob"];
@@ -197,7 +199,7 @@ fn record_train_inspect_predict_and_scm() {
     ok(&demonstrated, p);
     assert!(ok(&["inspect", "scm4.blob"], p).contains("construction=demonstrated"));
     // DAgger: the hierarchy drives in scm-train, the switch teacher labels; its runs are episodes.
-    let dagger = ["--dagger", "1", "--dagger-steps", "800", "--teacher", "braitenberg", "--search-share", "0.1"];
+    let dagger = ["--dagger", "1", "--dagger-steps", "800", "--teacher", "braitenberg", "--search", "wall-gated"];
     let with_dagger: Vec<&str> = [&demonstrated[..], &dagger]
         .concat()
         .into_iter()

@@ -123,7 +123,15 @@ fn the_switch_teacher_wanders_then_catches_in_the_red_period() {
         assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains(message));
     }
     let o = modrc(&["-q", "run", "--controller", "teacher-oa", "--search-share", "0.2", "--steps", "10"]);
-    assert!(String::from_utf8_lossy(&o.stderr).contains("--search-share goes with --controller teacher-switch"));
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("--search and --search-share go with --controller teacher-switch")
+    );
+    // The wall-gated search turn drives another path.
+    let gated = dir.path().join("gated");
+    let o = modrc(&[&args[..], &["--search", "wall-gated", "--out", gated.to_str().unwrap()]].concat());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let g: serde_json::Value = serde_json::from_slice(&std::fs::read(gated.join("metrics.json")).unwrap()).unwrap();
+    assert_ne!(g["distance_m"], m["distance_m"], "{g}");
 }
 
 /// An arena with one 2 cm board seen end-on, its tip 15 cm ahead of the robot and

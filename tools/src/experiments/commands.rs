@@ -4,7 +4,6 @@ use std::path::PathBuf;
 
 use clap::builder::RangedU64ValueParser;
 use clap::{Args, ValueEnum};
-use modrc_core::teacher::RedSwitchParams;
 use modrc_core::ModuleKind;
 
 use super::ablation::Ablation;
@@ -14,7 +13,7 @@ use super::figures::{arena_scene, behaviour_trajectories, collision_points, fig9
 use super::metrics::{trace_csv, RunMetrics};
 use super::pipeline::{hierarchy_agent, module_agent, vector_modules_agent};
 use super::reproduce::{reproduce, ReproduceOptions, SELECTION_SEEDS_FROM};
-use crate::cli::{load_blob, switch_params};
+use crate::cli::{load_blob, SearchArgs};
 use crate::error::ToolError;
 use crate::plot::Shade;
 use crate::progress::Progress;
@@ -52,9 +51,9 @@ pub struct RunArgs {
     /// The OA teacher of `teacher-oa`, `teacher-switch` and `vector-teachers` (default: braitenberg).
     #[arg(long, value_enum)]
     pub teacher: Option<OaTeacher>,
-    /// Share (0..1) of the search turn `teacher-switch` mixes in while no red is in view (default 0.1).
-    #[arg(long)]
-    pub search_share: Option<f32>,
+    /// The search turn of `teacher-switch`.
+    #[command(flatten)]
+    pub search: SearchArgs,
     /// A learned OA or GS module (with `--controller module`).
     #[arg(long)]
     pub blob: Option<PathBuf>,
@@ -140,8 +139,8 @@ pub fn run_command(args: &RunArgs, progress: &Progress) -> Result<(), ToolError>
             "--teacher goes with --controller teacher-oa, teacher-switch or vector-teachers".into(),
         ));
     }
-    if args.search_share.is_some() && args.controller != ControllerChoice::TeacherSwitch {
-        return Err(ToolError::Options("--search-share goes with --controller teacher-switch".into()));
+    if args.search.given() && args.controller != ControllerChoice::TeacherSwitch {
+        return Err(ToolError::Options("--search and --search-share go with --controller teacher-switch".into()));
     }
     // A blob flag the controller does not read is refused, not ignored.
     let first_layer = (matches!(args.controller, Hierarchy | VectorModules), "hierarchy or vector-modules");
@@ -159,9 +158,7 @@ pub fn run_command(args: &RunArgs, progress: &Progress) -> Result<(), ToolError>
     let agent = match args.controller {
         ControllerChoice::TeacherOa => teacher_oa(oa_teacher),
         ControllerChoice::TeacherGs => teacher_gs(),
-        ControllerChoice::TeacherSwitch => {
-            teacher_switch(oa_teacher, args.search_share.map_or(Ok(RedSwitchParams::DEFAULT), switch_params)?)
-        }
+        ControllerChoice::TeacherSwitch => teacher_switch(oa_teacher, args.search.params()?),
         ControllerChoice::VectorTeachers => vector_teachers(oa_teacher),
         ControllerChoice::Module => {
             let esn = load_blob(&need(&args.blob, "--blob", "module")?, None)?;
