@@ -1,5 +1,6 @@
-//! End to end: `modrc reproduce --quick --sensors lobe`, the whole pipeline with lobe sensors
-//! instead of the paper's single rays (demonstrations, DAgger rounds and every run).
+//! End to end: `modrc reproduce --quick --sensors lobe --search wall-gated`, the whole pipeline
+//! with lobe sensors instead of the paper's single rays (demonstrations, DAgger rounds and every
+//! run) and the switch teacher's search turn gated on a wall (it does not enter the OA modules).
 //!
 //! With single rays a 2 cm board's tip ahead of the robot, 1–2 cm off its axis, falls between
 //! the rays, and the exploring OA recipe's modules collide in Fig. 5a's unseen room on every quick
@@ -15,9 +16,19 @@ fn results() -> (Value, String) {
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("reproduce-quick-lobe");
     let _ = std::fs::remove_dir_all(&dir);
     let out = dir.to_str().expect("utf-8 temp dir");
-    let cli =
-        modrc_tools::cli::Cli::parse_from(["modrc", "-q", "reproduce", "--quick", "--sensors", "lobe", "--out", out]);
-    modrc_tools::cli::run(&cli).expect("reproduce --quick --sensors lobe succeeds");
+    let cli = modrc_tools::cli::Cli::parse_from([
+        "modrc",
+        "-q",
+        "reproduce",
+        "--quick",
+        "--sensors",
+        "lobe",
+        "--search",
+        "wall-gated",
+        "--out",
+        out,
+    ]);
+    modrc_tools::cli::run(&cli).expect("reproduce --quick --sensors lobe --search wall-gated succeeds");
     let text = std::fs::read_to_string(dir.join("results.json")).expect("results.json written");
     let report = std::fs::read_to_string(dir.join("report.md")).expect("report.md written");
     (serde_json::from_str(&text).expect("results.json is JSON"), report)
@@ -29,6 +40,8 @@ fn with_lobe_sensors_the_exploring_oa_recipe_drives_the_unseen_room_without_coll
     assert_eq!(r["sensors"], "lobe");
     assert!(report.contains("not the paper's single rays but lobes"), "report.md names the sensors");
     assert!(!report.contains("falls between the eight single rays"), "no single-ray explanation with lobes");
+    assert_eq!(r["search"], "wall-gated");
+    assert!(report.contains("`--search wall-gated`"), "report.md names the search turn");
     let rows = r["fig5a_exploring_over_seeds"].as_array().expect("Fig. 5a over recipe seeds");
     let collisions: Vec<u64> = rows.iter().map(|x| x["collisions"].as_u64().expect("a count")).collect();
     let clean = collisions.iter().filter(|&&c| c == 0).count();

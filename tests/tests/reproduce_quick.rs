@@ -112,6 +112,12 @@ fn writes_results_report_and_valid_plots() {
     assert_eq!(r.results["pipeline_seed"].as_u64(), seed, "the command line's default `--seed`, or the one given");
     let seed = seed.expect("MODRC_E2E_SEED is a seed");
     assert!(report.contains(&format!("from pipeline seed {seed} ")), "report.md names its pipeline seed");
+    assert_eq!(
+        (&r.results["sensors"], &r.results["search"]),
+        (&"single-ray".into(), &"constant".into()),
+        "the defaults"
+    );
+    assert!(!report.contains("**Search turn**"), "the default search turn needs no paragraph");
     // No temporary files left behind.
     for entry in std::fs::read_dir(&r.dir).unwrap() {
         let name = entry.unwrap().file_name().into_string().unwrap();
