@@ -13,9 +13,9 @@ pub struct RedSwitchParams {
     pub danger_centre: f32,
     /// Width of that logistic hand-over, raw units.
     pub danger_width: f32,
-    /// Share of the command given to goal seeking while no red is in view and a wall is on the
-    /// left: its search turn mixed into avoidance, so that the camera sweeps the room ("OA + the
-    /// searching turn of GS").
+    /// Share of the command given to goal seeking while no red is in view (along a wall on the
+    /// left; [`Self::search_open`] of it in the open): its search turn mixed into avoidance, so
+    /// that the camera sweeps the room ("OA + the searching turn of GS").
     pub search_share: f32,
     /// Fraction of [`Self::search_share`] kept in the open, away from a wall on the left (0..1;
     /// 1 = the same share everywhere). A weak search turn in the open lets the robot cross a room
@@ -50,9 +50,7 @@ impl RedSwitchParams {
         escape_speed: 60.0,
         escape_width: 20.0,
     };
-}
 
-impl RedSwitchParams {
     /// A search turn strong along a wall (0.2) and weak in the open (0.06), for sensors that see
     /// a wide lobe: the robot crosses an open room between walls instead of circling in it, and
     /// sweeps the camera along the walls (measured in `docs/oa-teacher.md`).
@@ -67,10 +65,11 @@ impl Default for RedSwitchParams {
 
 /// Blends an avoidance and a goal-seeking controller: goal seeking while any camera block is red
 /// and nothing is close ahead, avoidance otherwise, and [`RedSwitchParams::search_share`] of goal
-/// seeking while no red is in view (less in the open, [`RedSwitchParams::search_open`]). Where the blend would stand still with red in view (goal
-/// seeking towards red behind a corner, avoidance backing away from it) it turns clockwise by
-/// [`RedSwitchParams::escape_turn`], so the robot turns away and avoidance leads it round. Both
-/// controllers are stepped every control step, so each keeps its own memory current.
+/// seeking while no red is in view (less in the open, [`RedSwitchParams::search_open`]). Where
+/// the blend would stand still with red in view (goal seeking towards red behind a corner,
+/// avoidance backing away from it) it turns clockwise by [`RedSwitchParams::escape_turn`], so the
+/// robot turns away and avoidance leads it round. Both controllers are stepped every control
+/// step, so each keeps its own memory current.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct RedSwitch<A, G> {
     /// Obstacle avoidance.
