@@ -7,13 +7,17 @@
 //! seed (`reproduce_quick.rs`, `docs/oa-teacher.md`). The lobes see such a tip. Like
 //! `reproduce_quick.rs` this writes under `CARGO_TARGET_TMPDIR` and holds for pipeline seed 1.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use clap::Parser;
 use serde_json::Value;
 
+fn out_dir() -> PathBuf {
+    Path::new(env!("CARGO_TARGET_TMPDIR")).join("reproduce-quick-lobe")
+}
+
 fn results() -> (Value, String) {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("reproduce-quick-lobe");
+    let dir = out_dir();
     let _ = std::fs::remove_dir_all(&dir);
     let out = dir.to_str().expect("utf-8 temp dir");
     let cli = modrc_tools::cli::Cli::parse_from([
@@ -49,4 +53,19 @@ fn with_lobe_sensors_the_exploring_oa_recipe_drives_the_unseen_room_without_coll
     assert!(clean >= 6, "modules without a collision: {clean} of {} ({collisions:?})", rows.len());
     let moved: Vec<f64> = rows.iter().map(|x| x["distance_m"].as_f64().expect("metres")).collect();
     assert!(moved.iter().all(|&d| d > 1.0), "and every module drives: {moved:?}");
+
+    // The blobs record their sensors: `run` takes them from the blobs and refuses others.
+    let dir = out_dir();
+    let blob = |name: &str| dir.join(name).to_str().expect("utf-8 temp dir").to_owned();
+    let (oa, gs, scm) = (blob("oa.blob"), blob("gs.blob"), blob("scm.blob"));
+    let run = |extra: &[&str]| {
+        let args = ["modrc", "-q", "run", "--controller", "hierarchy", "--oa-blob", &oa, "--gs-blob", &gs];
+        let cli =
+            modrc_tools::cli::Cli::parse_from([&args[..], &["--scm-blob", &scm, "--steps", "50"], extra].concat());
+        modrc_tools::cli::run(&cli)
+    };
+    run(&[]).expect("the blobs' own sensors");
+    run(&["--sensors", "lobe"]).expect("the same, given");
+    let e = run(&["--sensors", "single-ray"]).expect_err("other sensors than the blobs'").to_string();
+    assert!(e.contains("was trained with --sensors lobe, but --sensors says single-ray"), "{e}");
 }

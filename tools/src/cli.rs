@@ -562,7 +562,8 @@ fn train_single(kind: ModuleKind, args: &ModuleArgs, progress: &Progress) -> Res
         train_module(kind, &data, &args.reservoir.overrides(), &options, progress)?
     };
     let out = default_path(&args.out, &format!("{kind}.blob"));
-    write_bytes(&out, &trained.esn.to_blob())?;
+    // A module whose DAgger rounds ran with other sensors than the paper's records them.
+    write_bytes(&out, &args.dagger.sensors.recorded_in(trained.esn.clone()).to_blob())?;
     summarise(kind, &trained.report, &out, progress);
     Ok(())
 }
@@ -661,7 +662,7 @@ fn train_switch(args: &ScmArgs, progress: &Progress) -> Result<(), ToolError> {
         _ => train_scm(data, &args.reservoir.overrides(), &options, &scm, layer, progress)?,
     };
     let out = default_path(&args.out, "scm.blob");
-    write_bytes(&out, &trained.trained.esn.to_blob())?;
+    write_bytes(&out, &args.dagger.sensors.recorded_in(trained.trained.esn.clone()).to_blob())?;
     summarise(ModuleKind::SwitchCombination, &trained.trained.report, &out, progress);
     if let Some(warning) = &trained.degenerate {
         eprintln!("warning: {warning}");

@@ -26,6 +26,7 @@ use modrc_sim::trace::{EventKind, StepRecord};
 use modrc_sim::{builtin, Arena, SimConfig, Simulation};
 
 use crate::dataset::{Dataset, Sample};
+use crate::dyn_esn::DynEsn;
 use crate::error::ToolError;
 use crate::progress::Progress;
 
@@ -122,7 +123,61 @@ impl SensorModel {
     pub fn sim(self) -> SimConfig {
         SimConfig { sensors: self.spec(), ..SimConfig::default() }
     }
+
+    /// The `--sensors` value naming this model.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::SingleRay => "single-ray",
+            Self::Cone => "cone",
+            Self::Lobe => "lobe",
+        }
+    }
+
+    /// `esn` with this model recorded in its training options as `sensors=NAME`, unless it is
+    /// the paper's single rays (so the paper's blobs stay as they are; no record means single
+    /// rays or unknown).
+    pub fn recorded_in(self, esn: DynEsn) -> DynEsn {
+        if self == Self::SingleRay || esn.training().option(SENSORS_KEY).is_some() {
+            return esn;
+        }
+        let options = format!("{} {SENSORS_KEY}={}", esn.training().options, self.name());
+        esn.with_options(options.trim_start().to_owned())
+    }
+
+    /// The model recorded in a module's training options by [`Self::recorded_in`], if any.
+    pub fn recorded_for(esn: &DynEsn) -> Result<Option<Self>, ToolError> {
+        let Some(name) = esn.training().option(SENSORS_KEY) else { return Ok(None) };
+        <Self as clap::ValueEnum>::from_str(name, false)
+            .map(Some)
+            .map_err(|_| ToolError::Options(format!("the blob records an unknown sensor model `{SENSORS_KEY}={name}`")))
+    }
+
+    /// The sensors to run `blobs` with: `given` (`--sensors`) if any, else those the blobs record,
+    /// else single rays. Fails if the blobs disagree, or one records other sensors than `given`.
+    pub fn for_blobs(given: Option<Self>, blobs: &[(&Path, &DynEsn)]) -> Result<Self, ToolError> {
+        let mut chosen: Option<(Self, String)> = given.map(|g| (g, "--sensors".to_owned()));
+        for (path, esn) in blobs {
+            let Some(recorded) = Self::recorded_for(esn)? else { continue };
+            match &chosen {
+                Some((model, from)) if *model != recorded => {
+                    return Err(ToolError::Options(format!(
+                        "{} was trained with --sensors {}, but {from} says {}: run a module with the sensors it \
+                         was trained with",
+                        path.display(),
+                        recorded.name(),
+                        model.name()
+                    )))
+                }
+                Some(_) => {}
+                None => chosen = Some((recorded, path.display().to_string())),
+            }
+        }
+        Ok(chosen.map_or(Self::SingleRay, |(model, _)| model))
+    }
 }
+
+/// The training-options key under which a blob records its sensor model.
+const SENSORS_KEY: &str = "sensors";
 
 /// The switch teacher's search turn while no red is in view; the `--search` value of `reproduce`,
 /// `record scm`, `train scm --dagger` and `run --controller teacher-switch`.
@@ -307,6 +362,40 @@ pub(crate) fn assert_labelled_by(samples: &[Sample], teacher: &mut dyn Controlle
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn module(options: &str) -> DynEsn {
+        let def = modrc_core::ReservoirDef { neurons: 10, ..modrc_core::ReservoirDef::paper_oa(1) };
+        let blob = crate::dyn_esn::tests::small_blob(ModuleKind::ObstacleAvoidance, def, 1);
+        let esn = DynEsn::from_blob(&blob).unwrap();
+        esn.with_options(options.into())
+    }
+
+    #[test]
+    fn a_blob_records_other_sensors_than_the_papers_and_is_run_with_them() {
+        let lobe = SensorModel::Lobe.recorded_in(module("fill=0"));
+        assert_eq!(lobe.training().options, "fill=0 sensors=lobe");
+        let read_back = DynEsn::from_blob(&lobe.to_blob()).unwrap();
+        assert_eq!(SensorModel::recorded_for(&read_back).unwrap(), Some(SensorModel::Lobe));
+        let single = SensorModel::SingleRay.recorded_in(module("fill=0"));
+        assert_eq!(single.training().options, "fill=0", "the paper's blobs stay as they are");
+        assert_eq!(SensorModel::recorded_for(&single).unwrap(), None);
+        assert_eq!(SensorModel::Cone.recorded_in(lobe.clone()).training().options, "fill=0 sensors=lobe", "kept");
+
+        let (a, b) = (Path::new("a.blob"), Path::new("b.blob"));
+        let pick = |given, blobs: &[(&Path, &DynEsn)]| SensorModel::for_blobs(given, blobs);
+        assert_eq!(pick(None, &[(a, &single)]).unwrap(), SensorModel::SingleRay);
+        assert_eq!(pick(Some(SensorModel::Cone), &[(a, &single)]).unwrap(), SensorModel::Cone, "no record: as given");
+        assert_eq!(pick(None, &[(a, &single), (b, &lobe)]).unwrap(), SensorModel::Lobe, "the record");
+        assert_eq!(pick(Some(SensorModel::Lobe), &[(b, &lobe)]).unwrap(), SensorModel::Lobe);
+        let e = pick(Some(SensorModel::SingleRay), &[(a, &single), (b, &lobe)]).unwrap_err().to_string();
+        assert!(e.contains("b.blob was trained with --sensors lobe, but --sensors says single-ray"), "{e}");
+        let cone = SensorModel::Cone.recorded_in(module(""));
+        assert_eq!(cone.training().options, "sensors=cone");
+        let e = pick(None, &[(b, &lobe), (a, &cone)]).unwrap_err().to_string();
+        assert!(e.contains("a.blob was trained with --sensors cone, but b.blob says lobe"), "{e}");
+        let e = SensorModel::recorded_for(&module("sensors=sonar")).unwrap_err().to_string();
+        assert!(e.contains("unknown sensor model `sensors=sonar`"), "{e}");
+    }
 
     #[test]
     fn action_noise_moves_the_robot_but_not_the_labels() {

@@ -78,9 +78,10 @@ pub struct RunArgs {
     /// Vary the start pose (±5 cm, ±0.25 rad) and add sensor noise (σ = 2) by seed, as Table I.
     #[arg(long)]
     pub perturb: bool,
-    /// The distance sensors' model (a learned module's blob should come from data recorded with it).
-    #[arg(long, value_enum, default_value_t = SensorModel::SingleRay)]
-    pub sensors: SensorModel,
+    /// The distance sensors' model (default: the one the blobs record, else single-ray; a blob
+    /// that records another is refused).
+    #[arg(long, value_enum)]
+    pub sensors: Option<SensorModel>,
     /// Output directory for metrics.json (and trace.csv, plot.png/svg on request).
     #[arg(long, short)]
     pub out: Option<PathBuf>,
@@ -155,32 +156,43 @@ pub fn run_command(args: &RunArgs, progress: &Progress) -> Result<(), ToolError>
         }
     }
     let arena = crate::record::resolve_arena(&args.arena)?;
-    let agent = match args.controller {
-        ControllerChoice::TeacherOa => teacher_oa(oa_teacher),
-        ControllerChoice::TeacherGs => teacher_gs(),
-        ControllerChoice::TeacherSwitch => teacher_switch(oa_teacher, args.search.params()?),
-        ControllerChoice::VectorTeachers => vector_teachers(oa_teacher),
+    let teachers = args.sensors.unwrap_or_default();
+    let (agent, sensors) = match args.controller {
+        ControllerChoice::TeacherOa => (teacher_oa(oa_teacher), teachers),
+        ControllerChoice::TeacherGs => (teacher_gs(), teachers),
+        ControllerChoice::TeacherSwitch => (teacher_switch(oa_teacher, args.search.params()?), teachers),
+        ControllerChoice::VectorTeachers => (vector_teachers(oa_teacher), teachers),
         ControllerChoice::Module => {
-            let esn = load_blob(&need(&args.blob, "--blob", "module")?, None)?;
+            let path = need(&args.blob, "--blob", "module")?;
+            let esn = load_blob(&path, None)?;
             if esn.kind() == ModuleKind::SwitchCombination {
                 return Err(ToolError::Options(
                     "--controller module takes an OA or GS blob; use --controller hierarchy for an S&CM".into(),
                 ));
             }
-            module_agent(&esn)?
+            (module_agent(&esn)?, SensorModel::for_blobs(args.sensors, &[(&path, &esn)])?)
         }
         ControllerChoice::Hierarchy => {
-            let oa = load_blob(&need(&args.oa_blob, "--oa-blob", "hierarchy")?, Some(ModuleKind::ObstacleAvoidance))?;
-            let gs = load_blob(&need(&args.gs_blob, "--gs-blob", "hierarchy")?, Some(ModuleKind::GoalSeeking))?;
-            let scm =
-                load_blob(&need(&args.scm_blob, "--scm-blob", "hierarchy")?, Some(ModuleKind::SwitchCombination))?;
-            hierarchy_agent(&oa, &gs, &scm, args.seed)?
+            let paths = [
+                need(&args.oa_blob, "--oa-blob", "hierarchy")?,
+                need(&args.gs_blob, "--gs-blob", "hierarchy")?,
+                need(&args.scm_blob, "--scm-blob", "hierarchy")?,
+            ];
+            let oa = load_blob(&paths[0], Some(ModuleKind::ObstacleAvoidance))?;
+            let gs = load_blob(&paths[1], Some(ModuleKind::GoalSeeking))?;
+            let scm = load_blob(&paths[2], Some(ModuleKind::SwitchCombination))?;
+            let blobs = [(paths[0].as_path(), &oa), (paths[1].as_path(), &gs), (paths[2].as_path(), &scm)];
+            (hierarchy_agent(&oa, &gs, &scm, args.seed)?, SensorModel::for_blobs(args.sensors, &blobs)?)
         }
         ControllerChoice::VectorModules => {
-            let oa =
-                load_blob(&need(&args.oa_blob, "--oa-blob", "vector-modules")?, Some(ModuleKind::ObstacleAvoidance))?;
-            let gs = load_blob(&need(&args.gs_blob, "--gs-blob", "vector-modules")?, Some(ModuleKind::GoalSeeking))?;
-            vector_modules_agent(&oa, &gs)?
+            let paths = [
+                need(&args.oa_blob, "--oa-blob", "vector-modules")?,
+                need(&args.gs_blob, "--gs-blob", "vector-modules")?,
+            ];
+            let oa = load_blob(&paths[0], Some(ModuleKind::ObstacleAvoidance))?;
+            let gs = load_blob(&paths[1], Some(ModuleKind::GoalSeeking))?;
+            let blobs = [(paths[0].as_path(), &oa), (paths[1].as_path(), &gs)];
+            (vector_modules_agent(&oa, &gs)?, SensorModel::for_blobs(args.sensors, &blobs)?)
         }
     };
     if args.steps == 0 {
@@ -191,7 +203,7 @@ pub fn run_command(args: &RunArgs, progress: &Progress) -> Result<(), ToolError>
     }
     let perturbation = if args.perturb { super::reproduce::PERTURBATION } else { Perturbation::NONE };
     let stop = Stop { max_steps: args.steps, after_catches: args.stop_after_catches };
-    let conditions = Conditions { sim: args.sensors.sim(), perturbation };
+    let conditions = Conditions { sim: sensors.sim(), perturbation };
     let episode = run_seeded_with(&conditions, &arena, &agent, args.seed, stop)?;
     let metrics = RunMetrics::of(&episode, agent.name());
     if !progress.is_quiet() {

@@ -778,7 +778,8 @@ impl Reproduction<'_> {
         let mut written = Vec::new();
         for (name, esn) in ["oa.blob", "gs.blob", "scm.blob"].into_iter().zip(modules) {
             let file = if dir.is_empty() { name.to_owned() } else { format!("{dir}/{name}") };
-            crate::atomic::write_bytes(&self.options.out.join(&file), &esn.to_blob())?;
+            let blob = self.options.sensors.recorded_in(esn.clone()).to_blob();
+            crate::atomic::write_bytes(&self.options.out.join(&file), &blob)?;
             written.push(file);
         }
         Ok(written)
