@@ -252,9 +252,10 @@ pub struct DaggerArgs {
     /// Probability that a step executes the teacher's command instead of the module's (β).
     #[arg(long, default_value_t = TEACHER_SHARE, requires = "dagger")]
     pub dagger_share: f64,
-    /// The distance sensors' model of the module's runs (that of `record --sensors`).
-    #[arg(long, value_enum, default_value_t = SensorModel::SingleRay, requires = "dagger")]
-    pub sensors: SensorModel,
+    /// The distance sensors' model of the module's runs (that of `record --sensors`; default:
+    /// the one the first layer's blobs record, else single-ray).
+    #[arg(long, value_enum, requires = "dagger")]
+    pub sensors: Option<SensorModel>,
 }
 
 /// `modrc train scm`.
@@ -554,7 +555,7 @@ fn train_single(kind: ModuleKind, args: &ModuleArgs, progress: &Progress) -> Res
             teacher,
             switch: RedSwitchParams::DEFAULT,
             teacher_share: args.dagger.dagger_share,
-            sim: args.dagger.sensors.sim(),
+            sim: args.dagger.sensors.unwrap_or_default().sim(),
             seed: args.reservoir.seed,
         };
         train_with_dagger(&data, &args.reservoir.overrides(), &options, &dagger, progress)?.0
@@ -563,7 +564,7 @@ fn train_single(kind: ModuleKind, args: &ModuleArgs, progress: &Progress) -> Res
     };
     let out = default_path(&args.out, &format!("{kind}.blob"));
     // A module whose DAgger rounds ran with other sensors than the paper's records them.
-    write_bytes(&out, &args.dagger.sensors.recorded_in(trained.esn.clone()).to_blob())?;
+    write_bytes(&out, &args.dagger.sensors.unwrap_or_default().recorded_in(trained.esn.clone()).to_blob())?;
     summarise(kind, &trained.report, &out, progress);
     Ok(())
 }
@@ -641,6 +642,13 @@ fn train_switch(args: &ScmArgs, progress: &Progress) -> Result<(), ToolError> {
         )),
         _ => None,
     };
+    // The first layer's sensors carry over to the S&CM (and to its DAgger runs).
+    let sensors = match (&modules, &args.oa_blob, &args.gs_blob) {
+        (Some((oa, gs)), Some(oa_path), Some(gs_path)) => {
+            SensorModel::for_blobs(args.dagger.sensors, &[(oa_path, oa), (gs_path, gs)])?
+        }
+        _ => args.dagger.sensors.unwrap_or_default(),
+    };
     let layer = modules.as_ref().map(|(oa, gs)| FirstLayer { oa, gs });
     let scm = ScmOptions { fill, speed_source: args.speed_source, construction: args.construction };
     let options = args.fit.options(args.reservoir.seed);
@@ -653,7 +661,7 @@ fn train_switch(args: &ScmArgs, progress: &Progress) -> Result<(), ToolError> {
                 teacher,
                 switch,
                 teacher_share: args.dagger.dagger_share,
-                sim: args.dagger.sensors.sim(),
+                sim: sensors.sim(),
                 seed: args.reservoir.seed,
             };
             let overrides = args.reservoir.overrides();
@@ -662,7 +670,7 @@ fn train_switch(args: &ScmArgs, progress: &Progress) -> Result<(), ToolError> {
         _ => train_scm(data, &args.reservoir.overrides(), &options, &scm, layer, progress)?,
     };
     let out = default_path(&args.out, "scm.blob");
-    write_bytes(&out, &args.dagger.sensors.recorded_in(trained.trained.esn.clone()).to_blob())?;
+    write_bytes(&out, &sensors.recorded_in(trained.trained.esn.clone()).to_blob())?;
     summarise(ModuleKind::SwitchCombination, &trained.trained.report, &out, progress);
     if let Some(warning) = &trained.degenerate {
         eprintln!("warning: {warning}");

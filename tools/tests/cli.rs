@@ -215,6 +215,23 @@ fn record_train_inspect_predict_and_scm() {
     assert!(e.contains("--search-share must lie in 0..1"), "{e}");
     let e = fails(&[&red_gated[..], &dagger[..4]].concat(), p);
     assert!(e.contains("--dagger is for --construction demonstrated"), "{e}");
+    // A first layer trained with other sensors hands them on to the S&CM and its DAgger runs.
+    let lobe_oa =
+        ["train", "oa", "--data", "oa.csv", "--teacher", "braitenberg", "--dagger", "1", "--dagger-steps", "100"];
+    ok(&[&lobe_oa[..], &["--neurons", "30", "--sensors", "lobe", "-o", "lobe-oa.blob", "-q"]].concat(), p);
+    assert!(ok(&["inspect", "lobe-oa.blob"], p).contains("sensors=lobe"));
+    let over_lobe: Vec<&str> = demonstrated
+        .iter()
+        .map(|&a| match a {
+            "oa.blob" => "lobe-oa.blob",
+            "scm4.blob" => "scm6.blob",
+            a => a,
+        })
+        .collect();
+    ok(&over_lobe, p);
+    assert!(ok(&["inspect", "scm6.blob"], p).contains("sensors=lobe"), "the S&CM records its first layer's sensors");
+    let e = fails(&[&over_lobe[..], &dagger[..6], &["--sensors", "single-ray"]].concat(), p);
+    assert!(e.contains("lobe-oa.blob was trained with --sensors lobe, but --sensors says single-ray"), "{e}");
     let without_modules: Vec<&str> = demonstrated[..demonstrated.len() - modules.len()].to_vec();
     assert!(fails(&without_modules, p).contains("add --speed-source modules"));
     let with_primitives = [&demonstrated[..], &["--oa-data", "oa.csv"]].concat();
