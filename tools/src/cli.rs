@@ -564,7 +564,7 @@ fn train_single(kind: ModuleKind, args: &ModuleArgs, progress: &Progress) -> Res
     };
     let out = default_path(&args.out, &format!("{kind}.blob"));
     // A module whose DAgger rounds ran with other sensors than the paper's records them.
-    write_bytes(&out, &args.dagger.sensors.unwrap_or_default().recorded_in(trained.esn.clone()).to_blob())?;
+    write_bytes(&out, &args.dagger.sensors.unwrap_or_default().recorded_in(trained.esn).to_blob())?;
     summarise(kind, &trained.report, &out, progress);
     Ok(())
 }
@@ -670,7 +670,7 @@ fn train_switch(args: &ScmArgs, progress: &Progress) -> Result<(), ToolError> {
         _ => train_scm(data, &args.reservoir.overrides(), &options, &scm, layer, progress)?,
     };
     let out = default_path(&args.out, "scm.blob");
-    write_bytes(&out, &sensors.recorded_in(trained.trained.esn.clone()).to_blob())?;
+    write_bytes(&out, &sensors.recorded_in(trained.trained.esn).to_blob())?;
     summarise(ModuleKind::SwitchCombination, &trained.trained.report, &out, progress);
     if let Some(warning) = &trained.degenerate {
         eprintln!("warning: {warning}");
