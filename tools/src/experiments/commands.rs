@@ -14,6 +14,7 @@ use super::metrics::{trace_csv, RunMetrics};
 use super::pipeline::{hierarchy_agent, module_agent, vector_modules_agent};
 use super::reproduce::{reproduce, ReproduceOptions, SELECTION_SEEDS_FROM};
 use crate::cli::{load_blob, SearchArgs};
+use crate::dyn_esn::DynEsn;
 use crate::error::ToolError;
 use crate::plot::Shade;
 use crate::progress::Progress;
@@ -123,6 +124,18 @@ fn need(path: &Option<PathBuf>, flag: &str, controller: &str) -> Result<PathBuf,
     path.clone().ok_or_else(|| ToolError::Options(format!("--controller {controller} needs {flag}")))
 }
 
+/// The `kind` module that `controller` needs from `flag`, and where it was read from.
+fn first_layer_blob(
+    path: &Option<PathBuf>,
+    flag: &str,
+    controller: &str,
+    kind: ModuleKind,
+) -> Result<(PathBuf, DynEsn), ToolError> {
+    let path = need(path, flag, controller)?;
+    let esn = load_blob(&path, Some(kind))?;
+    Ok((path, esn))
+}
+
 /// Runs `modrc run`.
 pub fn run_command(args: &RunArgs, progress: &Progress) -> Result<(), ToolError> {
     use ControllerChoice::{Hierarchy, Module, VectorModules};
@@ -173,25 +186,18 @@ pub fn run_command(args: &RunArgs, progress: &Progress) -> Result<(), ToolError>
             (module_agent(&esn)?, SensorModel::for_blobs(args.sensors, &[(&path, &esn)])?)
         }
         ControllerChoice::Hierarchy => {
-            let paths = [
-                need(&args.oa_blob, "--oa-blob", "hierarchy")?,
-                need(&args.gs_blob, "--gs-blob", "hierarchy")?,
-                need(&args.scm_blob, "--scm-blob", "hierarchy")?,
-            ];
-            let oa = load_blob(&paths[0], Some(ModuleKind::ObstacleAvoidance))?;
-            let gs = load_blob(&paths[1], Some(ModuleKind::GoalSeeking))?;
-            let scm = load_blob(&paths[2], Some(ModuleKind::SwitchCombination))?;
-            let blobs = [(paths[0].as_path(), &oa), (paths[1].as_path(), &gs), (paths[2].as_path(), &scm)];
+            let blob = |path, flag, kind| first_layer_blob(path, flag, "hierarchy", kind);
+            let (oa_path, oa) = blob(&args.oa_blob, "--oa-blob", ModuleKind::ObstacleAvoidance)?;
+            let (gs_path, gs) = blob(&args.gs_blob, "--gs-blob", ModuleKind::GoalSeeking)?;
+            let (scm_path, scm) = blob(&args.scm_blob, "--scm-blob", ModuleKind::SwitchCombination)?;
+            let blobs = [(oa_path.as_path(), &oa), (&gs_path, &gs), (&scm_path, &scm)];
             (hierarchy_agent(&oa, &gs, &scm, args.seed)?, SensorModel::for_blobs(args.sensors, &blobs)?)
         }
         ControllerChoice::VectorModules => {
-            let paths = [
-                need(&args.oa_blob, "--oa-blob", "vector-modules")?,
-                need(&args.gs_blob, "--gs-blob", "vector-modules")?,
-            ];
-            let oa = load_blob(&paths[0], Some(ModuleKind::ObstacleAvoidance))?;
-            let gs = load_blob(&paths[1], Some(ModuleKind::GoalSeeking))?;
-            let blobs = [(paths[0].as_path(), &oa), (paths[1].as_path(), &gs)];
+            let blob = |path, flag, kind| first_layer_blob(path, flag, "vector-modules", kind);
+            let (oa_path, oa) = blob(&args.oa_blob, "--oa-blob", ModuleKind::ObstacleAvoidance)?;
+            let (gs_path, gs) = blob(&args.gs_blob, "--gs-blob", ModuleKind::GoalSeeking)?;
+            let blobs = [(oa_path.as_path(), &oa), (&gs_path, &gs)];
             (vector_modules_agent(&oa, &gs)?, SensorModel::for_blobs(args.sensors, &blobs)?)
         }
     };

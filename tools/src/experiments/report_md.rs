@@ -90,11 +90,15 @@ pub fn write_report(r: &Results, path: &Path) -> Result<(), crate::error::ToolEr
         }
     });
     if r.search == SearchTurn::WallGated {
-        md.paragraph(
-            "**Search turn**: the switch teacher mixes 0.2 of goal seeking's search turn into avoidance along a wall \
-             on the left and 0.06 in the open (`--search wall-gated`; the default is 0.1 everywhere), in its \
+        let (gated, constant) = (SearchTurn::WallGated.switch(), SearchTurn::Constant.switch());
+        md.paragraph(&format!(
+            "**Search turn**: the switch teacher mixes {:.2} of goal seeking's search turn into avoidance along a \
+             wall on the left and {:.2} in the open (`--search wall-gated`; the default is {:.2} everywhere), in its \
              demonstrations, its DAgger labels and its own runs.",
-        );
+            gated.search_share,
+            gated.search_share * gated.search_open,
+            constant.search_share
+        ));
     }
     if r.quick {
         md.paragraph(
