@@ -230,6 +230,10 @@ pub struct ModuleArgs {
     /// DAgger.
     #[command(flatten)]
     pub dagger: DaggerArgs,
+    /// The distance sensors that recorded `--data` (`record --sensors`), also those of the DAgger
+    /// runs; the blob records them unless they are the paper's single rays (the default).
+    #[arg(long, value_enum)]
+    pub sensors: Option<SensorModel>,
 }
 
 /// DAgger rounds after the first fit (`train oa`, and `train scm --construction demonstrated`;
@@ -252,10 +256,6 @@ pub struct DaggerArgs {
     /// Probability that a step executes the teacher's command instead of the module's (β).
     #[arg(long, default_value_t = TEACHER_SHARE, requires = "dagger")]
     pub dagger_share: f64,
-    /// The distance sensors' model of the module's runs (that of `record --sensors`; default:
-    /// the one the first layer's blobs record, else single-ray).
-    #[arg(long, value_enum, requires = "dagger")]
-    pub sensors: Option<SensorModel>,
 }
 
 /// `modrc train scm`.
@@ -299,6 +299,10 @@ pub struct ScmArgs {
     /// DAgger for the demonstrated construction: the hierarchy drives, the switch teacher labels.
     #[command(flatten)]
     pub dagger: DaggerArgs,
+    /// The distance sensors of the demonstrations and the DAgger runs (default: those the first
+    /// layer's blobs record, else single-ray); the blob records them unless single-ray.
+    #[arg(long, value_enum)]
+    pub sensors: Option<SensorModel>,
 
     /// With `--dagger`: the switch teacher's search turn, as given to `record scm`.
     #[command(flatten)]
@@ -555,7 +559,7 @@ fn train_single(kind: ModuleKind, args: &ModuleArgs, progress: &Progress) -> Res
             teacher,
             switch: RedSwitchParams::DEFAULT,
             teacher_share: args.dagger.dagger_share,
-            sim: args.dagger.sensors.unwrap_or_default().sim(),
+            sim: args.sensors.unwrap_or_default().sim(),
             seed: args.reservoir.seed,
         };
         train_with_dagger(&data, &args.reservoir.overrides(), &options, &dagger, progress)?.0
@@ -563,8 +567,8 @@ fn train_single(kind: ModuleKind, args: &ModuleArgs, progress: &Progress) -> Res
         train_module(kind, &data, &args.reservoir.overrides(), &options, progress)?
     };
     let out = default_path(&args.out, &format!("{kind}.blob"));
-    // A module whose DAgger rounds ran with other sensors than the paper's records them.
-    write_bytes(&out, &args.dagger.sensors.unwrap_or_default().recorded_in(trained.esn).to_blob())?;
+    // A module trained on other sensors than the paper's records them.
+    write_bytes(&out, &args.sensors.unwrap_or_default().recorded_in(trained.esn).to_blob())?;
     summarise(kind, &trained.report, &out, progress);
     Ok(())
 }
@@ -645,9 +649,9 @@ fn train_switch(args: &ScmArgs, progress: &Progress) -> Result<(), ToolError> {
     // The first layer's sensors carry over to the S&CM (and to its DAgger runs).
     let sensors = match (&modules, &args.oa_blob, &args.gs_blob) {
         (Some((oa, gs)), Some(oa_path), Some(gs_path)) => {
-            SensorModel::for_blobs(args.dagger.sensors, &[(oa_path, oa), (gs_path, gs)])?
+            SensorModel::for_blobs(args.sensors, &[(oa_path, oa), (gs_path, gs)])?
         }
-        _ => args.dagger.sensors.unwrap_or_default(),
+        _ => args.sensors.unwrap_or_default(),
     };
     let layer = modules.as_ref().map(|(oa, gs)| FirstLayer { oa, gs });
     let scm = ScmOptions { fill, speed_source: args.speed_source, construction: args.construction };

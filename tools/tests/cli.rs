@@ -220,6 +220,11 @@ fn record_train_inspect_predict_and_scm() {
         ["train", "oa", "--data", "oa.csv", "--teacher", "braitenberg", "--dagger", "1", "--dagger-steps", "100"];
     ok(&[&lobe_oa[..], &["--neurons", "30", "--sensors", "lobe", "-o", "lobe-oa.blob", "-q"]].concat(), p);
     assert!(ok(&["inspect", "lobe-oa.blob"], p).contains("sensors=lobe"));
+    // Without DAgger `--sensors` says how the data was recorded, and the blob keeps it.
+    ok(&["train", "oa", "--data", "oa.csv", "--neurons", "30", "--sensors", "lobe", "-o", "plain-lobe.blob", "-q"], p);
+    assert!(ok(&["inspect", "plain-lobe.blob"], p).contains("sensors=lobe"));
+    ok(&["train", "oa", "--data", "oa.csv", "--neurons", "30", "-o", "plain.blob", "-q"], p);
+    assert!(!ok(&["inspect", "plain.blob"], p).contains("sensors="), "the paper's sensors are not recorded");
     let over_lobe: Vec<&str> = demonstrated
         .iter()
         .map(|&a| match a {
