@@ -6,6 +6,7 @@
 use std::path::{Path, PathBuf};
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
+use modrc_core::normalise::MAX_WHEEL_SPEED;
 use modrc_core::teacher::RedSwitchParams;
 use modrc_core::ModuleKind;
 
@@ -105,9 +106,9 @@ pub struct RecordArgs {
     /// Correlation time of that noise, s.
     #[arg(long, default_value_t = 1.0)]
     pub action_noise_time: f32,
-    /// The switch teacher's search turn (`record scm` only).
+    /// The switch teacher's search and escape turns (`record scm` only).
     #[command(flatten)]
-    pub search: SearchArgs,
+    pub switch: SwitchArgs,
     /// The distance sensors' model.
     #[arg(long, value_enum, default_value_t = SensorModel::SingleRay)]
     pub sensors: SensorModel,
@@ -304,9 +305,9 @@ pub struct ScmArgs {
     #[arg(long, value_enum)]
     pub sensors: Option<SensorModel>,
 
-    /// With `--dagger`: the switch teacher's search turn, as given to `record scm`.
+    /// With `--dagger`: the switch teacher's search and escape turns, as given to `record scm`.
     #[command(flatten)]
-    pub search: SearchArgs,
+    pub switch: SwitchArgs,
 }
 
 /// `modrc predict`.
@@ -476,10 +477,10 @@ fn record(args: &RecordArgs, progress: &Progress) -> Result<(), ToolError> {
                 .into(),
         ));
     }
-    if args.search.given() && args.behaviour != Behaviour::Scm {
-        return Err(ToolError::Options("--search and --search-share set the switch teacher of `record scm`".into()));
+    if args.switch.given() && args.behaviour != Behaviour::Scm {
+        return Err(ToolError::Options(format!("{} set the switch teacher of `record scm`", SwitchArgs::FLAGS)));
     }
-    let switch = args.search.params()?;
+    let switch = args.switch.params()?;
     let options = RecordOptions {
         oa_teacher: args.teacher.unwrap_or_default(),
         switch,
@@ -501,10 +502,10 @@ fn record(args: &RecordArgs, progress: &Progress) -> Result<(), ToolError> {
     Ok(())
 }
 
-/// The switch teacher's search turn: its shape and strength (`record scm`, `train scm --dagger`,
+/// The switch teacher's search and escape turns (`record scm`, `train scm --dagger`,
 /// `run --controller teacher-switch`).
 #[derive(Debug, Clone, Copy, Default, Args)]
-pub struct SearchArgs {
+pub struct SwitchArgs {
     /// Where the switch teacher mixes in goal seeking's search turn while no red is in view
     /// (default: constant).
     #[arg(long, value_enum)]
@@ -513,22 +514,35 @@ pub struct SearchArgs {
     /// 0.2 with `--search wall-gated`.
     #[arg(long)]
     pub search_share: Option<f32>,
+    /// The clockwise turn where seeking and avoiding cancel to a standstill, steps/s (half the
+    /// wheel-speed difference, 0..300; default 250; 0 = none, the teacher before it had one).
+    #[arg(long)]
+    pub escape_turn: Option<f32>,
 }
 
-impl SearchArgs {
-    /// Whether either flag was given.
+impl SwitchArgs {
+    /// The flags, for messages.
+    pub const FLAGS: &'static str = "--search, --search-share and --escape-turn";
+
+    /// Whether any flag was given.
     pub fn given(&self) -> bool {
-        self.search.is_some() || self.search_share.is_some()
+        self.search.is_some() || self.search_share.is_some() || self.escape_turn.is_some()
     }
 
-    /// The switch teacher's parameters; the share must lie in 0..1.
+    /// The switch teacher's parameters; the share must lie in 0..1, the escape turn in 0..300.
     pub fn params(&self) -> Result<RedSwitchParams, ToolError> {
         let base = self.search.unwrap_or_default().switch();
         let share = self.search_share.unwrap_or(base.search_share);
         if !(0.0..=1.0).contains(&share) {
             return Err(ToolError::Options(format!("--search-share must lie in 0..1, not {share}")));
         }
-        Ok(RedSwitchParams { search_share: share, ..base })
+        let escape_turn = self.escape_turn.unwrap_or(base.escape_turn);
+        if !(0.0..=MAX_WHEEL_SPEED).contains(&escape_turn) {
+            return Err(ToolError::Options(format!(
+                "--escape-turn must lie in 0..{MAX_WHEEL_SPEED} steps/s, not {escape_turn}"
+            )));
+        }
+        Ok(RedSwitchParams { search_share: share, escape_turn, ..base })
     }
 }
 
@@ -595,11 +609,13 @@ fn train_switch(args: &ScmArgs, progress: &Progress) -> Result<(), ToolError> {
         return Err(ToolError::Options("--demo is the switch demonstration of --construction demonstrated".into()));
     }
     let dagger_teacher = match (args.dagger.dagger, args.dagger.teacher) {
-        (0, None) if !args.search.given() => None,
-        (0, _) => return Err(ToolError::Options(
-            "--teacher, --search and --search-share go with --dagger N (the switch teacher labels the DAgger rounds)"
-                .into(),
-        )),
+        (0, None) if !args.switch.given() => None,
+        (0, _) => {
+            return Err(ToolError::Options(format!(
+                "--teacher, {} go with --dagger N (the switch teacher labels the DAgger rounds)",
+                SwitchArgs::FLAGS
+            )))
+        }
         _ if !demonstrated => {
             return Err(ToolError::Options(
                 "--dagger is for --construction demonstrated: the switch teacher labels the hierarchy's runs".into(),
@@ -612,7 +628,7 @@ fn train_switch(args: &ScmArgs, progress: &Progress) -> Result<(), ToolError> {
         }
         (_, Some(teacher)) => Some(teacher),
     };
-    let switch = args.search.params()?;
+    let switch = args.switch.params()?;
     let uses_modules = args.speed_source == SpeedSource::Modules || fill == Fill::Module;
     if !uses_modules && (args.oa_blob.is_some() || args.gs_blob.is_some()) {
         return Err(ToolError::Options(

@@ -183,9 +183,9 @@ fn record_train_inspect_predict_and_scm() {
 
     // The demonstrated construction: record the switch teacher, train on it alone.
     ok(&["record", "scm", "--steps", "1500", "--seed", "5", "--out", "switch.csv", "-q"], p);
-    for flag in [&["--search-share", "0.2"], &["--search", "wall-gated"]] {
+    for flag in [&["--search-share", "0.2"], &["--search", "wall-gated"], &["--escape-turn", "0"]] {
         let e = fails(&[&["record", "oa", "--steps", "10", "-q"][..], flag].concat(), p);
-        assert!(e.contains("--search and --search-share set the switch teacher of `record scm`"), "{e}");
+        assert!(e.contains("--search, --search-share and --escape-turn set the switch teacher of `record scm`"), "{e}");
     }
     let e = fails(&["record", "scm", "--search-share=-0.1", "--steps", "10", "-q"], p);
     assert!(e.contains("--search-share must lie in 0..1"), "{e}");

@@ -118,20 +118,56 @@ fn the_switch_teacher_wanders_then_catches_in_the_red_period() {
     for (extra, message) in [
         (&["--search-share", "1.5"][..], "--search-share must lie in 0..1"),
         (&["--search-share", "NaN"][..], "--search-share must lie in 0..1"),
+        (&["--escape-turn", "301"][..], "--escape-turn must lie in 0..300 steps/s"),
+        (&["--escape-turn=-1"][..], "--escape-turn must lie in 0..300 steps/s"),
     ] {
         let o = modrc(&[&args[..], extra].concat());
         assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains(message));
     }
     let o = modrc(&["-q", "run", "--controller", "teacher-oa", "--search-share", "0.2", "--steps", "10"]);
-    assert!(
-        String::from_utf8_lossy(&o.stderr).contains("--search and --search-share go with --controller teacher-switch")
-    );
+    assert!(String::from_utf8_lossy(&o.stderr)
+        .contains("--search, --search-share and --escape-turn go with --controller teacher-switch"));
     // The wall-gated search turn drives another path.
     let gated = dir.path().join("gated");
     let o = modrc(&[&args[..], &["--search", "wall-gated", "--out", gated.to_str().unwrap()]].concat());
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let g: serde_json::Value = serde_json::from_slice(&std::fs::read(gated.join("metrics.json")).unwrap()).unwrap();
     assert_ne!(g["distance_m"], m["distance_m"], "{g}");
+}
+
+/// With lobe sensors the switch teacher heads for the red object past obstacle A's corner, which
+/// the lobes see; without its escape turn seeking and avoiding cancel to a standstill there.
+#[test]
+fn the_switch_teachers_escape_turn_is_a_flag() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |escape: &str| {
+        let out = dir.path().join(format!("escape-{escape}"));
+        let o = modrc(&[
+            "-q",
+            "run",
+            "--arena",
+            "scenario2",
+            "--controller",
+            "teacher-switch",
+            "--teacher",
+            "wall-follower",
+            "--sensors",
+            "lobe",
+            "--search-share",
+            "0",
+            "--escape-turn",
+            escape,
+            "--steps",
+            "4000",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        serde_json::from_slice::<serde_json::Value>(&std::fs::read(out.join("metrics.json")).unwrap()).unwrap()
+    };
+    let (with, without) = (run("250"), run("0"));
+    assert_eq!(with["stalled"].as_bool(), Some(false), "{with}");
+    assert_eq!(without["stalled"].as_bool(), Some(true), "{without}");
 }
 
 /// An arena with one 2 cm board seen end-on, its tip 15 cm ahead of the robot and
@@ -183,10 +219,9 @@ fn lobe_sensors_see_a_boards_tip_that_single_rays_miss() {
 
 #[test]
 fn run_rejects_bad_input_with_specific_errors() {
-    let cases: [(&[&str], &str); 12] = [
+    let cases: [(&[&str], &str); 11] = [
         (&["run", "--controller", "teacher-gs", "--teacher", "smooth"], "--teacher goes with"),
         (&["run", "--sensors", "sonar"], "single-ray, cone, lobe"),
-        (&["train", "oa", "--data", "oa.csv", "--sensors", "lobe"], "--dagger"),
         (&["run", "--controller", "teacher-oa", "--blob", "oa.blob"], "--blob goes with --controller module"),
         (&["run", "--controller", "module", "--blob", "oa.blob", "--scm-blob", "s.blob"], "--scm-blob goes with"),
         (&["run", "--controller", "teacher-oa", "--oa-blob", "gs.blob"], "--oa-blob goes with --controller hierarchy"),

@@ -13,7 +13,7 @@ use super::figures::{arena_scene, behaviour_trajectories, collision_points, fig9
 use super::metrics::{trace_csv, RunMetrics};
 use super::pipeline::{hierarchy_agent, module_agent, vector_modules_agent};
 use super::reproduce::{reproduce, ReproduceOptions, SELECTION_SEEDS_FROM};
-use crate::cli::{load_blob, SearchArgs};
+use crate::cli::{load_blob, SwitchArgs};
 use crate::dyn_esn::DynEsn;
 use crate::error::ToolError;
 use crate::plot::Shade;
@@ -52,9 +52,9 @@ pub struct RunArgs {
     /// The OA teacher of `teacher-oa`, `teacher-switch` and `vector-teachers` (default: braitenberg).
     #[arg(long, value_enum)]
     pub teacher: Option<OaTeacher>,
-    /// The search turn of `teacher-switch`.
+    /// The search and escape turns of `teacher-switch`.
     #[command(flatten)]
-    pub search: SearchArgs,
+    pub switch: SwitchArgs,
     /// A learned OA or GS module (with `--controller module`).
     #[arg(long)]
     pub blob: Option<PathBuf>,
@@ -153,8 +153,8 @@ pub fn run_command(args: &RunArgs, progress: &Progress) -> Result<(), ToolError>
             "--teacher goes with --controller teacher-oa, teacher-switch or vector-teachers".into(),
         ));
     }
-    if args.search.given() && args.controller != ControllerChoice::TeacherSwitch {
-        return Err(ToolError::Options("--search and --search-share go with --controller teacher-switch".into()));
+    if args.switch.given() && args.controller != ControllerChoice::TeacherSwitch {
+        return Err(ToolError::Options(format!("{} go with --controller teacher-switch", SwitchArgs::FLAGS)));
     }
     // A blob flag the controller does not read is refused, not ignored.
     let first_layer = (matches!(args.controller, Hierarchy | VectorModules), "hierarchy or vector-modules");
@@ -173,7 +173,7 @@ pub fn run_command(args: &RunArgs, progress: &Progress) -> Result<(), ToolError>
     let (agent, sensors) = match args.controller {
         ControllerChoice::TeacherOa => (teacher_oa(oa_teacher), teachers),
         ControllerChoice::TeacherGs => (teacher_gs(), teachers),
-        ControllerChoice::TeacherSwitch => (teacher_switch(oa_teacher, args.search.params()?), teachers),
+        ControllerChoice::TeacherSwitch => (teacher_switch(oa_teacher, args.switch.params()?), teachers),
         ControllerChoice::VectorTeachers => (vector_teachers(oa_teacher), teachers),
         ControllerChoice::Module => {
             let path = need(&args.blob, "--blob", "module")?;
