@@ -45,6 +45,7 @@ fn with_lobe_sensors_the_exploring_oa_recipe_drives_the_unseen_room_without_coll
     assert!(report.contains("not the paper's single rays but lobes"), "report.md names the sensors");
     assert!(!report.contains("falls between the eight single rays"), "no single-ray explanation with lobes");
     assert_eq!(r["search"], "wall-gated");
+    assert!(r["fig5a_lobe"].is_null(), "Fig. 5a ran with lobes already");
     assert!(report.contains("`--search wall-gated`"), "report.md names the search turn");
     let rows = r["fig5a_exploring_over_seeds"].as_array().expect("Fig. 5a over recipe seeds");
     let collisions: Vec<u64> = rows.iter().map(|x| x["collisions"].as_u64().expect("a count")).collect();

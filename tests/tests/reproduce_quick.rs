@@ -188,6 +188,32 @@ fn fig5a_exploring_recipe_is_run_again_with_other_seeds_and_reported() {
     assert!(report.contains(&format!("collide {} times", listed.join(", "))), "report.md lists {listed:?}");
 }
 
+/// Fig. 5a again with lobe sensors, which see a 2 cm board's tip: both recipes recorded, trained
+/// and run with them. On quick seed 1 the two modules still touch a board or the small box (6 and
+/// 5 times; 0 and 0 at paper size, README), but the exploring recipe's modules of the other seeds
+/// drive clean in 7 of 8 (0 of 8 with single rays).
+#[test]
+fn fig5a_runs_again_with_lobe_sensors_that_see_a_boards_tip() {
+    let r = &run().results;
+    let lobe = &r["fig5a_lobe"];
+    assert_eq!(lobe["sensors"], "lobe");
+    let oa_test = builtin::arena("oa-test").unwrap();
+    for (runs, touched) in [("paper", "paper_touched"), ("exploring", "exploring_touched")] {
+        let runs = lobe[runs].as_array().unwrap();
+        assert_eq!(runs.len(), r["fig5a"].as_array().unwrap().len(), "Fig. 5a's starts");
+        assert!(runs.iter().all(|m| f(m, &["steps"]) == 4000.0 && f(m, &["distance_m"]) > 1.0), "{runs:?}");
+        let total: f64 = runs.iter().map(|m| f(m, &["collisions"])).sum();
+        let by_obstacle = lobe[touched].as_object().unwrap();
+        assert_eq!(by_obstacle.values().map(|v| v.as_f64().unwrap()).sum::<f64>(), total, "{touched}");
+        assert!(by_obstacle.keys().all(|n| n == "wall" || oa_test.objects.iter().any(|o| &o.name == n)));
+    }
+    let clean = |rows: &Value| rows.as_array().unwrap().iter().filter(|x| f(x, &["collisions"]) == 0.0).count();
+    let (with_lobes, own) = (clean(&lobe["exploring_over_seeds"]), clean(&r["fig5a_exploring_over_seeds"]));
+    assert!(with_lobes >= 6 && with_lobes > own, "modules without a collision: {with_lobes} with lobes, {own} without");
+    let report = std::fs::read_to_string(run().dir.join("report.md")).unwrap();
+    assert!(report.contains("The same with lobe sensors") && report.contains("fig5a_oa_lobe.png"));
+}
+
 #[test]
 fn learned_gs_catches_the_four_successive_targets() {
     let m = &run().results["fig5b"];

@@ -252,6 +252,20 @@ fn train_paper_oa(
     train_plain(ModuleKind::ObstacleAvoidance, &demos.paper.oa, sizes.oa_neurons, scheme, seed, progress)
 }
 
+/// The paper's OA recipe (§IV-A) in `sim`: the Braitenberg teacher recorded in `oa-train` for
+/// `sizes.oa_rows` steps and the module trained on it at `sizes.oa_neurons`, N(0, 1) weights.
+pub fn record_and_train_paper_oa(
+    sizes: &Sizes,
+    sim: &SimConfig,
+    seed: u64,
+    progress: &Progress,
+) -> Result<TrainedModule, ToolError> {
+    let options = RecordOptions { sim: *sim, ..RecordOptions::default() };
+    let kind = ModuleKind::ObstacleAvoidance;
+    let data = crate::record::record_with(kind, "oa-train", sizes.oa_rows, seed, &options, progress)?;
+    train_plain(kind, &data, sizes.oa_neurons, Scheme::NormalF32, seed, progress)
+}
+
 /// The GS module (§IV-B): the red seeker's demonstration, `sizes.gs_neurons`, `scheme`.
 fn train_gs(
     demos: &Demonstrations,

@@ -9,7 +9,9 @@ use super::evaluate::ReachSummary;
 use super::metrics::RunMetrics;
 use super::pipeline::OaRecipe;
 use super::red_period::PhaseMetrics;
-use super::reproduce::{paper, time_pm, RecipeSeedFig5a, Results, Scenario1Placement, Table1, FIRMWARE_DIR};
+use super::reproduce::{
+    paper, time_pm, Fig5aWithSensors, RecipeSeedFig5a, Results, Scenario1Placement, Table1, FIRMWARE_DIR,
+};
 use super::stats::PairedTimes;
 use crate::record::{SearchTurn, SensorModel};
 use crate::report::{minutes_seconds, p_value, Markdown};
@@ -176,9 +178,12 @@ pub fn write_report(r: &Results, path: &Path) -> Result<(), crate::error::ToolEr
         on_thin_boards("the exploring module", &r.fig5a_exploring_touched, &r.fig5a_thin_boards, r.sensors),
     ));
     if !r.fig5a_exploring_over_seeds.is_empty() {
-        md.paragraph(&over_seeds(&r.fig5a_exploring_over_seeds));
+        md.paragraph(&over_seeds(&r.fig5a_exploring_over_seeds, "fig5a_exploring_over_seeds"));
     }
     image(&mut md, r, "fig5a_oa_exploring", "Fig. 5a, exploring recipe");
+    if let Some(lobe) = &r.fig5a_lobe {
+        fig5a_with_lobes(&mut md, r, lobe);
+    }
 
     md.heading(2, "Fig. 5b — learned GS, target at 1 → 2 → 3 → 4 (paper: consistent goal seeking over 4000 samples)");
     md.paragraph(&format!(
@@ -815,9 +820,38 @@ fn on_thin_boards(
     )
 }
 
+/// Fig. 5a's subsection with lobe sensors: both recipes recorded, trained and run with them.
+fn fig5a_with_lobes(md: &mut Markdown, r: &Results, lobe: &Fig5aWithSensors) {
+    md.heading(3, "The same with lobe sensors, which see a board's tip");
+    let collisions = |runs: &[RunMetrics]| runs.iter().map(|m| m.collisions).sum::<usize>();
+    let (paper, exploring) = (collisions(&lobe.paper), collisions(&lobe.exploring));
+    let clean = |n: usize| if n == 0 { "without a collision".to_owned() } else { format!("with {n} collisions") };
+    md.paragraph(&format!(
+        "Each of the eight sensors the nearest surface in a lobe of 9 rays over ±30° whose reach falls from 80 cm on \
+         the axis to 16 cm at the edge (`--sensors lobe`; a sensor model beyond the paper's), for the demonstrations, \
+         the DAgger rounds and these runs alike; the rest of this reproduction keeps its own sensors. Over the same 4 \
+         starts the paper's recipe drives {} (by obstacle: {}; {} stalled steps, {:.1} m) and the exploring recipe \
+         {} ({}; {} stalled steps, {:.1} m).",
+        clean(paper),
+        by_obstacle(&lobe.paper_touched),
+        lobe.paper.iter().map(|m| m.stalled_steps).sum::<usize>(),
+        lobe.paper.iter().map(|m| m.distance_m).sum::<f64>(),
+        clean(exploring),
+        by_obstacle(&lobe.exploring_touched),
+        lobe.exploring.iter().map(|m| m.stalled_steps).sum::<usize>(),
+        lobe.exploring.iter().map(|m| m.distance_m).sum::<f64>(),
+    ));
+    md.table(&FIG5A_COLUMNS, &fig5a_rows(&lobe.paper));
+    if !lobe.exploring_over_seeds.is_empty() {
+        md.paragraph(&over_seeds(&lobe.exploring_over_seeds, "fig5a_lobe.exploring_over_seeds"));
+    }
+    image(md, r, "fig5a_oa_lobe", "Fig. 5a with lobe sensors, the paper's recipe");
+}
+
 /// What Fig. 5a's exploring module owes to its seed: the collisions of the recipe's modules
-/// recorded and trained with other seeds, their median and how many drove without one.
-fn over_seeds(rows: &[RecipeSeedFig5a]) -> String {
+/// recorded and trained with other seeds (`key` in `results.json`), their median and how many
+/// drove without one.
+fn over_seeds(rows: &[RecipeSeedFig5a], key: &str) -> String {
     let listed: Vec<String> = rows.iter().map(|r| r.collisions.to_string()).collect();
     let mut sorted: Vec<usize> = rows.iter().map(|r| r.collisions).collect();
     sorted.sort_unstable();
@@ -830,7 +864,7 @@ fn over_seeds(rows: &[RecipeSeedFig5a]) -> String {
     let stalling = rows.iter().filter(|r| r.stalled_steps > 0).count();
     format!(
         "**One seed, one draw.** The seed decides the demonstration, the reservoir, the `y_prev` noise and the \
-         DAgger runs. Recorded and trained again with {n} other seeds (`fig5a_exploring_over_seeds`), the recipe's \
+         DAgger runs. Recorded and trained again with {n} other seeds (`{key}`), the recipe's \
          modules collide {} times over the same 4 starts: median {median}, {clean} of {n} without a collision; \
          modules with stalled steps: {stalling} of {n}.",
         listed.join(", "),
@@ -881,11 +915,11 @@ mod tests {
 
     #[test]
     fn the_spread_over_seeds_lists_in_seed_order_with_the_median_and_the_clean_and_stalling_counts() {
-        let even = over_seeds(&rows(&[4, 0, 7, 1], &[0, 3, 0, 0]));
+        let even = over_seeds(&rows(&[4, 0, 7, 1], &[0, 3, 0, 0]), "k");
         assert!(even.contains("collide 4, 0, 7, 1 times"), "{even}");
         assert!(even.contains("median 2.5, 1 of 4 without a collision"), "{even}");
         assert!(even.contains("stalled steps: 1 of 4."), "{even}");
-        let odd = over_seeds(&rows(&[9, 0, 3], &[0, 0, 0]));
+        let odd = over_seeds(&rows(&[9, 0, 3], &[0, 0, 0]), "k");
         assert!(odd.contains("median 3, 1 of 3"), "{odd}");
     }
 

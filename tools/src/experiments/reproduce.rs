@@ -3,7 +3,8 @@
 //! 1. record both demonstrations (§IV, Fig. 4) and train OA and GS at the paper's sizes;
 //! 2. Fig. 5a: the OA network for 4000 steps in the unseen `oa-test` room from several starts,
 //!    and the same for an OA module trained by the exploring recipe (`train_exploring_oa`), and
-//!    for that recipe recorded and trained again with [`FIG5A_RECIPE_SEEDS`] other seeds;
+//!    for that recipe recorded and trained again with [`FIG5A_RECIPE_SEEDS`] other seeds; all of
+//!    it again with lobe sensors, which see a 2 cm board's tip;
 //!    Fig. 5b: the GS network in `gs-test`, the target shown at 1 → 2 → 3 → 4;
 //! 3. the S&CM trained by the paper's Fig. 7 protocol as written, run in the red-period arena;
 //! 4. an ablation over the choices Fig. 7 leaves open, ≥ 20 seeds per variant
@@ -47,9 +48,9 @@ use super::figures::{arena_scene, behaviour_trajectories, collision_points, fig9
 use super::metrics::{collisions_by_solid, RunMetrics};
 use super::parallel::map_ordered;
 use super::pipeline::{
-    exploring_recipe_seeds, hierarchy_agent, module_agent, record_demonstrations, record_exploring_oa,
-    train_exploring_oa, train_first_layer, train_scm_variant, vector_modules_agent, Demonstrations, Modules,
-    ScmVariant, Sizes, TrainedHierarchy, TrainedModule, TrainedScm, EXPLORING_OA_TEACHER,
+    exploring_recipe_seeds, hierarchy_agent, module_agent, record_and_train_paper_oa, record_demonstrations,
+    record_exploring_oa, train_exploring_oa, train_first_layer, train_scm_variant, vector_modules_agent,
+    Demonstrations, Modules, ScmVariant, Sizes, TrainedHierarchy, TrainedModule, TrainedScm, EXPLORING_OA_TEACHER,
 };
 use super::red_period::{red_period, PhaseMetrics};
 use super::stats::{PairedTimes, Summary};
@@ -219,6 +220,24 @@ impl RecipeSeedFig5a {
     }
 }
 
+/// Fig. 5a with other distance sensors than the reproduction's: both OA recipes recorded,
+/// trained and run with them, the exploring one with its other seeds too.
+#[derive(Clone, Debug, Serialize)]
+pub struct Fig5aWithSensors {
+    /// The sensors of these recordings and runs.
+    pub sensors: SensorModel,
+    /// The paper's recipe (the Braitenberg teacher), one run per start pose.
+    pub paper: Vec<RunMetrics>,
+    /// Its collisions over the starts by what was touched.
+    pub paper_touched: BTreeMap<String, usize>,
+    /// The exploring recipe, one run per start pose.
+    pub exploring: Vec<RunMetrics>,
+    /// Its collisions over the starts by what was touched.
+    pub exploring_touched: BTreeMap<String, usize>,
+    /// The exploring recipe recorded and trained again with the [`FIG5A_RECIPE_SEEDS`] other seeds.
+    pub exploring_over_seeds: Vec<RecipeSeedFig5a>,
+}
+
 /// The controller name of the exploring OA module's Fig. 5a runs.
 const EXPLORING_OA_LABEL: &str = "learned OA, exploring";
 
@@ -261,6 +280,8 @@ pub struct Results {
     /// `oa-test`'s boxes thinner than `modrc_sim::rooms::MIN_BOX_SIDE`: boards whose tips, seen
     /// head-on, fall between the eight single rays.
     pub fig5a_thin_boards: Vec<String>,
+    /// Fig. 5a with lobe sensors, which see such a tip (`null` when `--sensors lobe` ran it above).
+    pub fig5a_lobe: Option<Fig5aWithSensors>,
     /// Fig. 5b: the GS network in the test room.
     pub fig5b: RunMetrics,
     /// The paper's Fig. 7 protocol in the red-period arena (seed 0).
@@ -487,6 +508,7 @@ struct Fig5 {
     fig5a_exploring: Vec<RunMetrics>,
     fig5a_exploring_touched: BTreeMap<String, usize>,
     fig5a_exploring_over_seeds: Vec<RecipeSeedFig5a>,
+    fig5a_lobe: Option<Fig5aWithSensors>,
     fig5b: RunMetrics,
 }
 
@@ -600,7 +622,7 @@ impl Reproduction<'_> {
         self.note("Fig. 5a/5b");
         let oa_test = arena("oa-test")?;
         let starts = Perturbation { position_m: 0.45, heading_rad: std::f64::consts::PI, sensor_noise: 0.0 };
-        let fig5a_runs = |oa: &DynEsn| -> Result<Vec<Episode>, ToolError> {
+        let fig5a_runs_with = |oa: &DynEsn, sim: SimConfig| -> Result<Vec<Episode>, ToolError> {
             let agent = module_agent(oa)?;
             (0..4u64)
                 .map(|s| {
@@ -609,6 +631,7 @@ impl Reproduction<'_> {
                 })
                 .collect()
         };
+        let fig5a_runs = |oa: &DynEsn| fig5a_runs_with(oa, sim);
         let fig5a_scene = |plots: &mut Plots<'_>, runs: &[Episode], title: &str, stem: &str| {
             let mut scene = arena_scene(&oa_test, title);
             let shades = [Shade::Black, Shade::Gray, Shade::Blue, Shade::Green];
@@ -639,15 +662,43 @@ impl Reproduction<'_> {
         let fig5a_exploring_touched = collisions_by_solid(&oa_test, &runs);
         let title = "Fig. 5a, exploring OA recipe (wall-follower teacher)";
         fig5a_scene(&mut self.plots, &runs, title, "fig5a_oa_exploring")?;
-        let bar = self.progress.bar(FIG5A_RECIPE_SEEDS as u64, "Fig. 5a, exploring recipe over more seeds");
-        let fig5a_exploring_over_seeds = map_ordered(&exploring_recipe_seeds(seed, FIG5A_RECIPE_SEEDS), &bar, |&s| {
-            let quiet = Progress::hidden();
-            let data = record_exploring_oa(EXPLORING_OA_TEACHER, &sizes, &sim, s, &quiet)?;
-            let module = train_exploring_oa(EXPLORING_OA_TEACHER, &data, &sizes, &sim, Scheme::NormalF32, s, &quiet)?;
-            Ok(RecipeSeedFig5a::of(s, &fig5a_runs(&module.esn)?))
-        })
-        .into_iter()
-        .collect::<Result<Vec<_>, ToolError>>()?;
+        let over_seeds = |sim: SimConfig, label: &str| {
+            let bar = self.progress.bar(FIG5A_RECIPE_SEEDS as u64, label);
+            map_ordered(&exploring_recipe_seeds(seed, FIG5A_RECIPE_SEEDS), &bar, |&s| {
+                let quiet = Progress::hidden();
+                let data = record_exploring_oa(EXPLORING_OA_TEACHER, &sizes, &sim, s, &quiet)?;
+                let module =
+                    train_exploring_oa(EXPLORING_OA_TEACHER, &data, &sizes, &sim, Scheme::NormalF32, s, &quiet)?;
+                Ok(RecipeSeedFig5a::of(s, &fig5a_runs_with(&module.esn, sim)?))
+            })
+            .into_iter()
+            .collect::<Result<Vec<_>, ToolError>>()
+        };
+        let fig5a_exploring_over_seeds = over_seeds(sim, "Fig. 5a, exploring recipe over more seeds")?;
+
+        // The same room with sensors that see a 2 cm board's tip, unless they ran above already.
+        let fig5a_lobe = if self.options.sensors == SensorModel::Lobe {
+            None
+        } else {
+            self.note("Fig. 5a with lobe sensors (both OA recipes recorded, trained and run with them)");
+            let lobe = SimConfig { sensors: SensorModel::Lobe.spec(), ..sim };
+            let paper = record_and_train_paper_oa(&sizes, &lobe, seed, self.progress)?;
+            let paper_runs = fig5a_runs_with(&paper.esn, lobe)?;
+            let title = "Fig. 5a with lobe sensors: learned OA network (the paper's recipe)";
+            fig5a_scene(&mut self.plots, &paper_runs, title, "fig5a_oa_lobe")?;
+            let data = record_exploring_oa(EXPLORING_OA_TEACHER, &sizes, &lobe, seed, self.progress)?;
+            let exploring =
+                train_exploring_oa(EXPLORING_OA_TEACHER, &data, &sizes, &lobe, Scheme::NormalF32, seed, self.progress)?;
+            let exploring_runs = fig5a_runs_with(&exploring.esn, lobe)?;
+            Some(Fig5aWithSensors {
+                sensors: SensorModel::Lobe,
+                paper: paper_runs.iter().map(|e| RunMetrics::of(e, "learned OA")).collect(),
+                paper_touched: collisions_by_solid(&oa_test, &paper_runs),
+                exploring: exploring_runs.iter().map(|e| RunMetrics::of(e, EXPLORING_OA_LABEL)).collect(),
+                exploring_touched: collisions_by_solid(&oa_test, &exploring_runs),
+                exploring_over_seeds: over_seeds(lobe, "Fig. 5a with lobe sensors, exploring recipe over more seeds")?,
+            })
+        };
 
         let gs_test = arena("gs-test")?;
         let fig5b_run = run_seeded_with(&self.unperturbed(), &gs_test, &module_agent(&gs.esn)?, 0, Stop::steps(steps))?;
@@ -660,6 +711,7 @@ impl Reproduction<'_> {
             fig5a_exploring,
             fig5a_exploring_touched,
             fig5a_exploring_over_seeds,
+            fig5a_lobe,
             fig5b: RunMetrics::of(&fig5b_run, "learned GS"),
         };
         Ok((fig5, exploring))
@@ -1063,6 +1115,7 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
         fig5a_exploring_touched: fig5.fig5a_exploring_touched,
         fig5a_exploring_over_seeds: fig5.fig5a_exploring_over_seeds,
         fig5a_thin_boards: thin_boards(&arena("oa-test")?),
+        fig5a_lobe: fig5.fig5a_lobe,
         fig5b: fig5.fig5b,
         paper_protocol,
         ablation_list: options.ablation,
