@@ -823,23 +823,24 @@ fn on_thin_boards(
 /// Fig. 5a's subsection with lobe sensors: both recipes recorded, trained and run with them.
 fn fig5a_with_lobes(md: &mut Markdown, r: &Results, lobe: &Fig5aWithSensors) {
     md.heading(3, "The same with lobe sensors, which see a board's tip");
-    let collisions = |runs: &[RunMetrics]| runs.iter().map(|m| m.collisions).sum::<usize>();
-    let (paper, exploring) = (collisions(&lobe.paper), collisions(&lobe.exploring));
-    let clean = |n: usize| if n == 0 { "without a collision".to_owned() } else { format!("with {n} collisions") };
+    let drives = |runs: &[RunMetrics], touched: &BTreeMap<String, usize>| {
+        let collisions = match runs.iter().map(|m| m.collisions).sum::<usize>() {
+            0 => "without a collision".to_owned(),
+            n => format!("with {n} collisions ({})", by_obstacle(touched)),
+        };
+        format!(
+            "{collisions}, {} stalled steps and {:.1} m",
+            runs.iter().map(|m| m.stalled_steps).sum::<usize>(),
+            runs.iter().map(|m| m.distance_m).sum::<f64>()
+        )
+    };
     md.paragraph(&format!(
         "Each of the eight sensors the nearest surface in a lobe of 9 rays over ±30° whose reach falls from 80 cm on \
          the axis to 16 cm at the edge (`--sensors lobe`; a sensor model beyond the paper's), for the demonstrations, \
          the DAgger rounds and these runs alike; the rest of this reproduction keeps its own sensors. Over the same 4 \
-         starts the paper's recipe drives {} (by obstacle: {}; {} stalled steps, {:.1} m) and the exploring recipe \
-         {} ({}; {} stalled steps, {:.1} m).",
-        clean(paper),
-        by_obstacle(&lobe.paper_touched),
-        lobe.paper.iter().map(|m| m.stalled_steps).sum::<usize>(),
-        lobe.paper.iter().map(|m| m.distance_m).sum::<f64>(),
-        clean(exploring),
-        by_obstacle(&lobe.exploring_touched),
-        lobe.exploring.iter().map(|m| m.stalled_steps).sum::<usize>(),
-        lobe.exploring.iter().map(|m| m.distance_m).sum::<f64>(),
+         starts the paper's recipe drives {} (table), the exploring recipe {}.",
+        drives(&lobe.paper, &lobe.paper_touched),
+        drives(&lobe.exploring, &lobe.exploring_touched),
     ));
     md.table(&FIG5A_COLUMNS, &fig5a_rows(&lobe.paper));
     if !lobe.exploring_over_seeds.is_empty() {
