@@ -29,13 +29,12 @@ use modrc_tools::experiments::metrics::collisions_by_solid;
 use modrc_tools::experiments::pipeline::{
     module_agent, record_exploring_oa, train_exploring_oa, Sizes, EXPLORING_OA_TEACHER,
 };
+use modrc_tools::experiments::reproduce::FIG5A_STARTS;
 use modrc_tools::progress::Progress;
 use modrc_tools::record::{OaTeacher, SensorModel};
 use modrc_tools::train::Scheme;
 use rayon::prelude::*;
 
-/// Fig. 5a's spread of start poses (`reproduce`): ±45 cm, any heading, no sensor noise.
-const FIG5A_STARTS: Perturbation = Perturbation { position_m: 0.45, heading_rad: PI, sensor_noise: 0.0 };
 const RUNS: u64 = 16;
 const STEPS: usize = 4000;
 

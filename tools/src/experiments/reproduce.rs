@@ -501,6 +501,38 @@ fn thin_boards(arena: &modrc_sim::Arena) -> Vec<String> {
         .collect()
 }
 
+/// Fig. 5a's start poses after the arena's own: ±45 cm about it, any heading, no sensor noise.
+pub const FIG5A_STARTS: Perturbation =
+    Perturbation { position_m: 0.45, heading_rad: std::f64::consts::PI, sensor_noise: 0.0 };
+
+/// Fig. 5a's 4 runs of the OA module `oa` for `steps` in `oa_test` with `sim`: from the arena's
+/// start (seed 0), then from 3 drawn from [`FIG5A_STARTS`] (seeds 1–3).
+fn fig5a_runs(
+    oa_test: &modrc_sim::Arena,
+    oa: &DynEsn,
+    sim: SimConfig,
+    steps: usize,
+) -> Result<Vec<Episode>, ToolError> {
+    let agent = module_agent(oa)?;
+    (0..4u64)
+        .map(|s| {
+            let perturbation = if s == 0 { Perturbation::NONE } else { FIG5A_STARTS };
+            run_seeded_with(&Conditions { sim, perturbation }, oa_test, &agent, s, Stop::steps(steps))
+        })
+        .collect()
+}
+
+/// Fig. 5a's plot: each start's trajectory in its own shade, its collisions crossed.
+fn fig5a_scene(oa_test: &modrc_sim::Arena, runs: &[Episode], title: &str) -> crate::plot::Scene {
+    let mut scene = arena_scene(oa_test, title);
+    let shades = [Shade::Black, Shade::Gray, Shade::Blue, Shade::Green];
+    for (i, e) in runs.iter().enumerate() {
+        scene.trajectories.push(trajectory(e, shades[i % 4], &format!("start {}", i + 1)));
+        scene.crosses.extend(collision_points(e));
+    }
+    scene
+}
+
 /// Fig. 5's results.
 struct Fig5 {
     fig5a: Vec<RunMetrics>,
@@ -621,31 +653,11 @@ impl Reproduction<'_> {
         let (sizes, seed, steps, sim) = (self.scale.sizes, self.options.seed, self.scale.fig5_steps, self.sim);
         self.note("Fig. 5a/5b");
         let oa_test = arena("oa-test")?;
-        let starts = Perturbation { position_m: 0.45, heading_rad: std::f64::consts::PI, sensor_noise: 0.0 };
-        let fig5a_runs_with = |oa: &DynEsn, sim: SimConfig| -> Result<Vec<Episode>, ToolError> {
-            let agent = module_agent(oa)?;
-            (0..4u64)
-                .map(|s| {
-                    let p = if s == 0 { Perturbation::NONE } else { starts };
-                    run_seeded_with(&Conditions { sim, perturbation: p }, &oa_test, &agent, s, Stop::steps(steps))
-                })
-                .collect()
-        };
-        let fig5a_runs = |oa: &DynEsn| fig5a_runs_with(oa, sim);
-        let fig5a_scene = |plots: &mut Plots<'_>, runs: &[Episode], title: &str, stem: &str| {
-            let mut scene = arena_scene(&oa_test, title);
-            let shades = [Shade::Black, Shade::Gray, Shade::Blue, Shade::Green];
-            for (i, e) in runs.iter().enumerate() {
-                scene.trajectories.push(trajectory(e, shades[i % 4], &format!("start {}", i + 1)));
-                scene.crosses.extend(collision_points(e));
-            }
-            plots.scene(&scene, stem)
-        };
-        let runs = fig5a_runs(&paper_oa.esn)?;
+        let runs = fig5a_runs(&oa_test, &paper_oa.esn, sim, steps)?;
         let fig5a = runs.iter().map(|e| RunMetrics::of(e, "learned OA")).collect();
         let fig5a_touched = collisions_by_solid(&oa_test, &runs);
         let title = "Fig. 5a: learned OA network, unseen room, 4000 steps from 4 starts";
-        fig5a_scene(&mut self.plots, &runs, title, "fig5a_oa")?;
+        self.plots.scene(&fig5a_scene(&oa_test, &runs, title), "fig5a_oa")?;
 
         self.note("Fig. 5a with the exploring OA recipe (wall follower, action and y_prev noise, DAgger)");
         let exploring = train_exploring_oa(
@@ -657,48 +669,14 @@ impl Reproduction<'_> {
             seed,
             self.progress,
         )?;
-        let runs = fig5a_runs(&exploring.esn)?;
+        let runs = fig5a_runs(&oa_test, &exploring.esn, sim, steps)?;
         let fig5a_exploring = runs.iter().map(|e| RunMetrics::of(e, EXPLORING_OA_LABEL)).collect();
         let fig5a_exploring_touched = collisions_by_solid(&oa_test, &runs);
         let title = "Fig. 5a, exploring OA recipe (wall-follower teacher)";
-        fig5a_scene(&mut self.plots, &runs, title, "fig5a_oa_exploring")?;
-        let over_seeds = |sim: SimConfig, label: &str| {
-            let bar = self.progress.bar(FIG5A_RECIPE_SEEDS as u64, label);
-            map_ordered(&exploring_recipe_seeds(seed, FIG5A_RECIPE_SEEDS), &bar, |&s| {
-                let quiet = Progress::hidden();
-                let data = record_exploring_oa(EXPLORING_OA_TEACHER, &sizes, &sim, s, &quiet)?;
-                let module =
-                    train_exploring_oa(EXPLORING_OA_TEACHER, &data, &sizes, &sim, Scheme::NormalF32, s, &quiet)?;
-                Ok(RecipeSeedFig5a::of(s, &fig5a_runs_with(&module.esn, sim)?))
-            })
-            .into_iter()
-            .collect::<Result<Vec<_>, ToolError>>()
-        };
-        let fig5a_exploring_over_seeds = over_seeds(sim, "Fig. 5a, exploring recipe over more seeds")?;
-
-        // The same room with sensors that see a 2 cm board's tip, unless they ran above already.
-        let fig5a_lobe = if self.options.sensors == SensorModel::Lobe {
-            None
-        } else {
-            self.note("Fig. 5a with lobe sensors (both OA recipes recorded, trained and run with them)");
-            let lobe = SimConfig { sensors: SensorModel::Lobe.spec(), ..sim };
-            let paper = record_and_train_paper_oa(&sizes, &lobe, seed, self.progress)?;
-            let paper_runs = fig5a_runs_with(&paper.esn, lobe)?;
-            let title = "Fig. 5a with lobe sensors: learned OA network (the paper's recipe)";
-            fig5a_scene(&mut self.plots, &paper_runs, title, "fig5a_oa_lobe")?;
-            let data = record_exploring_oa(EXPLORING_OA_TEACHER, &sizes, &lobe, seed, self.progress)?;
-            let exploring =
-                train_exploring_oa(EXPLORING_OA_TEACHER, &data, &sizes, &lobe, Scheme::NormalF32, seed, self.progress)?;
-            let exploring_runs = fig5a_runs_with(&exploring.esn, lobe)?;
-            Some(Fig5aWithSensors {
-                sensors: SensorModel::Lobe,
-                paper: paper_runs.iter().map(|e| RunMetrics::of(e, "learned OA")).collect(),
-                paper_touched: collisions_by_solid(&oa_test, &paper_runs),
-                exploring: exploring_runs.iter().map(|e| RunMetrics::of(e, EXPLORING_OA_LABEL)).collect(),
-                exploring_touched: collisions_by_solid(&oa_test, &exploring_runs),
-                exploring_over_seeds: over_seeds(lobe, "Fig. 5a with lobe sensors, exploring recipe over more seeds")?,
-            })
-        };
+        self.plots.scene(&fig5a_scene(&oa_test, &runs, title), "fig5a_oa_exploring")?;
+        let fig5a_exploring_over_seeds =
+            self.exploring_over_seeds(&oa_test, sim, "Fig. 5a, exploring recipe over more seeds")?;
+        let fig5a_lobe = self.fig5a_with(&oa_test, SensorModel::Lobe)?;
 
         let gs_test = arena("gs-test")?;
         let fig5b_run = run_seeded_with(&self.unperturbed(), &gs_test, &module_agent(&gs.esn)?, 0, Stop::steps(steps))?;
@@ -715,6 +693,60 @@ impl Reproduction<'_> {
             fig5b: RunMetrics::of(&fig5b_run, "learned GS"),
         };
         Ok((fig5, exploring))
+    }
+
+    /// The exploring OA recipe recorded and trained in `sim` with each of the
+    /// [`FIG5A_RECIPE_SEEDS`] other seeds, and each module's Fig. 5a runs summed.
+    fn exploring_over_seeds(
+        &self,
+        oa_test: &modrc_sim::Arena,
+        sim: SimConfig,
+        label: &str,
+    ) -> Result<Vec<RecipeSeedFig5a>, ToolError> {
+        let (sizes, steps) = (self.scale.sizes, self.scale.fig5_steps);
+        let bar = self.progress.bar(FIG5A_RECIPE_SEEDS as u64, label);
+        map_ordered(&exploring_recipe_seeds(self.options.seed, FIG5A_RECIPE_SEEDS), &bar, |&s| {
+            let quiet = Progress::hidden();
+            let data = record_exploring_oa(EXPLORING_OA_TEACHER, &sizes, &sim, s, &quiet)?;
+            let module = train_exploring_oa(EXPLORING_OA_TEACHER, &data, &sizes, &sim, Scheme::NormalF32, s, &quiet)?;
+            Ok(RecipeSeedFig5a::of(s, &fig5a_runs(oa_test, &module.esn, sim, steps)?))
+        })
+        .into_iter()
+        .collect()
+    }
+
+    /// Fig. 5a again with `sensors`: both OA recipes recorded, trained and run with them (the
+    /// paper's recipe plotted), the exploring one over its other seeds too; `None` when they are
+    /// this reproduction's own.
+    fn fig5a_with(
+        &mut self,
+        oa_test: &modrc_sim::Arena,
+        sensors: SensorModel,
+    ) -> Result<Option<Fig5aWithSensors>, ToolError> {
+        if sensors == self.options.sensors {
+            return Ok(None);
+        }
+        let name = sensors.name();
+        self.note(&format!("Fig. 5a with {name} sensors (both OA recipes recorded, trained and run with them)"));
+        let (sizes, seed, steps) = (self.scale.sizes, self.options.seed, self.scale.fig5_steps);
+        let sim = SimConfig { sensors: sensors.spec(), ..self.sim };
+        let paper = record_and_train_paper_oa(&sizes, &sim, seed, self.progress)?;
+        let paper_runs = fig5a_runs(oa_test, &paper.esn, sim, steps)?;
+        let title = format!("Fig. 5a with {name} sensors: learned OA network (the paper's recipe)");
+        self.plots.scene(&fig5a_scene(oa_test, &paper_runs, &title), &format!("fig5a_oa_{name}"))?;
+        let data = record_exploring_oa(EXPLORING_OA_TEACHER, &sizes, &sim, seed, self.progress)?;
+        let exploring =
+            train_exploring_oa(EXPLORING_OA_TEACHER, &data, &sizes, &sim, Scheme::NormalF32, seed, self.progress)?;
+        let exploring_runs = fig5a_runs(oa_test, &exploring.esn, sim, steps)?;
+        let label = format!("Fig. 5a with {name} sensors, exploring recipe over more seeds");
+        Ok(Some(Fig5aWithSensors {
+            sensors,
+            paper: paper_runs.iter().map(|e| RunMetrics::of(e, "learned OA")).collect(),
+            paper_touched: collisions_by_solid(oa_test, &paper_runs),
+            exploring: exploring_runs.iter().map(|e| RunMetrics::of(e, EXPLORING_OA_LABEL)).collect(),
+            exploring_touched: collisions_by_solid(oa_test, &exploring_runs),
+            exploring_over_seeds: self.exploring_over_seeds(oa_test, sim, &label)?,
+        }))
     }
 
     /// Step 3: the S&CM trained by the paper's Fig. 7 protocol as written, and its red-period run.
