@@ -143,9 +143,14 @@ pub fn write_report(r: &Results, path: &Path) -> Result<(), crate::error::ToolEr
         "As in the paper: 4000 samples in a room never seen in training without a collision, from every start.".into()
     } else {
         format!(
-            "**Differs from the paper**: {total} collisions in total over the starts (by obstacle: {}).{}",
+            "**Differs from the paper**: {total} collisions in total over the starts (by obstacle: {}).{}{}",
             by_obstacle(&r.fig5a_touched),
-            on_thin_boards("this module", &r.fig5a_touched, &r.fig5a_thin_boards, r.sensors)
+            on_thin_boards("this module", &r.fig5a_touched, &r.fig5a_thin_boards, r.sensors),
+            if r.fig5a_lobe.is_some() {
+                " The same recipes with lobe sensors, which see a tip, follow below."
+            } else {
+                ""
+            }
         )
     });
     image(&mut md, r, "fig5a_oa", "Fig. 5a");
