@@ -222,6 +222,21 @@ fn main() -> Result<()> {
             s.name,
             collisions.join(", ")
         )?;
+        // Fig. 5a again with other sensors (lobes), where the run recorded it.
+        if let Some(other) = s.results.get("fig5a_lobe").filter(|v| !v.is_null()) {
+            let modules = list(other, &["exploring_over_seeds"])?;
+            let counts = modules.iter().map(|m| number(m, &["collisions"])).collect::<Result<Vec<_>>>()?;
+            let clean = counts.iter().filter(|&&c| c == 0.0).count();
+            writeln!(
+                out,
+                "seed {}: with {} sensors, the paper's recipe {}, the exploring recipe {}, its other seeds {clean} of {} without a collision",
+                s.name,
+                text(other, &["sensors"])?,
+                count(list(other, &["paper"])?, "collisions")?,
+                count(list(other, &["exploring"])?, "collisions")?,
+                modules.len()
+            )?;
+        }
     }
     // A closed pipe (`| head`) is the reader's choice, not an error.
     match std::io::stdout().write_all(out.as_bytes()) {
