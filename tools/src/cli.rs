@@ -515,7 +515,8 @@ pub struct SwitchArgs {
     #[arg(long)]
     pub search_share: Option<f32>,
     /// The clockwise turn where seeking and avoiding cancel to a standstill, steps/s (half the
-    /// wheel-speed difference, 0..300; default 250; 0 = none, the teacher before it had one).
+    /// wheel-speed difference, 0..300; default 250; 0 = none, the teacher of the older tables in
+    /// `docs/oa-teacher.md`).
     #[arg(long)]
     pub escape_turn: Option<f32>,
 }
