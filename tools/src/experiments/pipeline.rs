@@ -126,9 +126,8 @@ pub fn record_demonstrations(
     progress: &Progress,
 ) -> Result<Demonstrations, ToolError> {
     let in_sim = RecordOptions { sim: *sim, switch, ..RecordOptions::default() };
-    let record = |kind, arena, rows| crate::record::record_with(kind, arena, rows, seed, &in_sim, progress);
-    let oa = record(ModuleKind::ObstacleAvoidance, "oa-train", sizes.oa_rows)?;
-    let gs = record(ModuleKind::GoalSeeking, "gs-train", sizes.gs_rows)?;
+    let oa = record_paper_oa(sizes, sim, seed, progress)?;
+    let gs = crate::record::record_with(ModuleKind::GoalSeeking, "gs-train", sizes.gs_rows, seed, &in_sim, progress)?;
     let switched_over = |teacher| {
         let options = RecordOptions { oa_teacher: teacher, ..in_sim };
         crate::record::record_with(ModuleKind::SwitchCombination, "scm-train", sizes.oa_rows, seed, &options, progress)
@@ -139,6 +138,13 @@ pub fn record_demonstrations(
         switch: switched_over(EXPLORING_OA_TEACHER)?,
     };
     Ok(Demonstrations { paper, exploring, gs, sim: *sim, switch })
+}
+
+/// The paper's OA demonstration (§IV-A): the Braitenberg teacher in `oa-train` for
+/// `sizes.oa_rows` steps, simulated with `sim`.
+pub fn record_paper_oa(sizes: &Sizes, sim: &SimConfig, seed: u64, progress: &Progress) -> Result<Dataset, ToolError> {
+    let options = RecordOptions { sim: *sim, ..RecordOptions::default() };
+    crate::record::record_with(ModuleKind::ObstacleAvoidance, "oa-train", sizes.oa_rows, seed, &options, progress)
 }
 
 /// The exploring OA recipe's demonstration: `teacher` in `oa-train` with
@@ -238,32 +244,22 @@ pub fn train_first_layer(
     seed: u64,
     progress: &Progress,
 ) -> Result<(TrainedModule, TrainedModule), ToolError> {
-    Ok((train_paper_oa(demos, sizes, scheme, seed, progress)?, train_gs(demos, sizes, scheme, seed, progress)?))
+    Ok((
+        train_paper_oa(&demos.paper.oa, sizes, scheme, seed, progress)?,
+        train_gs(demos, sizes, scheme, seed, progress)?,
+    ))
 }
 
-/// The paper's OA module (§IV-A): the Braitenberg demonstration, `sizes.oa_neurons`, `scheme`.
-fn train_paper_oa(
-    demos: &Demonstrations,
+/// The paper's OA module (§IV-A) on its demonstration `data` ([`record_paper_oa`]):
+/// `sizes.oa_neurons`, `scheme`.
+pub fn train_paper_oa(
+    data: &Dataset,
     sizes: &Sizes,
     scheme: Scheme,
     seed: u64,
     progress: &Progress,
 ) -> Result<TrainedModule, ToolError> {
-    train_plain(ModuleKind::ObstacleAvoidance, &demos.paper.oa, sizes.oa_neurons, scheme, seed, progress)
-}
-
-/// The paper's OA recipe (§IV-A) in `sim`: the Braitenberg teacher recorded in `oa-train` for
-/// `sizes.oa_rows` steps and the module trained on it at `sizes.oa_neurons`, N(0, 1) weights.
-pub fn record_and_train_paper_oa(
-    sizes: &Sizes,
-    sim: &SimConfig,
-    seed: u64,
-    progress: &Progress,
-) -> Result<TrainedModule, ToolError> {
-    let options = RecordOptions { sim: *sim, ..RecordOptions::default() };
-    let kind = ModuleKind::ObstacleAvoidance;
-    let data = crate::record::record_with(kind, "oa-train", sizes.oa_rows, seed, &options, progress)?;
-    train_plain(kind, &data, sizes.oa_neurons, Scheme::NormalF32, seed, progress)
+    train_plain(ModuleKind::ObstacleAvoidance, data, sizes.oa_neurons, scheme, seed, progress)
 }
 
 /// The GS module (§IV-B): the red seeker's demonstration, `sizes.gs_neurons`, `scheme`.

@@ -48,9 +48,9 @@ use super::figures::{arena_scene, behaviour_trajectories, collision_points, fig9
 use super::metrics::{collisions_by_solid, RunMetrics};
 use super::parallel::map_ordered;
 use super::pipeline::{
-    exploring_recipe_seeds, hierarchy_agent, module_agent, record_and_train_paper_oa, record_demonstrations,
-    record_exploring_oa, train_exploring_oa, train_first_layer, train_scm_variant, vector_modules_agent,
-    Demonstrations, Modules, ScmVariant, Sizes, TrainedHierarchy, TrainedModule, TrainedScm, EXPLORING_OA_TEACHER,
+    exploring_recipe_seeds, hierarchy_agent, module_agent, record_demonstrations, record_exploring_oa, record_paper_oa,
+    train_exploring_oa, train_first_layer, train_paper_oa, train_scm_variant, vector_modules_agent, Demonstrations,
+    Modules, ScmVariant, Sizes, TrainedHierarchy, TrainedModule, TrainedScm, EXPLORING_OA_TEACHER,
 };
 use super::red_period::{red_period, PhaseMetrics};
 use super::stats::{PairedTimes, Summary};
@@ -730,7 +730,8 @@ impl Reproduction<'_> {
         self.note(&format!("Fig. 5a with {name} sensors (both OA recipes recorded, trained and run with them)"));
         let (sizes, seed, steps) = (self.scale.sizes, self.options.seed, self.scale.fig5_steps);
         let sim = SimConfig { sensors: sensors.spec(), ..self.sim };
-        let paper = record_and_train_paper_oa(&sizes, &sim, seed, self.progress)?;
+        let data = record_paper_oa(&sizes, &sim, seed, self.progress)?;
+        let paper = train_paper_oa(&data, &sizes, Scheme::NormalF32, seed, self.progress)?;
         let paper_runs = fig5a_runs(oa_test, &paper.esn, sim, steps)?;
         let title = format!("Fig. 5a with {name} sensors: learned OA network (the paper's recipe)");
         self.plots.scene(&fig5a_scene(oa_test, &paper_runs, &title), &format!("fig5a_oa_{name}"))?;
