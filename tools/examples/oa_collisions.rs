@@ -4,16 +4,20 @@
 //! For each pipeline seed this records and trains the exploring OA module exactly as `reproduce`
 //! does at the paper's size (`record_exploring_oa`, `train_exploring_oa`, 300 neurons), drives it
 //! for 4000 steps in `oa-test` from Fig. 5a's 4 starts and 12 more drawn the same way, and counts
-//! the collisions by the obstacle touched. Then it drives each OA teacher straight at the tip of
+//! the collisions by the obstacle touched and the runs with a stall (collisions alone hide a
+//! module that stands still). Then it drives each OA teacher straight at the tip of
 //! the 2 cm board `board-west`, from 15 cm away, at several offsets from the tip's axis: within
 //! about 1–2 cm of it no ray of the octagon sees the tip (the forward ray passes beside it and reads
 //! the far wall), so every teacher touches it. `docs/oa-teacher.md` discusses the numbers.
 //!
 //! With `lobe` (or `cone`) as the second argument the same runs use those sensors instead of the
-//! paper's single rays, for the demonstration, the DAgger rounds and the test runs alike.
+//! paper's single rays, for the demonstration, the DAgger rounds and the test runs alike. A third
+//! argument drives the modules and teachers in another arena instead of `oa-test`: a built-in
+//! name, `room-<seed>` or an arena TOML file (`modrc arena oa-test -o room.toml` writes one to
+//! edit); the teachers' tip runs need a box named `board-west` there.
 //!
 //! ```text
-//! cargo run --release -p modrc-tools --example oa_collisions [-- SEEDS [single-ray|cone|lobe]]
+//! cargo run --release -p modrc-tools --example oa_collisions [-- SEEDS [single-ray|cone|lobe [ARENA]]]
 //! ```
 //! (default: pipeline seeds 1–6 with single rays; about 30 s on two cores).
 
@@ -22,16 +26,17 @@ use std::f64::consts::PI;
 
 use clap::ValueEnum;
 use modrc_sim::geometry::Vec2;
-use modrc_sim::{builtin, Pose};
+use modrc_sim::world::Shape;
+use modrc_sim::Pose;
 use modrc_tools::experiments::closed_loop::{teacher_oa, Perturbation, Stop};
 use modrc_tools::experiments::evaluate::{run_seeded_with, Conditions};
-use modrc_tools::experiments::metrics::collisions_by_solid;
+use modrc_tools::experiments::metrics::{collisions_by_solid, RunMetrics};
 use modrc_tools::experiments::pipeline::{
     module_agent, record_exploring_oa, train_exploring_oa, Sizes, EXPLORING_OA_TEACHER,
 };
 use modrc_tools::experiments::reproduce::FIG5A_STARTS;
 use modrc_tools::progress::Progress;
-use modrc_tools::record::{OaTeacher, SensorModel};
+use modrc_tools::record::{resolve_arena, OaTeacher, SensorModel};
 use modrc_tools::train::Scheme;
 use rayon::prelude::*;
 
@@ -42,7 +47,7 @@ fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let usage = || -> ! {
         eprintln!(
-            "usage: oa_collisions [SEEDS [single-ray|cone|lobe]] (SEEDS a positive integer; default 6 single-ray)"
+            "usage: oa_collisions [SEEDS [single-ray|cone|lobe [ARENA]]] (SEEDS a positive integer; default 6 single-ray oa-test)"
         );
         std::process::exit(2);
     };
@@ -53,12 +58,16 @@ fn main() {
     };
     let sensors = match args.get(1).map(|s| SensorModel::from_str(s, false)) {
         None => SensorModel::SingleRay,
-        Some(Ok(m)) if args.len() == 2 => m,
+        Some(Ok(m)) if args.len() <= 3 => m,
         _ => usage(),
     };
+    let arena_name = args.get(2).map_or("oa-test", String::as_str);
+    let room = resolve_arena(arena_name).unwrap_or_else(|e| {
+        eprintln!("oa_collisions: {e}");
+        std::process::exit(2);
+    });
     let sim = sensors.sim();
-    let room = builtin::arena("oa-test").expect("built-in");
-    let per_seed: Vec<BTreeMap<String, usize>> = (1..=seeds)
+    let per_seed: Vec<(BTreeMap<String, usize>, usize)> = (1..=seeds)
         .into_par_iter()
         .map(|seed| {
             let p = Progress::hidden();
@@ -73,23 +82,35 @@ fn main() {
                         .expect("finite senses")
                 })
                 .collect();
-            collisions_by_solid(&room, &runs)
+            let stalled = runs.iter().filter(|run| RunMetrics::of(run, "learned OA").stalled).count();
+            (collisions_by_solid(&room, &runs), stalled)
         })
         .collect();
     println!(
-        "Exploring OA module (300 neurons), {RUNS} runs of {STEPS} steps in oa-test per pipeline seed, {} sensors:\n",
+        "Exploring OA module (300 neurons), {RUNS} runs of {STEPS} steps in {arena_name} per pipeline seed, {} sensors:\n",
         sensors.to_possible_value().expect("no skipped values").get_name()
     );
-    println!("| pipeline seed | collisions | by obstacle |");
-    println!("|---|---|---|");
-    for (seed, by) in (1..).zip(&per_seed) {
+    println!("| pipeline seed | collisions | by obstacle | runs with a stall |");
+    println!("|---|---|---|---|");
+    for (seed, (by, stalled)) in (1..).zip(&per_seed) {
         let list: Vec<String> = by.iter().map(|(k, v)| format!("{k} {v}")).collect();
-        println!("| {seed} | {} | {} |", by.values().sum::<usize>(), list.join(", "));
+        println!("| {seed} | {} | {} | {stalled} |", by.values().sum::<usize>(), list.join(", "));
     }
+    let (collisions, stalled): (usize, usize) =
+        per_seed.iter().fold((0, 0), |(c, s), (by, st)| (c + by.values().sum::<usize>(), s + st));
+    println!("| all | {collisions} | | {stalled} of {} |", RUNS * seeds);
 
-    let tip = room.objects.iter().find(|o| o.name == "board-west").expect("board-west").center.x + 0.175;
+    let board = room.objects.iter().find(|o| o.name == "board-west");
+    let Some((tip, axis_y, half_thickness)) = board.and_then(|b| match b.shape {
+        Shape::Box { size, angle: 0.0 } => Some((b.center.x + size.x / 2.0, b.center.y, size.y / 2.0)),
+        _ => None,
+    }) else {
+        println!("\n{arena_name} has no unrotated box named board-west: no tip runs.");
+        return;
+    };
     println!(
-        "\nCollisions of each OA teacher driven west at board-west's tip (x = {tip:.3} m) from 15 cm, 400 steps:\n"
+        "\nCollisions of each OA teacher driven west at board-west's tip (x = {tip:.3} m, {:.0} cm thick) from 15 cm, 400 steps:\n",
+        200.0 * half_thickness
     );
     let offsets_cm = [0.0, 0.5, 1.1, 1.6, 2.0, 2.5, 3.0];
     println!("| teacher | {} |", offsets_cm.iter().map(|o| format!("offset {o} cm")).collect::<Vec<_>>().join(" | "));
@@ -99,7 +120,7 @@ fn main() {
             .iter()
             .map(|o| {
                 let mut arena = room.clone();
-                arena.start = Pose { position: Vec2::new(tip + 0.15, -o / 100.0), heading: PI };
+                arena.start = Pose { position: Vec2::new(tip + 0.15, axis_y - o / 100.0), heading: PI };
                 let run = run_seeded_with(
                     &Conditions { sim, perturbation: Perturbation::NONE },
                     &arena,
