@@ -17,6 +17,12 @@
 //!   infrared or ultrasonic beam does. The eight lobes overlap and leave no blind wedge, while a
 //!   passage's side walls, seen far off the axis, stay out of the forward reading.
 //!
+//! The forward sensor alone can instead read a **strip** ([`ForwardStrip`],
+//! [`DistanceSensorSpec::FRONT_STRIP`]): the nearest surface that the body would sweep driving
+//! straight ahead, found by parallel rays across the body's width. It sees a board's tip on the
+//! robot's path, which the octagon's rays miss, and nothing beside the path, so a passage as wide
+//! as the body stays open; the other seven sensors stay the paper's single rays.
+//!
 //! Noise, if enabled, is seeded Gaussian added to the reading before clamping to 0..255.
 //!
 //! **Camera.** A pinhole camera with a 99.5° horizontal field of view [`CameraSpec::offset`] ahead
@@ -46,6 +52,21 @@ pub struct DistanceSensorSpec {
     pub cone_half_angle: f64,
     /// How a beam's rays make one reading (irrelevant for a single ray).
     pub beam: Beam,
+    /// The forward sensor's strip, read instead of its beam (`None` = the beam, as the others).
+    pub forward_strip: Option<ForwardStrip>,
+}
+
+/// The forward sensor as a strip: `rays` rays parallel to the heading, spread evenly across
+/// ±`half_width` of the axis, each starting at the body surface. A ray's distance is measured from
+/// the plane tangent to the body at the sensor, and the sensor reads the nearest (largest value).
+/// With `half_width` the body radius the strip is the path the body sweeps driving straight on;
+/// an object is seen in it if it is wider than the rays' spacing `2·half_width / (rays − 1)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ForwardStrip {
+    /// Half the strip's width, metres.
+    pub half_width: f64,
+    /// Parallel rays across the strip, edge to edge (at least 2).
+    pub rays: usize,
 }
 
 /// How the rays of one sensor's beam make its reading.
@@ -64,8 +85,15 @@ pub enum Beam {
 
 impl DistanceSensorSpec {
     /// The paper's sensors: 4–80 cm, single rays, no noise.
-    pub const PAPER: Self =
-        Self { min_range: 0.04, max_range: 0.80, noise_std: 0.0, rays: 1, cone_half_angle: 0.0, beam: Beam::Mean };
+    pub const PAPER: Self = Self {
+        min_range: 0.04,
+        max_range: 0.80,
+        noise_std: 0.0,
+        rays: 1,
+        cone_half_angle: 0.0,
+        beam: Beam::Mean,
+        forward_strip: None,
+    };
 
     /// The paper's range and response with each sensor a beam of 7 rays over ±10°.
     pub const CONE: Self = Self { rays: 7, cone_half_angle: 10.0 * std::f64::consts::PI / 180.0, ..Self::PAPER };
@@ -78,6 +106,11 @@ impl DistanceSensorSpec {
         beam: Beam::Lobe { edge_reach: 0.2 },
         ..Self::PAPER
     };
+
+    /// The paper's sensors, but the forward one reads the strip the body sweeps: 9 parallel rays
+    /// across the e-puck's width (±3.7 cm, 9.25 mm apart).
+    pub const FRONT_STRIP: Self =
+        Self { forward_strip: Some(ForwardStrip { half_width: 0.037, rays: 9 }), ..Self::PAPER };
 
     /// The noise-free value (0..255) of one ray whose surface is `d` metres from the body surface
     /// (`None` = nothing within range).
@@ -116,6 +149,10 @@ impl DistanceSensorSpec {
         let mut out = [0.0; SENSOR_COUNT];
         for (i, v) in out.iter_mut().enumerate() {
             let axis = to_world(SENSOR_DIRECTIONS[i], forward);
+            if let (0, Some(strip)) = (i, self.forward_strip) {
+                *v = self.strip_value(world, pose, axis, body_radius, strip);
+                continue;
+            }
             let origin = pose.position + axis * body_radius;
             let ray = |j| {
                 let reach = self.ray_reach(j);
@@ -128,6 +165,23 @@ impl DistanceSensorSpec {
             };
         }
         out
+    }
+
+    /// The reading of `strip` along `axis` (a unit vector) of a body of `body_radius` at `pose`.
+    fn strip_value(&self, world: &World, pose: Pose, axis: Vec2, body_radius: f64, strip: ForwardStrip) -> f64 {
+        let across = Vec2::new(-axis.y, axis.x);
+        let rays = strip.rays.max(2);
+        (0..rays)
+            .map(|j| {
+                let lateral = strip.half_width * (2.0 * j as f64 / (rays - 1) as f64 - 1.0);
+                // Where the ray leaves the body, and how far that lies behind the tangent plane.
+                let ahead = (body_radius * body_radius - lateral * lateral).max(0.0).sqrt();
+                let behind = body_radius - ahead;
+                let start = pose.position + across * lateral + axis * ahead;
+                let hit = world.cast(start, axis, self.max_range + behind);
+                self.value(hit.map(|h| (h.distance - behind).max(0.0)))
+            })
+            .fold(0.0, f64::max)
     }
 }
 
@@ -363,6 +417,34 @@ mod tests {
         let got = lobe.values(&world, pose, r);
         assert!((got[0] - want).abs() < 1e-9, "{} against {want}", got[0]);
         assert!(got[0] > 200.0, "the tip reads as near: {}", got[0]);
+    }
+
+    #[test]
+    fn a_forward_strip_sees_a_boards_tip_on_the_path_and_nothing_beside_it() {
+        use crate::geometry::Segment;
+        let r = 0.037;
+        let pose = Pose { position: Vec2::ZERO, heading: 0.0 };
+        let strip = DistanceSensorSpec::FRONT_STRIP;
+        // The end of a 2 cm board, 0.5–2.5 cm off the axis and 6 cm ahead of the front sensor,
+        // which the single rays miss: measured from the tangent plane at the sensor.
+        let end = Segment { a: Vec2::new(r + 0.06, 0.005), b: Vec2::new(r + 0.06, 0.025) };
+        let sides = [0.005, 0.025].map(|y| Segment { a: Vec2::new(r + 0.06, y), b: Vec2::new(r + 0.5, y) });
+        let board = World::new(vec![end, sides[0], sides[1]], Vec::new());
+        assert_eq!(DistanceSensorSpec::PAPER.values(&board, pose, r), [0.0; SENSOR_COUNT], "no single ray sees it");
+        let got = strip.values(&board, pose, r);
+        assert!((got[0] - strip.value(Some(0.06))).abs() < 1e-9, "{}", got[0]);
+        assert_eq!(got[1..], [0.0; SENSOR_COUNT - 1], "the other seven stay single rays");
+        // A wall beside the path (4 cm off the axis, beyond the body's 3.7 cm) is not in the strip.
+        let beside = World::new(vec![Segment { a: Vec2::new(0.05, 0.04), b: Vec2::new(0.5, 0.04) }], Vec::new());
+        assert_eq!(strip.values(&beside, pose, r)[0], 0.0);
+        // Straight ahead the strip reads as the paper's forward ray does.
+        let wall = World::new(vec![Segment { a: Vec2::new(r + 0.2, -1.0), b: Vec2::new(r + 0.2, 1.0) }], Vec::new());
+        let (paper, front) = (DistanceSensorSpec::PAPER.values(&wall, pose, r), strip.values(&wall, pose, r));
+        assert!((front[0] - paper[0]).abs() < 1e-9 && front[1..] == paper[1..], "{front:?} against {paper:?}");
+        // A surface across the strip's edge ray, ahead of the body but behind the tangent plane,
+        // reads 255.
+        let touching = World::new(vec![Segment { a: Vec2::new(0.03, 0.033), b: Vec2::new(0.03, 0.1) }], Vec::new());
+        assert_eq!(strip.values(&touching, pose, r)[0], 255.0);
     }
 
     #[test]

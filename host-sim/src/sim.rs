@@ -68,6 +68,8 @@ pub enum ConfigError {
     NoRays,
     /// A lobe's `edge_reach` is not in (0, 1].
     EdgeReach(f64),
+    /// A forward strip has fewer than 2 rays.
+    StripRays(usize),
     /// The camera's field of view is not below 180°.
     FieldOfView(f64),
     /// A wheel at full speed travels as far as the body radius in one control step, so the body
@@ -96,6 +98,7 @@ impl std::fmt::Display for ConfigError {
             Self::SensorRange => f.write_str("the distance sensors' `min_range` must be below `max_range`"),
             Self::NoRays => f.write_str("the distance sensors need at least one ray each"),
             Self::EdgeReach(v) => write!(f, "a sensor lobe's `edge_reach` must lie in (0, 1], found {v}"),
+            Self::StripRays(n) => write!(f, "the forward strip needs at least 2 rays, found {n}"),
             Self::FieldOfView(v) => write!(f, "the camera's `field_of_view` must be below π rad (180°), found {v}"),
             Self::TooFast { travel, body_radius } => write!(
                 f,
@@ -155,6 +158,12 @@ impl SimConfig {
         if let Beam::Lobe { edge_reach } = s.beam {
             if !(edge_reach > 0.0 && edge_reach <= 1.0) {
                 return Err(ConfigError::EdgeReach(edge_reach));
+            }
+        }
+        if let Some(strip) = s.forward_strip {
+            positive("half_width", strip.half_width)?;
+            if strip.rays < 2 {
+                return Err(ConfigError::StripRays(strip.rays));
             }
         }
         positive("field_of_view", self.camera.field_of_view)?;
@@ -387,6 +396,7 @@ impl Simulation {
 mod tests {
     use super::*;
     use crate::builtin;
+    use crate::sensors::ForwardStrip;
 
     #[test]
     fn the_default_config_is_valid() {
@@ -425,6 +435,26 @@ mod tests {
                     ..d
                 },
                 "(0, 1]",
+            ),
+            (
+                SimConfig {
+                    sensors: DistanceSensorSpec {
+                        forward_strip: Some(ForwardStrip { half_width: -0.01, rays: 9 }),
+                        ..d.sensors
+                    },
+                    ..d
+                },
+                "`half_width` must be a finite positive number",
+            ),
+            (
+                SimConfig {
+                    sensors: DistanceSensorSpec {
+                        forward_strip: Some(ForwardStrip { half_width: 0.03, rays: 1 }),
+                        ..d.sensors
+                    },
+                    ..d
+                },
+                "at least 2 rays, found 1",
             ),
             (SimConfig { camera: CameraSpec { field_of_view: 4.0, ..d.camera }, ..d }, "`field_of_view` must be below"),
         ];

@@ -10,14 +10,14 @@
 //! about 1–2 cm of it no ray of the octagon sees the tip (the forward ray passes beside it and reads
 //! the far wall), so every teacher touches it. `docs/oa-teacher.md` discusses the numbers.
 //!
-//! With `lobe` (or `cone`) as the second argument the same runs use those sensors instead of the
-//! paper's single rays, for the demonstration, the DAgger rounds and the test runs alike. A third
-//! argument drives the modules and teachers in another arena instead of `oa-test`: a built-in
-//! name, `room-<seed>` or an arena TOML file (`modrc arena oa-test -o room.toml` writes one to
-//! edit); the teachers' tip runs need a box named `board-west` there.
+//! With `lobe`, `cone` or `front-strip` as the second argument the same runs use those sensors
+//! instead of the paper's single rays, for the demonstration, the DAgger rounds and the test runs
+//! alike. A third argument drives the modules and teachers in another arena instead of
+//! `oa-test`: a built-in name, `room-<seed>` or an arena TOML file (`modrc arena oa-test -o
+//! room.toml` writes one to edit); the teachers' tip runs need a box named `board-west` there.
 //!
 //! ```text
-//! cargo run --release -p modrc-tools --example oa_collisions [-- SEEDS [single-ray|cone|lobe [ARENA]]]
+//! cargo run --release -p modrc-tools --example oa_collisions [-- SEEDS [single-ray|cone|lobe|front-strip [ARENA]]]
 //! ```
 //! (default: pipeline seeds 1–6 with single rays; about 30 s on two cores).
 
@@ -47,7 +47,7 @@ fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let usage = || -> ! {
         eprintln!(
-            "usage: oa_collisions [SEEDS [single-ray|cone|lobe [ARENA]]] (SEEDS a positive integer; default 6 single-ray oa-test)"
+            "usage: oa_collisions [SEEDS [single-ray|cone|lobe|front-strip [ARENA]]] (SEEDS a positive integer; default 6 single-ray oa-test)"
         );
         std::process::exit(2);
     };

@@ -107,6 +107,9 @@ pub enum SensorModel {
     Cone,
     /// Each sensor the nearest surface in a lobe of 9 rays over ±30° (`DistanceSensorSpec::LOBE`).
     Lobe,
+    /// The paper's single rays, but the forward sensor reads the strip the body sweeps, with 9
+    /// parallel rays across its width (`DistanceSensorSpec::FRONT_STRIP`).
+    FrontStrip,
 }
 
 impl SensorModel {
@@ -116,6 +119,7 @@ impl SensorModel {
             Self::SingleRay => DistanceSensorSpec::PAPER,
             Self::Cone => DistanceSensorSpec::CONE,
             Self::Lobe => DistanceSensorSpec::LOBE,
+            Self::FrontStrip => DistanceSensorSpec::FRONT_STRIP,
         }
     }
 
@@ -130,6 +134,7 @@ impl SensorModel {
             Self::SingleRay => "single-ray",
             Self::Cone => "cone",
             Self::Lobe => "lobe",
+            Self::FrontStrip => "front-strip",
         }
     }
 
@@ -362,6 +367,7 @@ pub(crate) fn assert_labelled_by(samples: &[Sample], teacher: &mut dyn Controlle
 #[cfg(test)]
 mod tests {
     use super::*;
+    use clap::ValueEnum;
 
     fn module(options: &str) -> DynEsn {
         let def = modrc_core::ReservoirDef { neurons: 10, ..modrc_core::ReservoirDef::paper_oa(1) };
@@ -393,6 +399,12 @@ mod tests {
         assert_eq!(cone.training().options, "sensors=cone");
         let e = pick(None, &[(b, &lobe), (a, &cone)]).unwrap_err().to_string();
         assert!(e.contains("a.blob was trained with --sensors cone, but b.blob says lobe"), "{e}");
+        for model in SensorModel::value_variants() {
+            let recorded = model.recorded_in(module(""));
+            assert_eq!(SensorModel::recorded_for(&recorded).unwrap().unwrap_or_default(), *model, "{model:?}");
+        }
+        let strip = SensorModel::FrontStrip.recorded_in(module(""));
+        assert_eq!(strip.training().options, "sensors=front-strip");
         let e = SensorModel::recorded_for(&module("sensors=sonar")).unwrap_err().to_string();
         assert!(e.contains("unknown sensor model `sensors=sonar`"), "{e}");
     }

@@ -90,6 +90,11 @@ pub fn write_report(r: &Results, path: &Path) -> Result<(), crate::error::ToolEr
              ±30° whose reach falls from 80 cm on the axis to 16 cm at the edge (`--sensors lobe`; the paper's \
              model is `--sensors single-ray`, the default). Demonstrations, DAgger rounds and every run use them."
         }
+        SensorModel::FrontStrip => {
+            "**Distance sensors**: the paper's single rays, but the forward one reads the nearest surface in the \
+             strip the body sweeps driving straight ahead (9 parallel rays across its 7.4 cm; `--sensors \
+             front-strip`). Demonstrations, DAgger rounds and every run use them."
+        }
     });
     if r.search == SearchTurn::WallGated {
         let (gated, constant) = (SearchTurn::WallGated.switch(), SearchTurn::Constant.switch());
