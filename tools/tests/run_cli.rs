@@ -183,15 +183,16 @@ fn board_tip_arena(offset_m: f64) -> String {
 }
 
 /// A thin board's tip 1–2 cm off the robot's axis falls between the paper's single rays, so the
-/// teachers touch it; the lobe sensors see it and the same teachers turn away in time.
+/// teachers touch it; the lobe sensors and the forward strip see it, and the same teachers turn
+/// away in time.
 #[test]
-fn lobe_sensors_see_a_boards_tip_that_single_rays_miss() {
+fn lobes_and_a_forward_strip_see_a_boards_tip_that_single_rays_miss() {
     let dir = tempfile::tempdir().unwrap();
     for offset in [0.011, 0.016] {
         let arena = dir.path().join(format!("tip-{offset}.toml"));
         std::fs::write(&arena, board_tip_arena(offset)).unwrap();
         for teacher in ["braitenberg", "wall-follower"] {
-            for (sensors, touches) in [("single-ray", true), ("lobe", false)] {
+            for (sensors, touches) in [("single-ray", true), ("lobe", false), ("front-strip", false)] {
                 let out = dir.path().join(format!("{offset}-{teacher}-{sensors}"));
                 let o = modrc(&[
                     "-q",
@@ -221,7 +222,7 @@ fn lobe_sensors_see_a_boards_tip_that_single_rays_miss() {
 fn run_rejects_bad_input_with_specific_errors() {
     let cases: [(&[&str], &str); 11] = [
         (&["run", "--controller", "teacher-gs", "--teacher", "smooth"], "--teacher goes with"),
-        (&["run", "--sensors", "sonar"], "single-ray, cone, lobe"),
+        (&["run", "--sensors", "sonar"], "single-ray, cone, lobe, front-strip"),
         (&["run", "--controller", "teacher-oa", "--blob", "oa.blob"], "--blob goes with --controller module"),
         (&["run", "--controller", "module", "--blob", "oa.blob", "--scm-blob", "s.blob"], "--scm-blob goes with"),
         (&["run", "--controller", "teacher-oa", "--oa-blob", "gs.blob"], "--oa-blob goes with --controller hierarchy"),
