@@ -565,6 +565,7 @@ fn train_single(kind: ModuleKind, args: &ModuleArgs, progress: &Progress) -> Res
         (_, Some(teacher)) => Some(teacher),
     };
     let data = Dataset::read_csv(&args.data)?;
+    let sensors = SensorModel::for_inputs(args.sensors, &[], &[(&args.data, &data)])?;
     let options = args.fit.options(args.reservoir.seed);
     let trained = if let Some(teacher) = teacher {
         let dagger = DaggerOptions {
@@ -574,7 +575,7 @@ fn train_single(kind: ModuleKind, args: &ModuleArgs, progress: &Progress) -> Res
             teacher,
             switch: RedSwitchParams::DEFAULT,
             teacher_share: args.dagger.dagger_share,
-            sim: args.sensors.unwrap_or_default().sim(),
+            sim: sensors.sim(),
             seed: args.reservoir.seed,
         };
         train_with_dagger(&data, &args.reservoir.overrides(), &options, &dagger, progress)?.0
@@ -583,7 +584,7 @@ fn train_single(kind: ModuleKind, args: &ModuleArgs, progress: &Progress) -> Res
     };
     let out = default_path(&args.out, &format!("{kind}.blob"));
     // A module trained on other sensors than the paper's records them.
-    write_bytes(&out, &args.sensors.unwrap_or_default().recorded_in(trained.esn).to_blob())?;
+    write_bytes(&out, &sensors.recorded_in(trained.esn).to_blob())?;
     summarise(kind, &trained.report, &out, progress);
     Ok(())
 }
@@ -646,14 +647,16 @@ fn train_switch(args: &ScmArgs, progress: &Progress) -> Result<(), ToolError> {
         path.clone()
             .ok_or_else(|| ToolError::Options(format!("--construction {} needs {flag}", args.construction.name())))
     };
-    let (demo, primitives);
-    let data = if demonstrated {
-        demo = Dataset::read_csv(&required(&args.demo, "--demo")?)?;
-        ScmData::Switch(std::slice::from_ref(&demo))
+    let (demo, primitives, demo_path, data_paths);
+    let (data, datasets): (_, Vec<(&Path, &Dataset)>) = if demonstrated {
+        demo_path = required(&args.demo, "--demo")?;
+        demo = Dataset::read_csv(&demo_path)?;
+        (ScmData::Switch(std::slice::from_ref(&demo)), vec![(demo_path.as_path(), &demo)])
     } else {
-        let (oa, gs) = (required(&args.oa_data, "--oa-data")?, required(&args.gs_data, "--gs-data")?);
-        primitives = (Dataset::read_csv(&oa)?, Dataset::read_csv(&gs)?);
-        ScmData::Primitives { oa: &primitives.0, gs: &primitives.1 }
+        data_paths = (required(&args.oa_data, "--oa-data")?, required(&args.gs_data, "--gs-data")?);
+        primitives = (Dataset::read_csv(&data_paths.0)?, Dataset::read_csv(&data_paths.1)?);
+        let datasets = vec![(data_paths.0.as_path(), &primitives.0), (data_paths.1.as_path(), &primitives.1)];
+        (ScmData::Primitives { oa: &primitives.0, gs: &primitives.1 }, datasets)
     };
     // Both blobs are given exactly when `uses_modules` (checked above).
     let modules = match (&args.oa_blob, &args.gs_blob) {
@@ -663,13 +666,12 @@ fn train_switch(args: &ScmArgs, progress: &Progress) -> Result<(), ToolError> {
         )),
         _ => None,
     };
-    // The first layer's sensors carry over to the S&CM (and to its DAgger runs).
-    let sensors = match (&modules, &args.oa_blob, &args.gs_blob) {
-        (Some((oa, gs)), Some(oa_path), Some(gs_path)) => {
-            SensorModel::for_blobs(args.sensors, &[(oa_path, oa), (gs_path, gs)])?
-        }
-        _ => args.sensors.unwrap_or_default(),
+    // The first layer's and the datasets' sensors carry over to the S&CM (and to its DAgger runs).
+    let blobs = match (&modules, &args.oa_blob, &args.gs_blob) {
+        (Some((oa, gs)), Some(oa_path), Some(gs_path)) => vec![(oa_path.as_path(), oa), (gs_path.as_path(), gs)],
+        _ => Vec::new(),
     };
+    let sensors = SensorModel::for_inputs(args.sensors, &blobs, &datasets)?;
     let layer = modules.as_ref().map(|(oa, gs)| FirstLayer { oa, gs });
     let scm = ScmOptions { fill, speed_source: args.speed_source, construction: args.construction };
     let options = args.fit.options(args.reservoir.seed);
@@ -710,6 +712,8 @@ fn predict_command(args: &PredictArgs, progress: &Progress) -> Result<(), ToolEr
         _ => None,
     };
     let data = Dataset::read_csv(&args.data)?;
+    // A module predicts only on readings of the sensors it was trained with.
+    SensorModel::for_inputs(None, &[(&args.blob, &esn)], &[(&args.data, &data)])?;
     let washout = esn.training().washout as usize;
     if data.len() <= washout {
         return Err(ToolError::DatasetContent {

@@ -24,7 +24,7 @@ use crate::dataset::Dataset;
 use crate::dyn_esn::{DynHierarchy, DynModuleController};
 use crate::error::ToolError;
 use crate::progress::Progress;
-use crate::record::{resolve_arena, sample_of, OaTeacher};
+use crate::record::{resolve_arena, sample_of, OaTeacher, SensorModel};
 use crate::scm::{demonstrated_sequence, train_scm, FirstLayer, ScmData, ScmOptions, ScmTrained};
 use crate::train::{train_module, ReservoirOverrides, Sequence, TrainOptions, Trained};
 
@@ -133,7 +133,7 @@ fn learner_run(
     coin: &mut SplitMix64,
 ) -> Result<Dataset, ToolError> {
     let mut sim = Simulation::with_config(arena, dagger.seed.wrapping_add(1 + round as u64), dagger.sim)?;
-    let mut run = Dataset { samples: Vec::with_capacity(dagger.steps) };
+    let mut run = Dataset { samples: Vec::with_capacity(dagger.steps), sensors: SensorModel::of(&dagger.sim) };
     for k in 0..dagger.steps {
         let observation = sim.observe();
         let fail = |who: &str, e: modrc_core::ControlError| {

@@ -13,6 +13,11 @@
 //! | `left_steps_s`, `right_steps_s` | the teacher's wheel speeds, e-puck steps/s (±300) |
 //! | `event` | what happened at this step, `;`-separated: `collision`, `catch:<target>`, `placed:<object>`, `removed:<object>`, `deferred:<object>` (e.g. `catch:red;placed:red`); empty if nothing |
 //!
+//! A dataset recorded with other distance sensors than the paper's single rays names them in its
+//! distance columns, `d0[lobe]` … `d7[lobe]` (the `--sensors` value), so that `train` knows which
+//! sensors a module learns from and refuses to mix them up; plain `d0` … `d7` means single rays
+//! (or a file from before the sensors were recorded).
+//!
 //! Reading validates every cell and names the line and column of the first bad one; writing is
 //! atomic.
 
@@ -24,6 +29,7 @@ use modrc_core::normalise::MAX_WHEEL_SPEED;
 
 use crate::atomic::write_atomically;
 use crate::error::ToolError;
+use crate::record::SensorModel;
 
 /// One control step of a demonstration.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -68,12 +74,19 @@ impl Sample {
 pub struct Dataset {
     /// The samples.
     pub samples: Vec<Sample>,
+    /// The distance sensors that recorded it (single rays also for a file that does not say).
+    pub sensors: SensorModel,
 }
 
-/// The header row, in order.
+/// The header row, in order, of a dataset recorded with the paper's single rays.
 pub fn header() -> Vec<String> {
+    header_for(SensorModel::SingleRay)
+}
+
+/// The header row of a dataset recorded with `sensors`: `d0[NAME]` … unless single rays.
+pub fn header_for(sensors: SensorModel) -> Vec<String> {
     let mut h: Vec<String> = ["time_s", "x_m", "y_m", "heading_rad"].map(String::from).to_vec();
-    h.extend((0..DISTANCE_SENSORS).map(|i| format!("d{i}")));
+    h.extend((0..DISTANCE_SENSORS).map(|i| distance_column(i, sensors)));
     h.extend((0..CAMERA_BLOCKS).map(|i| format!("c{i}")));
     h.extend(["left_steps_s", "right_steps_s", "event"].map(String::from));
     h
@@ -81,7 +94,20 @@ pub fn header() -> Vec<String> {
 
 const COLUMNS: usize = 4 + DISTANCE_SENSORS + CAMERA_BLOCKS + 3;
 
+/// The name of distance column `i` in a dataset recorded with `sensors`.
+fn distance_column(i: usize, sensors: SensorModel) -> String {
+    match sensors {
+        SensorModel::SingleRay => format!("d{i}"),
+        other => format!("d{i}[{}]", other.name()),
+    }
+}
+
 impl Dataset {
+    /// A dataset of `samples` recorded with the paper's single rays.
+    pub fn new(samples: Vec<Sample>) -> Self {
+        Self { samples, sensors: SensorModel::SingleRay }
+    }
+
     /// Number of samples.
     pub fn len(&self) -> usize {
         self.samples.len()
@@ -107,12 +133,18 @@ impl Dataset {
             message,
         };
         let mut csv = csv::ReaderBuilder::new().has_headers(false).flexible(true).from_reader(reader);
-        let names = header();
         let mut records = csv.records();
         let head = match records.next() {
             None => return Err(bad(1, "-", "empty file: expected the header row".into())),
             Some(r) => r.map_err(|e| bad(e.position().map_or(1, |p| p.line()), "-", e.to_string()))?,
         };
+        // The first distance column names the sensors; the header must then match them throughout.
+        let sensors = match head.get(4).map(str::trim).and_then(|d0| d0.strip_prefix("d0[")?.strip_suffix(']')) {
+            None => SensorModel::SingleRay,
+            Some(name) => <SensorModel as clap::ValueEnum>::from_str(name, false)
+                .map_err(|_| bad(1, "5", format!("header: unknown sensor model {name:?} in {:?}", &head[4])))?,
+        };
+        let names = header_for(sensors);
         for (k, name) in names.iter().enumerate() {
             match head.get(k) {
                 Some(found) if found.trim() == name => {}
@@ -182,14 +214,14 @@ impl Dataset {
             s.event = record[k + 2].trim().to_owned();
             samples.push(s);
         }
-        Ok(Self { samples })
+        Ok(Self { samples, sensors })
     }
 
     /// Writes the dataset atomically as CSV.
     pub fn write_csv(&self, path: &Path) -> Result<(), ToolError> {
         write_atomically(path, |w| {
             let mut csv = csv::Writer::from_writer(w);
-            csv.write_record(header())?;
+            csv.write_record(header_for(self.sensors))?;
             let mut row: Vec<String> = Vec::with_capacity(COLUMNS);
             for s in &self.samples {
                 row.clear();
@@ -232,11 +264,27 @@ mod tests {
     fn round_trip_is_exact() {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("d.csv");
-        let data = Dataset { samples: (0..5).map(sample).collect() };
+        let data = Dataset::new((0..5).map(sample).collect());
         data.write_csv(&path).unwrap();
         let text = std::fs::read_to_string(&path).unwrap();
         assert!(text.starts_with("time_s,x_m,y_m,heading_rad,d0,"));
         assert_eq!(Dataset::read_csv(&path).unwrap(), data);
+    }
+
+    #[test]
+    fn the_distance_columns_name_other_sensors_than_the_papers() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("lobe.csv");
+        let data = Dataset { sensors: SensorModel::Lobe, ..Dataset::new((0..3).map(sample).collect()) };
+        data.write_csv(&path).unwrap();
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert!(text.starts_with("time_s,x_m,y_m,heading_rad,d0[lobe],d1[lobe],"), "{text}");
+        assert!(text.lines().next().unwrap().contains("d7[lobe],c0,"));
+        assert_eq!(Dataset::read_csv(&path).unwrap(), data);
+        let e = error_of(&text.replace("d3[lobe]", "d3"));
+        assert!(e.contains("line 1, column 8") && e.contains("expected column \"d3[lobe]\""), "{e}");
+        let e = error_of(&text.replace("[lobe]", "[sonar]"));
+        assert!(e.contains("line 1, column 5") && e.contains("unknown sensor model \"sonar\""), "{e}");
     }
 
     fn error_of(text: &str) -> String {

@@ -123,6 +123,13 @@ impl SensorModel {
         }
     }
 
+    /// The model whose sensors `sim` has (noise aside); single rays if none is (as for a blob
+    /// that records none).
+    pub fn of(sim: &SimConfig) -> Self {
+        let noise_free = DistanceSensorSpec { noise_std: 0.0, ..sim.sensors };
+        <Self as clap::ValueEnum>::value_variants().iter().copied().find(|m| m.spec() == noise_free).unwrap_or_default()
+    }
+
     /// The default simulator with these sensors.
     pub fn sim(self) -> SimConfig {
         SimConfig { sensors: self.spec(), ..SimConfig::default() }
@@ -160,21 +167,44 @@ impl SensorModel {
     /// The sensors to run `blobs` with: `given` (`--sensors`) if any, else those the blobs record,
     /// else single rays. Fails if the blobs disagree, or one records other sensors than `given`.
     pub fn for_blobs(given: Option<Self>, blobs: &[(&Path, &DynEsn)]) -> Result<Self, ToolError> {
-        let mut chosen: Option<(Self, String)> = given.map(|g| (g, "--sensors".to_owned()));
+        Self::for_inputs(given, blobs, &[])
+    }
+
+    /// The sensors to train or run with on `blobs` and `datasets` (what each was trained or
+    /// recorded with): `given` (`--sensors`) if any, else those they record, else single rays.
+    /// Fails if two of them disagree, or one records other sensors than `given`. A blob or
+    /// dataset that records none (the paper's single rays, or made before sensors were recorded)
+    /// agrees with any.
+    pub fn for_inputs(
+        given: Option<Self>,
+        blobs: &[(&Path, &DynEsn)],
+        datasets: &[(&Path, &Dataset)],
+    ) -> Result<Self, ToolError> {
+        let mut records = Vec::with_capacity(blobs.len() + datasets.len());
         for (path, esn) in blobs {
-            let Some(recorded) = Self::recorded_for(esn)? else { continue };
+            records.push((
+                format!("{} was trained", path.display()),
+                path.display().to_string(),
+                Self::recorded_for(esn)?,
+            ));
+        }
+        for (path, data) in datasets {
+            let recorded = (data.sensors != Self::SingleRay).then_some(data.sensors);
+            records.push((format!("{} was recorded", path.display()), path.display().to_string(), recorded));
+        }
+        let mut chosen: Option<(Self, String)> = given.map(|g| (g, "--sensors".to_owned()));
+        for (what, name, recorded) in records {
+            let Some(recorded) = recorded else { continue };
             match &chosen {
                 Some((model, from)) if *model != recorded => {
                     return Err(ToolError::Options(format!(
-                        "{} was trained with --sensors {}, but {from} says {}: run a module with the sensors it \
-                         was trained with",
-                        path.display(),
+                        "{what} with --sensors {}, but {from} says {}: use one sensor model throughout",
                         recorded.name(),
                         model.name()
                     )))
                 }
                 Some(_) => {}
-                None => chosen = Some((recorded, path.display().to_string())),
+                None => chosen = Some((recorded, name)),
             }
         }
         Ok(chosen.map_or(Self::SingleRay, |(model, _)| model))
@@ -323,7 +353,7 @@ pub fn record_with(
         }
     }
     bar.finish_and_clear();
-    Ok(Dataset { samples })
+    Ok(Dataset { samples, sensors: SensorModel::of(&options.sim) })
 }
 
 /// Two independent Ornstein–Uhlenbeck processes (forward, turn) sampled every control step.
@@ -405,8 +435,38 @@ mod tests {
         }
         let strip = SensorModel::FrontStrip.recorded_in(module(""));
         assert_eq!(strip.training().options, "sensors=front-strip");
+        // A dataset that names its sensors agrees with a blob or flag that names the same.
+        let lobe_data = Dataset { sensors: SensorModel::Lobe, ..Dataset::default() };
+        let (csv, plain) = (Path::new("d.csv"), Dataset::default());
+        let inputs =
+            |given, blobs: &[(&Path, &DynEsn)], data: &[(&Path, &Dataset)]| SensorModel::for_inputs(given, blobs, data);
+        assert_eq!(inputs(None, &[], &[(csv, &lobe_data)]).unwrap(), SensorModel::Lobe);
+        assert_eq!(inputs(Some(SensorModel::Cone), &[], &[(csv, &plain)]).unwrap(), SensorModel::Cone, "no record");
+        assert_eq!(inputs(None, &[(b, &lobe)], &[(csv, &lobe_data)]).unwrap(), SensorModel::Lobe);
+        let e = inputs(Some(SensorModel::Cone), &[], &[(csv, &lobe_data)]).unwrap_err().to_string();
+        assert!(e.contains("d.csv was recorded with --sensors lobe, but --sensors says cone"), "{e}");
+        let e = inputs(None, &[(a, &cone)], &[(csv, &lobe_data)]).unwrap_err().to_string();
+        assert!(e.contains("d.csv was recorded with --sensors lobe, but a.blob says cone"), "{e}");
         let e = SensorModel::recorded_for(&module("sensors=sonar")).unwrap_err().to_string();
         assert!(e.contains("unknown sensor model `sensors=sonar`"), "{e}");
+    }
+
+    #[test]
+    fn a_simulator_names_its_sensor_model_noise_aside() {
+        for model in SensorModel::value_variants() {
+            let noisy =
+                SimConfig { sensors: DistanceSensorSpec { noise_std: 2.0, ..model.spec() }, ..SimConfig::default() };
+            assert_eq!(SensorModel::of(&noisy), *model);
+        }
+        let odd = SimConfig {
+            sensors: DistanceSensorSpec { max_range: 0.5, ..DistanceSensorSpec::LOBE },
+            ..SimConfig::default()
+        };
+        assert_eq!(SensorModel::of(&odd), SensorModel::SingleRay, "no model: as a blob that records none");
+        let p = Progress::hidden();
+        let options = RecordOptions { sim: SensorModel::Lobe.sim(), ..RecordOptions::default() };
+        let data = record_with(ModuleKind::ObstacleAvoidance, "oa-train", 5, 1, &options, &p).unwrap();
+        assert_eq!(data.sensors, SensorModel::Lobe, "a recording knows its sensors");
     }
 
     #[test]

@@ -493,8 +493,8 @@ mod tests {
     use crate::dataset::Sample;
 
     fn tiny(offset: f32, n: usize) -> Dataset {
-        Dataset {
-            samples: (0..n)
+        Dataset::new(
+            (0..n)
                 .map(|k| Sample {
                     distances: core::array::from_fn(|i| offset + (10 * k + i) as f32),
                     camera: core::array::from_fn(|i| ((k + i) % 2) as f32),
@@ -503,7 +503,7 @@ mod tests {
                     ..Default::default()
                 })
                 .collect(),
-        }
+        )
     }
 
     #[test]

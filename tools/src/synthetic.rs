@@ -44,7 +44,7 @@ pub fn obstacle_avoidance(steps: usize, seed: u64) -> Dataset {
             }
         })
         .collect();
-    Dataset { samples }
+    Dataset::new(samples)
 }
 
 /// A GS-like demonstration of `steps` rows.
@@ -92,7 +92,7 @@ pub fn goal_seeking(steps: usize, seed: u64) -> Dataset {
             ..Default::default()
         });
     }
-    Dataset { samples }
+    Dataset::new(samples)
 }
 
 #[cfg(test)]

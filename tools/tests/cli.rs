@@ -225,6 +225,23 @@ fn record_train_inspect_predict_and_scm() {
     assert!(ok(&["inspect", "plain-lobe.blob"], p).contains("sensors=lobe"));
     ok(&["train", "oa", "--data", "oa.csv", "--neurons", "30", "-o", "plain.blob", "-q"], p);
     assert!(!ok(&["inspect", "plain.blob"], p).contains("sensors="), "the paper's sensors are not recorded");
+    // A dataset recorded with other sensors names them, so `train` needs no `--sensors` and
+    // refuses other ones, and `predict` refuses a module trained on others.
+    ok(&["record", "oa", "--steps", "400", "--sensors", "lobe", "--out", "lobe-oa.csv", "-q"], p);
+    let head = std::fs::read_to_string(p.join("lobe-oa.csv")).unwrap();
+    assert!(head.starts_with("time_s,x_m,y_m,heading_rad,d0[lobe],d1[lobe],"), "{}", &head[..80]);
+    ok(
+        &["train", "oa", "--data", "lobe-oa.csv", "--neurons", "30", "--washout", "50", "-o", "from-lobe.blob", "-q"],
+        p,
+    );
+    assert!(ok(&["inspect", "from-lobe.blob"], p).contains("sensors=lobe"));
+    let e = fails(&["train", "oa", "--data", "lobe-oa.csv", "--neurons", "30", "--sensors", "cone", "-q"], p);
+    assert!(e.contains("lobe-oa.csv was recorded with --sensors lobe, but --sensors says cone"), "{e}");
+    ok(&["predict", "--blob", "plain-lobe.blob", "--data", "lobe-oa.csv", "--out", "lobe-pred.csv", "-q"], p);
+    let cone_csv = head.replace("[lobe]", "[cone]");
+    std::fs::write(p.join("cone-oa.csv"), cone_csv).unwrap();
+    let e = fails(&["predict", "--blob", "from-lobe.blob", "--data", "cone-oa.csv", "--out", "x.csv", "-q"], p);
+    assert!(e.contains("cone-oa.csv was recorded with --sensors cone, but from-lobe.blob says lobe"), "{e}");
     let over_lobe: Vec<&str> = demonstrated
         .iter()
         .map(|&a| match a {

@@ -385,7 +385,7 @@ pub struct TrainedScm {
 
 fn head(data: &Dataset, fraction: f64) -> Dataset {
     let n = ((data.len() as f64 * fraction).round() as usize).clamp(1, data.len().max(1));
-    Dataset { samples: data.samples[..n.min(data.len())].to_vec() }
+    Dataset { samples: data.samples[..n.min(data.len())].to_vec(), sensors: data.sensors }
 }
 
 /// Trains the S&CM with `variant` on the demonstrations of its OA recipe; `oa` must be that
