@@ -182,23 +182,19 @@ impl SensorModel {
     ) -> Result<Self, ToolError> {
         let mut records = Vec::with_capacity(blobs.len() + datasets.len());
         for (path, esn) in blobs {
-            records.push((
-                format!("{} was trained", path.display()),
-                path.display().to_string(),
-                Self::recorded_for(esn)?,
-            ));
+            records.push((path.display().to_string(), "trained", Self::recorded_for(esn)?));
         }
         for (path, data) in datasets {
             let recorded = (data.sensors != Self::SingleRay).then_some(data.sensors);
-            records.push((format!("{} was recorded", path.display()), path.display().to_string(), recorded));
+            records.push((path.display().to_string(), "recorded", recorded));
         }
         let mut chosen: Option<(Self, String)> = given.map(|g| (g, "--sensors".to_owned()));
-        for (what, name, recorded) in records {
+        for (name, made, recorded) in records {
             let Some(recorded) = recorded else { continue };
             match &chosen {
                 Some((model, from)) if *model != recorded => {
                     return Err(ToolError::Options(format!(
-                        "{what} with --sensors {}, but {from} says {}: use one sensor model throughout",
+                        "{name} was {made} with --sensors {}, but {from} says {}: use one sensor model throughout",
                         recorded.name(),
                         model.name()
                     )))
