@@ -231,8 +231,8 @@ pub struct ModuleArgs {
     /// DAgger.
     #[command(flatten)]
     pub dagger: DaggerArgs,
-    /// The distance sensors that recorded `--data` (`record --sensors`), also those of the DAgger
-    /// runs; the blob records them unless they are the paper's single rays (the default).
+    /// The distance sensors that recorded `--data`, also those of the DAgger runs (default: those
+    /// the dataset names, else single-ray); the blob records them unless single-ray.
     #[arg(long, value_enum)]
     pub sensors: Option<SensorModel>,
 }
@@ -301,7 +301,8 @@ pub struct ScmArgs {
     #[command(flatten)]
     pub dagger: DaggerArgs,
     /// The distance sensors of the demonstrations and the DAgger runs (default: those the first
-    /// layer's blobs record, else single-ray); the blob records them unless single-ray.
+    /// layer's blobs or the datasets record, else single-ray); the blob records them unless
+    /// single-ray.
     #[arg(long, value_enum)]
     pub sensors: Option<SensorModel>,
 
@@ -647,17 +648,15 @@ fn train_switch(args: &ScmArgs, progress: &Progress) -> Result<(), ToolError> {
         path.clone()
             .ok_or_else(|| ToolError::Options(format!("--construction {} needs {flag}", args.construction.name())))
     };
-    let (demo, primitives, demo_path, data_paths);
-    let (data, datasets): (_, Vec<(&Path, &Dataset)>) = if demonstrated {
-        demo_path = required(&args.demo, "--demo")?;
-        demo = Dataset::read_csv(&demo_path)?;
-        (ScmData::Switch(std::slice::from_ref(&demo)), vec![(demo_path.as_path(), &demo)])
+    // The demonstrated construction reads one dataset (the switch demonstration), the others two.
+    let paths = if demonstrated {
+        vec![required(&args.demo, "--demo")?]
     } else {
-        data_paths = (required(&args.oa_data, "--oa-data")?, required(&args.gs_data, "--gs-data")?);
-        primitives = (Dataset::read_csv(&data_paths.0)?, Dataset::read_csv(&data_paths.1)?);
-        let datasets = vec![(data_paths.0.as_path(), &primitives.0), (data_paths.1.as_path(), &primitives.1)];
-        (ScmData::Primitives { oa: &primitives.0, gs: &primitives.1 }, datasets)
+        vec![required(&args.oa_data, "--oa-data")?, required(&args.gs_data, "--gs-data")?]
     };
+    let read = paths.iter().map(|p| Dataset::read_csv(p)).collect::<Result<Vec<_>, _>>()?;
+    let data = if demonstrated { ScmData::Switch(&read) } else { ScmData::Primitives { oa: &read[0], gs: &read[1] } };
+    let datasets: Vec<(&Path, &Dataset)> = paths.iter().map(PathBuf::as_path).zip(&read).collect();
     // Both blobs are given exactly when `uses_modules` (checked above).
     let modules = match (&args.oa_blob, &args.gs_blob) {
         (Some(oa_path), Some(gs_path)) => Some((

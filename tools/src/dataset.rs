@@ -78,13 +78,8 @@ pub struct Dataset {
     pub sensors: SensorModel,
 }
 
-/// The header row, in order, of a dataset recorded with the paper's single rays.
-pub fn header() -> Vec<String> {
-    header_for(SensorModel::SingleRay)
-}
-
-/// The header row of a dataset recorded with `sensors`: `d0[NAME]` … unless single rays.
-pub fn header_for(sensors: SensorModel) -> Vec<String> {
+/// The header row, in order, of a dataset recorded with `sensors` (`d0[NAME]` … unless single rays).
+pub fn header(sensors: SensorModel) -> Vec<String> {
     let mut h: Vec<String> = ["time_s", "x_m", "y_m", "heading_rad"].map(String::from).to_vec();
     h.extend((0..DISTANCE_SENSORS).map(|i| distance_column(i, sensors)));
     h.extend((0..CAMERA_BLOCKS).map(|i| format!("c{i}")));
@@ -144,7 +139,7 @@ impl Dataset {
             Some(name) => <SensorModel as clap::ValueEnum>::from_str(name, false)
                 .map_err(|_| bad(1, "5", format!("header: unknown sensor model {name:?} in {:?}", &head[4])))?,
         };
-        let names = header_for(sensors);
+        let names = header(sensors);
         for (k, name) in names.iter().enumerate() {
             match head.get(k) {
                 Some(found) if found.trim() == name => {}
@@ -221,7 +216,7 @@ impl Dataset {
     pub fn write_csv(&self, path: &Path) -> Result<(), ToolError> {
         write_atomically(path, |w| {
             let mut csv = csv::Writer::from_writer(w);
-            csv.write_record(header_for(self.sensors))?;
+            csv.write_record(header(self.sensors))?;
             let mut row: Vec<String> = Vec::with_capacity(COLUMNS);
             for s in &self.samples {
                 row.clear();
@@ -293,7 +288,7 @@ mod tests {
 
     #[test]
     fn errors_name_line_and_column() {
-        let head = header().join(",");
+        let head = header(SensorModel::SingleRay).join(",");
         let good = "0,0,0,0,1,2,3,4,5,6,7,8,0,0,0,0,0,0,0,1,10,20,";
         assert_eq!(Dataset::from_reader(format!("{head}\n{good}\n").as_bytes(), Path::new("x")).unwrap().len(), 1);
         let e = error_of(&format!("{head}\n{good}\n{}\n", good.replace("1,2,3", "1,abc,3")));
