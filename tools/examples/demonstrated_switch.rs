@@ -43,7 +43,7 @@ use modrc_tools::experiments::pipeline::{
 use modrc_tools::experiments::red_period::{red_period, PhaseMetrics};
 use modrc_tools::experiments::reproduce::PERTURBATION;
 use modrc_tools::progress::Progress;
-use modrc_tools::record::{record_with, OaTeacher, RecordOptions};
+use modrc_tools::record::{record_with, OaTeacher, RecordOptions, SensorModel};
 use modrc_tools::scm::{train_scm, Construction, FirstLayer, ScmData, ScmOptions, SpeedSource};
 use modrc_tools::train::{ReservoirOverrides, Scheme, TrainOptions};
 use modrc_tools::DynEsn;
@@ -204,9 +204,17 @@ fn main() {
         let demonstrated = demonstrated_scm(layer, sizes.scm_neurons, seed, &quiet);
         let shipped = train_scm_variant(&demos, &layer.oa, &layer.gs, &red_gated, seed, &quiet).expect("trainable").esn;
         let hierarchy = |scm: &DynEsn| hierarchy_agent(&layer.oa, &layer.gs, scm, 0).expect("a hierarchy");
-        print_row(layer.name, "the switch teacher", &score(&teacher_switch(layer.teacher, layer.switch)));
+        print_row(
+            layer.name,
+            "the switch teacher",
+            &score(&teacher_switch(layer.teacher, layer.switch, SensorModel::SingleRay)),
+        );
         print_row(layer.name, "hierarchy, demonstrated S&CM", &score(&hierarchy(&demonstrated)));
         print_row(layer.name, "hierarchy, red-gated S&CM (shipped)", &score(&hierarchy(&shipped)));
-        print_row(layer.name, "vector method over the teachers", &score(&vector_teachers(layer.teacher)));
+        print_row(
+            layer.name,
+            "vector method over the teachers",
+            &score(&vector_teachers(layer.teacher, SensorModel::SingleRay)),
+        );
     }
 }

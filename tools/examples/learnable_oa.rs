@@ -30,7 +30,7 @@ use modrc_tools::experiments::closed_loop::{perturbed_start, Perturbation};
 use modrc_tools::experiments::pipeline::{EXPLORING_OA_DAGGER_ROUNDS, EXPLORING_OA_FEEDBACK_NOISE};
 use modrc_tools::experiments::reproduce::PERTURBATION;
 use modrc_tools::progress::Progress;
-use modrc_tools::record::{record_with, ActionNoise, OaTeacher, RecordOptions};
+use modrc_tools::record::{record_with, ActionNoise, OaTeacher, RecordOptions, SensorModel};
 use modrc_tools::train::{ReservoirOverrides, TrainOptions};
 use modrc_tools::DynModuleController;
 use rayon::prelude::*;
@@ -134,7 +134,7 @@ fn main() {
     println!("|---|---|---|---|---|---|---|");
     for (teacher_name, teacher, (sensor_name, sensors), recipes) in rows {
         let config = SimConfig { sensors, ..SimConfig::default() };
-        let make_teacher = move || -> Box<dyn Controller> { Box::new(teacher.controller()) };
+        let make_teacher = move || -> Box<dyn Controller> { Box::new(teacher.controller(SensorModel::of(&config))) };
         row(teacher_name, sensor_name, "the teacher", &evaluate(&arenas, config, starts, &make_teacher));
         for &(recipe, bias_fraction, action_noise, feedback_noise, rounds) in recipes {
             let options = RecordOptions { oa_teacher: teacher, action_noise, sim: config, ..RecordOptions::default() };

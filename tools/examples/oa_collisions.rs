@@ -124,7 +124,7 @@ fn main() {
                 let run = run_seeded_with(
                     &Conditions { sim, perturbation: Perturbation::NONE },
                     &arena,
-                    &teacher_oa(teacher),
+                    &teacher_oa(teacher, sensors),
                     0,
                     Stop::steps(400),
                 )

@@ -69,7 +69,7 @@ pub fn train_with_dagger(
     let mut trained = train_module(kind, &aggregated, reservoir, options, progress)?;
     for round in 0..dagger.iterations {
         let mut learner = DynModuleController::new(trained.esn.clone())?;
-        let mut teacher = dagger.teacher.controller();
+        let mut teacher = dagger.teacher.controller(SensorModel::of(&dagger.sim));
         let run = learner_run(&arena, dagger, round, &mut teacher, &mut learner, &mut coin)?;
         aggregated.samples.extend(run.samples);
         trained = train_module(kind, &aggregated, reservoir, options, progress)?;
@@ -102,7 +102,11 @@ pub fn train_scm_with_dagger(
     let mut trained = train(&sequences)?;
     for round in 0..dagger.iterations {
         let mut learner = DynHierarchy::new(layer.oa.clone(), layer.gs.clone(), trained.trained.esn.clone())?;
-        let mut teacher = RedSwitch::new(dagger.teacher.controller(), RedSeeker::default(), dagger.switch);
+        let mut teacher = RedSwitch::new(
+            dagger.teacher.controller(SensorModel::of(&dagger.sim)),
+            RedSeeker::default(),
+            dagger.switch,
+        );
         let run = learner_run(&arena, dagger, round, &mut teacher, &mut learner, &mut coin)?;
         sequences.push(demonstrated_sequence(&run, layer)?);
         episodes.push(run);
@@ -174,7 +178,10 @@ mod tests {
         let (trained, aggregated) = train_with_dagger(&data, &reservoir, &fit, &dagger, &p).unwrap();
         assert_eq!(aggregated.samples.len(), 1500 + 2 * 500);
         assert_eq!(aggregated.samples[..1500], data.samples[..], "the demonstration comes first, unchanged");
-        assert_labelled_by(&aggregated.samples[1500..], &mut OaTeacher::WallFollower.controller());
+        assert_labelled_by(
+            &aggregated.samples[1500..],
+            &mut OaTeacher::WallFollower.controller(SensorModel::SingleRay),
+        );
         let (again, _) = train_with_dagger(&data, &reservoir, &fit, &dagger, &p).unwrap();
         assert_eq!(trained.esn.to_blob(), again.esn.to_blob(), "seeded: the same bits");
         let plain = train_module(ModuleKind::ObstacleAvoidance, &data, &reservoir, &fit, &p).unwrap();
@@ -221,7 +228,11 @@ mod tests {
         assert_eq!(episodes[0].samples, demo.samples, "the demonstration comes first, unchanged");
         for run in &episodes[1..] {
             assert_eq!(run.len(), 3000);
-            let mut teacher = RedSwitch::new(OaTeacher::WallFollower.controller(), RedSeeker::default(), dagger.switch);
+            let mut teacher = RedSwitch::new(
+                OaTeacher::WallFollower.controller(SensorModel::SingleRay),
+                RedSeeker::default(),
+                dagger.switch,
+            );
             assert_labelled_by(&run.samples, &mut teacher);
             assert!(run.samples.iter().any(|s| s.camera.iter().any(|&c| c > 0.0)), "the red period is in each run");
         }

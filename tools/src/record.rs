@@ -19,6 +19,7 @@ use modrc_core::normalise::MAX_WHEEL_SPEED;
 use modrc_core::rng::{mix64, SplitMix64};
 use modrc_core::teacher::{
     AnyAvoidance, BraitenbergAvoidance, RedSeeker, RedSwitch, RedSwitchParams, SmoothAvoidance, WallFollower,
+    WallFollowerParams,
 };
 use modrc_core::{Controller, ModuleKind, WheelSpeeds};
 use modrc_sim::sensors::DistanceSensorSpec;
@@ -108,7 +109,8 @@ pub enum SensorModel {
     /// Each sensor the nearest surface in a lobe of 9 rays over ±30° (`DistanceSensorSpec::LOBE`).
     Lobe,
     /// The paper's single rays, but the forward sensor reads the strip the body sweeps, with 9
-    /// parallel rays across its width (`DistanceSensorSpec::FRONT_STRIP`).
+    /// parallel rays across its width (`DistanceSensorSpec::FRONT_STRIP`); the wall follower
+    /// follows walls from farther off with it (`WallFollowerParams::WIDE_FOLLOW_GATE`).
     FrontStrip,
 }
 
@@ -128,6 +130,15 @@ impl SensorModel {
     pub fn of(sim: &SimConfig) -> Self {
         let noise_free = DistanceSensorSpec { noise_std: 0.0, ..sim.sensors };
         <Self as clap::ValueEnum>::value_variants().iter().copied().find(|m| m.spec() == noise_free).unwrap_or_default()
+    }
+
+    /// The wall follower's parameters for these sensors: the defaults, except that a forward
+    /// strip follows a wall from farther off ([`WallFollowerParams::WIDE_FOLLOW_GATE`]).
+    pub const fn wall_follower(self) -> WallFollowerParams {
+        match self {
+            Self::SingleRay | Self::Cone | Self::Lobe => WallFollowerParams::DEFAULT,
+            Self::FrontStrip => WallFollowerParams::WIDE_FOLLOW_GATE,
+        }
     }
 
     /// The default simulator with these sensors.
@@ -233,12 +244,13 @@ impl SearchTurn {
 }
 
 impl OaTeacher {
-    /// A fresh teacher with default parameters.
-    pub fn controller(self) -> AnyAvoidance {
+    /// A fresh teacher with its parameters for `sensors` (the defaults, except the wall
+    /// follower's [`SensorModel::wall_follower`]).
+    pub fn controller(self, sensors: SensorModel) -> AnyAvoidance {
         match self {
             Self::Braitenberg => AnyAvoidance::Braitenberg(BraitenbergAvoidance::default()),
             Self::Smooth => AnyAvoidance::Smooth(SmoothAvoidance::default()),
-            Self::WallFollower => AnyAvoidance::WallFollower(WallFollower::default()),
+            Self::WallFollower => AnyAvoidance::WallFollower(WallFollower::new(sensors.wall_follower())),
         }
     }
 }
@@ -324,11 +336,12 @@ pub fn record_with(
 ) -> Result<Dataset, ToolError> {
     options.action_noise.validate()?;
     let arena = resolve_arena(arena)?;
+    let sensors = SensorModel::of(&options.sim);
     let mut teacher: Box<dyn Controller> = match kind {
-        ModuleKind::ObstacleAvoidance => Box::new(options.oa_teacher.controller()),
+        ModuleKind::ObstacleAvoidance => Box::new(options.oa_teacher.controller(sensors)),
         ModuleKind::GoalSeeking => Box::new(RedSeeker::default()),
         ModuleKind::SwitchCombination => {
-            Box::new(RedSwitch::new(options.oa_teacher.controller(), RedSeeker::default(), options.switch))
+            Box::new(RedSwitch::new(options.oa_teacher.controller(sensors), RedSeeker::default(), options.switch))
         }
     };
     let mut sim = Simulation::with_config(&arena, seed, options.sim)?;
@@ -479,6 +492,24 @@ mod tests {
         // Every label is the teacher's command on that row's readings.
         let mut teacher = WallFollower::default();
         assert_labelled_by(&noisy.samples, &mut teacher);
+    }
+
+    #[test]
+    fn a_forward_strip_recording_is_labelled_by_the_wall_follower_with_the_wide_gate() {
+        let p = Progress::hidden();
+        let options = RecordOptions {
+            oa_teacher: OaTeacher::WallFollower,
+            sim: SensorModel::FrontStrip.sim(),
+            ..RecordOptions::default()
+        };
+        let demo = record_with(ModuleKind::ObstacleAvoidance, "oa-train", 1500, 3, &options, &p).unwrap();
+        assert_labelled_by(&demo.samples, &mut WallFollower::new(WallFollowerParams::WIDE_FOLLOW_GATE));
+        let mut default = WallFollower::default();
+        let relabelled = demo.samples.iter().filter(|s| {
+            let o = modrc_core::Observation { distances: s.distances, camera: s.camera };
+            default.control(&o).is_ok_and(|y| (y.left, y.right) != (s.left_steps_s, s.right_steps_s))
+        });
+        assert!(relabelled.count() > 10, "the default gate would label rows beside a wall otherwise");
     }
 
     #[test]

@@ -75,6 +75,13 @@ impl WallFollowerParams {
         follow_gate_width: 8.0,
         max_speed: MAX_WHEEL_SPEED,
     };
+
+    /// [`DEFAULT`](Self::DEFAULT), but a wall is followed from ≈ 23 cm (raw 190) instead of
+    /// ≈ 19 cm, for sensors that keep seeing a wall ahead longer while turning away from it (a
+    /// forward strip). They leave the robot running beside the wall about as far off as the
+    /// default gate, where following is only half on and a switch teacher's search turn pulls it
+    /// away into a loop in the open (`docs/oa-teacher.md`).
+    pub const WIDE_FOLLOW_GATE: Self = Self { follow_gate: 190.0, ..Self::DEFAULT };
 }
 
 impl Default for WallFollowerParams {
@@ -165,6 +172,22 @@ mod tests {
         let mut d = [0.0; 8];
         d[FRONT_LEFT] = 240.0;
         assert!(turn(wall(d)) < -50.0, "an obstacle ahead-left turns it right: {:?}", wall(d));
+    }
+
+    #[test]
+    fn the_wide_gate_follows_a_wall_from_farther_off() {
+        let turn_with = |params, left: f32| {
+            let mut distances = [0.0; 8];
+            distances[LEFT] = left;
+            turn(WallFollower::new(params).control(&Observation { distances, camera: [0.0; 8] }).unwrap())
+        };
+        let (default, wide) = (WallFollowerParams::DEFAULT, WallFollowerParams::WIDE_FOLLOW_GATE);
+        // ≈ 21 cm: the default barely steers towards the wall, the wide gate does.
+        assert!(turn_with(wide, 197.0) > 2.0 * turn_with(default, 197.0), "{}", turn_with(wide, 197.0));
+        // ≈ 10 cm (held) and in the open, both agree.
+        for left in [0.0, 235.0] {
+            assert!((turn_with(wide, left) - turn_with(default, left)).abs() < 0.5, "left {left}");
+        }
     }
 
     #[test]

@@ -16,7 +16,7 @@ use modrc_sim::{Arena, Pose, RobotSpec, SimConfig, Simulation, Trace};
 
 use crate::dyn_esn::{DynHierarchy, DynModuleController};
 use crate::error::ToolError;
-use crate::record::OaTeacher;
+use crate::record::{OaTeacher, SensorModel};
 
 /// Which first-layer behaviour the S&CM's output was closer to at a step (Fig. 8's black/gray).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
@@ -235,9 +235,9 @@ pub fn run_episode(
     Ok(Episode { trace, probes, control_step_s: config.robot.control_step, catch_distance_m: sim.catch_distance() })
 }
 
-/// The OA teacher `teacher` with default parameters.
-pub fn teacher_oa(teacher: OaTeacher) -> Agent {
-    Agent::TeacherOa(teacher.controller())
+/// The OA teacher `teacher` with its parameters for `sensors`.
+pub fn teacher_oa(teacher: OaTeacher, sensors: SensorModel) -> Agent {
+    Agent::TeacherOa(teacher.controller(sensors))
 }
 
 /// The GS teacher with default parameters.
@@ -246,19 +246,20 @@ pub fn teacher_gs() -> Agent {
 }
 
 /// The S&CM's switch teacher over the OA teacher `teacher` and the GS teacher.
-pub fn teacher_switch(teacher: OaTeacher, params: RedSwitchParams) -> Agent {
-    Agent::TeacherSwitch(RedSwitch::new(teacher.controller(), RedSeeker::default(), params))
+pub fn teacher_switch(teacher: OaTeacher, params: RedSwitchParams, sensors: SensorModel) -> Agent {
+    Agent::TeacherSwitch(RedSwitch::new(teacher.controller(sensors), RedSeeker::default(), params))
 }
 
 /// The vector method over the OA teacher `teacher` and the GS teacher.
-pub fn vector_teachers(teacher: OaTeacher) -> Agent {
-    Agent::VectorTeachers(VectorMethod::new(teacher.controller(), RedSeeker::default()))
+pub fn vector_teachers(teacher: OaTeacher, sensors: SensorModel) -> Agent {
+    Agent::VectorTeachers(VectorMethod::new(teacher.controller(sensors), RedSeeker::default()))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::experiments::evaluate::{run_seeded_with, Conditions};
+    use modrc_core::teacher::{WallFollower, WallFollowerParams};
 
     #[test]
     fn episodes_are_deterministic_and_stop_on_catch() {
@@ -283,7 +284,7 @@ mod tests {
             perturbation: crate::experiments::reproduce::PERTURBATION,
         };
         let reached = |params| {
-            let agent = teacher_switch(OaTeacher::WallFollower, params);
+            let agent = teacher_switch(OaTeacher::WallFollower, params, SensorModel::Lobe);
             (0..10)
                 .filter(|&seed| {
                     let e = run_seeded_with(&lobes, &arena, &agent, seed, Stop::first_catch(4000)).unwrap();
@@ -298,6 +299,37 @@ mod tests {
         assert!(
             with >= 4 && without == 0,
             "reached in {with} of 10 runs with the escape turn (6 measured), {without} without"
+        );
+    }
+
+    #[test]
+    fn with_a_forward_strip_the_switch_teacher_follows_obstacle_a_round_from_farther_off() {
+        // Scenario 2 with the forward strip: with the default follow gate the switch teacher,
+        // having turned away from A's west face, runs beside it where following is only half
+        // on, the search turn pulls it off and it circles in the open half (1 of 10 measured).
+        // Following from ≈ 23 cm it keeps A on its left, rounds its corner and sees the object
+        // (10 of 10).
+        let arena = modrc_sim::builtin::arena("scenario2").unwrap();
+        let strip = Conditions {
+            sim: SensorModel::FrontStrip.sim(),
+            perturbation: crate::experiments::reproduce::PERTURBATION,
+        };
+        let reached = |follower| {
+            let avoid = AnyAvoidance::WallFollower(WallFollower::new(follower));
+            let agent = Agent::TeacherSwitch(RedSwitch::new(avoid, RedSeeker::default(), RedSwitchParams::DEFAULT));
+            (0..10)
+                .filter(|&seed| {
+                    let e = run_seeded_with(&strip, &arena, &agent, seed, Stop::first_catch(4000)).unwrap();
+                    modrc_sim::metrics::catches(&e.trace).len() == 1 && e.trace.collisions().next().is_none()
+                })
+                .count()
+        };
+        let wide = reached(SensorModel::FrontStrip.wall_follower());
+        let default = reached(WallFollowerParams::DEFAULT);
+        assert_eq!(SensorModel::FrontStrip.wall_follower(), WallFollowerParams::WIDE_FOLLOW_GATE);
+        assert!(
+            wide >= 9 && default <= 3,
+            "reached without a collision in {wide} of 10 runs following from ≈ 23 cm, {default} from ≈ 19 cm"
         );
     }
 

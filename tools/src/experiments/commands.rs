@@ -171,10 +171,10 @@ pub fn run_command(args: &RunArgs, progress: &Progress) -> Result<(), ToolError>
     let arena = crate::record::resolve_arena(&args.arena)?;
     let teachers = args.sensors.unwrap_or_default();
     let (agent, sensors) = match args.controller {
-        ControllerChoice::TeacherOa => (teacher_oa(oa_teacher), teachers),
+        ControllerChoice::TeacherOa => (teacher_oa(oa_teacher, teachers), teachers),
         ControllerChoice::TeacherGs => (teacher_gs(), teachers),
-        ControllerChoice::TeacherSwitch => (teacher_switch(oa_teacher, args.switch.params()?), teachers),
-        ControllerChoice::VectorTeachers => (vector_teachers(oa_teacher), teachers),
+        ControllerChoice::TeacherSwitch => (teacher_switch(oa_teacher, args.switch.params()?, teachers), teachers),
+        ControllerChoice::VectorTeachers => (vector_teachers(oa_teacher, teachers), teachers),
         ControllerChoice::Module => {
             let path = need(&args.blob, "--blob", "module")?;
             let esn = load_blob(&path, None)?;

@@ -184,12 +184,12 @@ pub fn paired_times(a: &[RunMetrics], b: &[RunMetrics]) -> Result<PairedTimes, T
 mod tests {
     use super::*;
     use crate::experiments::closed_loop::vector_teachers;
-    use crate::record::OaTeacher;
+    use crate::record::{OaTeacher, SensorModel};
 
     #[test]
     fn runs_pair_only_on_the_same_seeds_in_the_same_order() {
         let arena = modrc_sim::builtin::arena("scenario1").expect("a built-in arena");
-        let agent = vector_teachers(OaTeacher::default());
+        let agent = vector_teachers(OaTeacher::default(), SensorModel::SingleRay);
         let runs = |seeds: &[u64]| {
             let unperturbed = Conditions::new(Perturbation::NONE);
             sweep(&unperturbed, &arena, &agent, seeds, Stop::steps(5), &Progress::hidden(), "pairing")

@@ -194,7 +194,7 @@ pub fn trace_csv(episode: &Episode) -> String {
 mod tests {
     use super::super::closed_loop::{run_episode, teacher_gs, teacher_oa, Stop};
     use super::*;
-    use crate::record::OaTeacher;
+    use crate::record::{OaTeacher, SensorModel};
 
     #[test]
     fn a_stall_counts_as_short_of_the_target_only_before_the_first_catch() {
@@ -228,8 +228,14 @@ mod tests {
     #[test]
     fn oa_teacher_does_not_collide_or_stall() {
         let arena = modrc_sim::builtin::arena("oa-test").unwrap();
-        let e = run_episode(&arena, Default::default(), 1, &mut teacher_oa(OaTeacher::default()), Stop::steps(2000))
-            .unwrap();
+        let e = run_episode(
+            &arena,
+            Default::default(),
+            1,
+            &mut teacher_oa(OaTeacher::default(), SensorModel::SingleRay),
+            Stop::steps(2000),
+        )
+        .unwrap();
         let m = RunMetrics::of(&e, "teacher-oa");
         assert_eq!(m.collisions, 0);
         assert!(!m.stalled);

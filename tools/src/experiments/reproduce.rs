@@ -1111,10 +1111,10 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
     let blobs = run.write_blobs("", [shipped_oa, &modules.gs.esn, &choice.scm.esn])?;
     let contestants = Contestants {
         rc: hierarchy_agent(shipped_oa, &modules.gs.esn, &choice.scm.esn, options.seed)?,
-        vector: vector_teachers(OaTeacher::default()),
+        vector: vector_teachers(OaTeacher::default(), options.sensors),
         vector_modules: vector_modules_agent(shipped_oa, &modules.gs.esn)?,
         paper_protocol: paper_agent,
-        switch_teacher: teacher_switch(choice.variant.oa_recipe.teacher(), demos.switch),
+        switch_teacher: teacher_switch(choice.variant.oa_recipe.teacher(), demos.switch, options.sensors),
     };
     // 5. Fig. 8/9.
     let (fig8, red_period_over_seeds, switch_teacher_red_period) = run.red_periods(&red, &contestants)?;
@@ -1125,7 +1125,7 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
     // 8. The firmware's hierarchy.
     let firmware = run.firmware(&demos, &choice)?;
     // 9. Unseen rooms.
-    let oa_teacher = teacher_oa(choice.variant.oa_recipe.teacher());
+    let oa_teacher = teacher_oa(choice.variant.oa_recipe.teacher(), options.sensors);
     let unseen_rooms = run.unseen_rooms(&contestants, &firmware, &module_agent(shipped_oa)?, &oa_teacher)?;
 
     let results = Results {
