@@ -77,10 +77,10 @@ impl WallFollowerParams {
     };
 
     /// [`DEFAULT`](Self::DEFAULT), but a wall is followed from ≈ 23 cm (raw 190) instead of
-    /// ≈ 19 cm, for sensors that keep seeing a wall ahead longer while turning away from it (a
-    /// forward strip). They leave the robot running beside the wall about as far off as the
-    /// default gate, where following is only half on and a switch teacher's search turn pulls it
-    /// away into a loop in the open (`docs/oa-teacher.md`).
+    /// ≈ 19 cm, for sensors that see a wall ahead earlier than the paper's single ray (a forward
+    /// strip). They turn the robot away sooner and leave it beside the wall ≈ 15 cm off, where
+    /// the default gate is only partly open and a switch teacher's search turn pulls the robot
+    /// off the wall before its corner, into a loop in the open (`docs/oa-teacher.md`).
     pub const WIDE_FOLLOW_GATE: Self = Self { follow_gate: 190.0, ..Self::DEFAULT };
 }
 

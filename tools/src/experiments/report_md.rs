@@ -93,7 +93,7 @@ pub fn write_report(r: &Results, path: &Path) -> Result<(), crate::error::ToolEr
         SensorModel::FrontStrip => {
             "**Distance sensors**: the paper's single rays, but the forward one reads the nearest surface in the \
              strip the body sweeps driving straight ahead (9 parallel rays across its 7.4 cm; `--sensors \
-             front-strip`). Demonstrations, DAgger rounds and every run use them."
+             front-strip`). Demonstrations, DAgger rounds and every run use them, and the wall follower follows              walls from ≈ 23 cm with them instead of ≈ 19 cm (`WallFollowerParams::WIDE_FOLLOW_GATE`)."
         }
     });
     if r.search == SearchTurn::WallGated {
