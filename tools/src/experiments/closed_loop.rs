@@ -305,10 +305,10 @@ mod tests {
     #[test]
     fn with_a_forward_strip_the_switch_teacher_follows_obstacle_a_round_from_farther_off() {
         // Scenario 2 with the forward strip: with the default follow gate the switch teacher,
-        // having turned away from A's west face, runs beside it where following is only half
-        // on, the search turn pulls it off and it circles in the open half (1 of 10 measured).
-        // Following from ≈ 23 cm it keeps A on its left, rounds its corner and sees the object
-        // (10 of 10).
+        // having turned away from A's west face, runs beside it where following is only partly
+        // on; the search turn pulls it off before A's corner and it loops in the open half (1
+        // of 10 measured). Following from ≈ 23 cm it keeps A on its left, rounds its corner
+        // and sees the object (10 of 10).
         let arena = modrc_sim::builtin::arena("scenario2").unwrap();
         let strip = Conditions {
             sim: SensorModel::FrontStrip.sim(),
