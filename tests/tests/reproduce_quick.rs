@@ -256,6 +256,34 @@ fn default_hierarchy_catches_avoids_keeps_moving_and_switches() {
 }
 
 #[test]
+fn the_red_period_is_run_again_from_other_start_times() {
+    let r = run();
+    let s = &r.results["red_period_starts"];
+    let starts: Vec<f64> = s["starts"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+    let paper = &r.results["red_period_over_seeds"].as_array().unwrap();
+    assert_eq!(starts.len(), paper.len());
+    assert!(starts.windows(2).all(|w| w[1] > w[0]), "{starts:?}");
+    assert!(starts.last().unwrap() - starts[0] >= 1800.0, "one loop of the room: {starts:?}");
+    let at_paper = starts.iter().position(|&s| s == 1164.0).expect("the paper's start is one of them");
+    for who in ["rc", "switch_teacher"] {
+        let runs = s[who].as_array().unwrap();
+        assert_eq!(runs.len(), starts.len());
+        for (p, start) in runs.iter().zip(&starts) {
+            // Each run's red period began at its start, lasted the paper's 716 steps, and was followed
+            // by as many steps as the paper's.
+            assert_eq!(f(p, &["before", "steps"]), *start, "{who}: {p}");
+            assert_eq!(f(p, &["during", "steps"]), 716.0, "{who}: {p}");
+            assert_eq!(f(p, &["after", "steps"]), f(&paper[0], &["after", "steps"]), "{who}: {p}");
+        }
+    }
+    // The run that starts where the paper's does is the paper's run of that seed, bit for bit.
+    assert_eq!(s["rc"][at_paper], paper[at_paper]);
+    assert_eq!(s["switch_teacher"][at_paper], r.results["switch_teacher_red_period"][at_paper]);
+    let report = std::fs::read_to_string(r.dir.join("report.md")).unwrap();
+    assert!(report.contains("**When the red period starts elsewhere.**"), "the report says it");
+}
+
+#[test]
 fn hierarchy_does_not_stall_in_the_risky_configuration_where_the_vector_method_does() {
     let risky = &run().results["risky"];
     let stalled = |k: &str| risky[k].as_array().unwrap().iter().filter(|m| m["stalled"].as_bool().unwrap()).count();

@@ -4,6 +4,11 @@
 //! removes it at `disappear_step`. A working hierarchy keeps moving before the red period (no
 //! stall, not spinning in place), drives to the object during it (catches, GS-like output), and
 //! returns to moving about after it. [`PhaseMetrics`] says how much of that happened.
+//!
+//! The paper starts the red period after 1164 samples, when a robot going round the room is at
+//! one point of its loop; whether the object comes into view before it is removed depends on
+//! that point. [`starts`] and [`starting_at`] move the period to other start times, so the same
+//! experiment can be run from every point of the loop ([`RedPeriodStarts`]).
 
 use modrc_sim::metrics::{classify, Motion, MOTION_WINDOW_S};
 use modrc_sim::Arena;
@@ -53,6 +58,43 @@ pub fn red_period(arena: &Arena) -> Option<(u64, u64)> {
     Some((r.appear_step, r.disappear_step.unwrap_or(u64::MAX)))
 }
 
+/// The earliest start of [`starts`], steps (≈ 23 s: the robot has left its start pose).
+pub const EARLIEST_START_STEP: u64 = 364;
+
+/// Steps between successive [`starts`] (6.4 s).
+pub const START_SPACING_STEPS: u64 = 100;
+
+/// `count` red-period starts, steps: [`EARLIEST_START_STEP`] onwards, [`START_SPACING_STEPS`]
+/// apart. Twenty of them span 1900 steps (2 min), about one loop of the `hierarchy` room for a
+/// robot following its walls, and include the paper's 1164.
+pub fn starts(count: usize) -> Vec<u64> {
+    (0..count as u64).map(|k| EARLIEST_START_STEP + k * START_SPACING_STEPS).collect()
+}
+
+/// `arena` with its first target's red period moved to begin at `start` (steps), as long as
+/// before; `None` if it has no target.
+pub fn starting_at(arena: &Arena, start: u64) -> Option<Arena> {
+    let mut moved = arena.clone();
+    let route = moved.routes.first_mut()?;
+    route.disappear_step = route.disappear_step.map(|d| start + (d - route.appear_step));
+    route.appear_step = start;
+    let object = moved.objects.get_mut(route.object)?;
+    object.present = start == 0;
+    Some(moved)
+}
+
+/// The red-period experiment started at other times: the `k`-th run (seed `k` of the reported
+/// ones) has its red period start at `starts[k]`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct RedPeriodStarts {
+    /// Start of each run's red period, steps.
+    pub starts: Vec<u64>,
+    /// The default hierarchy.
+    pub rc: Vec<PhaseMetrics>,
+    /// The switch teacher in the same runs.
+    pub switch_teacher: Vec<PhaseMetrics>,
+}
+
 impl PhaseMetrics {
     /// Measures an episode in an arena whose first target has a red period.
     pub fn of(episode: &Episode, period: (u64, u64)) -> Self {
@@ -95,5 +137,37 @@ impl PhaseMetrics {
                     && p.spinning_steps * 4 <= p.steps
                     && p.distance_m >= KEEPS_MOVING_MIN_SPEED_M_S * p.steps as f64 * CONTROL_STEP_S)
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_starts_cover_a_loop_of_the_room_and_include_the_papers() {
+        let s = starts(20);
+        assert_eq!(s.len(), 20);
+        assert_eq!(s[0], EARLIEST_START_STEP);
+        assert!(s.windows(2).all(|w| w[1] - w[0] == START_SPACING_STEPS));
+        assert!(s[19] - s[0] >= 1800, "{s:?}");
+        let paper = red_period(&modrc_sim::builtin::arena("hierarchy").unwrap()).unwrap().0;
+        assert!(s.contains(&paper), "{paper} not in {s:?}");
+    }
+
+    #[test]
+    fn a_moved_red_period_keeps_its_length_and_nothing_else_changes() {
+        let paper = modrc_sim::builtin::arena("hierarchy").unwrap();
+        let (a, d) = red_period(&paper).unwrap();
+        let moved = starting_at(&paper, 364).unwrap();
+        assert_eq!(red_period(&moved), Some((364, 364 + d - a)));
+        let target = moved.routes[0].object;
+        assert!(!moved.objects[target].present);
+        let mut back = moved.clone();
+        back.routes[0].appear_step = a;
+        back.routes[0].disappear_step = Some(d);
+        assert_eq!(back, paper);
+        assert!(starting_at(&paper, 0).unwrap().objects[target].present);
+        assert_eq!(starting_at(&modrc_sim::builtin::arena("oa-test").unwrap(), 364), None);
     }
 }

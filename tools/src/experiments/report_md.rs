@@ -5,10 +5,11 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use super::ablation::{best_row, AblationRow};
+use super::closed_loop::CONTROL_STEP_S;
 use super::evaluate::ReachSummary;
 use super::metrics::RunMetrics;
 use super::pipeline::OaRecipe;
-use super::red_period::PhaseMetrics;
+use super::red_period::{PhaseMetrics, RedPeriodStarts};
 use super::reproduce::{
     paper, time_pm, Fig5aWithSensors, RecipeSeedFig5a, Results, Scenario1Placement, Table1, FIRMWARE_DIR,
 };
@@ -313,6 +314,7 @@ pub fn write_report(r: &Results, path: &Path) -> Result<(), crate::error::ToolEr
              hand-written controllers brush too; `docs/oa-teacher.md`.)"
         )
     ));
+    md.paragraph(&red_period_starts_paragraph(r));
     image(&mut md, r, "fig8_hierarchy", "Fig. 8");
     image(&mut md, r, "fig9_states", "Fig. 9");
 
@@ -906,6 +908,38 @@ fn fig5a_rows(runs: &[RunMetrics]) -> Vec<Vec<String>> {
             ]
         })
         .collect()
+}
+
+/// The red period started at other times than the paper's: who catches, and where they miss.
+fn red_period_starts_paragraph(r: &Results) -> String {
+    let RedPeriodStarts { starts, rc, switch_teacher } = &r.red_period_starts;
+    let seconds = |step: u64| step as f64 * CONTROL_STEP_S;
+    let (first, last) = (starts.first().copied().unwrap_or(0), starts.last().copied().unwrap_or(0));
+    let caught = |runs: &[PhaseMetrics]| {
+        let missed: Vec<String> = starts
+            .iter()
+            .zip(runs)
+            .filter(|(_, p)| p.catches == 0)
+            .map(|(&s, _)| format!("{:.0}", seconds(s)))
+            .collect();
+        let n = runs.len();
+        match missed.len() {
+            0 => format!("{n}/{n}"),
+            m => format!("{}/{n} (none when it starts after {} s)", n - m, missed.join(", ")),
+        }
+    };
+    format!(
+        "**When the red period starts elsewhere.** The paper's starts after 1164 samples, when a robot going round \
+         the room is at one point of its loop, and whether the object comes into view in the samples it stays \
+         depends on that point. So the same seeds were run again, seed k's red period starting after {first} + \
+         {}·k samples ({} to {}, about one loop of the room) and as long as the paper's. The default hierarchy \
+         catches in {}; the switch teacher in {}.",
+        starts.get(1).map_or(0, |s| s - first),
+        minutes_seconds(seconds(first)),
+        minutes_seconds(seconds(last)),
+        caught(rc),
+        caught(switch_teacher),
+    )
 }
 
 #[cfg(test)]

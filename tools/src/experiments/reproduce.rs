@@ -10,7 +10,8 @@
 //! 4. an ablation over the choices Fig. 7 leaves open, ≥ 20 seeds per variant
 //!    ([`super::ablation`]); the best variant becomes the default hierarchy (retrained at the
 //!    paper's size);
-//! 5. Fig. 8/9 with the default hierarchy, and its red period over seeds;
+//! 5. Fig. 8/9 with the default hierarchy, and its red period over seeds, starting where the
+//!    paper's does and at other times ([`super::red_period::starts`]);
 //! 6. Table I (scenario 1 and 2, RC vs vector method, ≥ 20 seeds), scenario 1 again with the red
 //!    object at each of [`SCENARIO1_PLACEMENTS`], and the Fig. 10a plots;
 //! 7. Fig. 10b: the risky configuration over seeds;
@@ -52,7 +53,7 @@ use super::pipeline::{
     train_exploring_oa, train_first_layer, train_paper_oa, train_scm_variant, vector_modules_agent, Demonstrations,
     Modules, ScmVariant, Sizes, TrainedHierarchy, TrainedModule, TrainedScm, EXPLORING_OA_TEACHER,
 };
-use super::red_period::{red_period, PhaseMetrics};
+use super::red_period::{self as red_period_at, red_period, PhaseMetrics, RedPeriodStarts};
 use super::stats::{PairedTimes, Summary};
 use crate::dyn_esn::DynEsn;
 use crate::error::ToolError;
@@ -302,6 +303,9 @@ pub struct Results {
     /// The same runs driven by the switch teacher over the default's OA teacher (`RedSwitch`, what
     /// the demonstrated construction imitates): what its sensors let a hand-written controller do.
     pub switch_teacher_red_period: Vec<PhaseMetrics>,
+    /// The red period over the same seeds, each starting at another time: from every point of a
+    /// loop round the room, instead of the paper's one.
+    pub red_period_starts: RedPeriodStarts,
     /// Table I.
     pub table1: Table1,
     /// Scenario 1 with the red object at each of [`SCENARIO1_PLACEMENTS`].
@@ -896,6 +900,31 @@ impl Reproduction<'_> {
         Ok((PhaseMetrics::of(&fig8_run, period), rc, switch_teacher))
     }
 
+    /// Step 5, continued: the red period over the reported seeds, the `k`-th starting at
+    /// `red_period::starts(…)[k]`, as long as the paper's and followed by as many steps.
+    fn red_period_starts(&self, red: &modrc_sim::Arena, c: &Contestants) -> Result<RedPeriodStarts, ToolError> {
+        let starts = red_period_at::starts(self.reported.len());
+        let paper_start = red_period(red).map_or(0, |(a, _)| a);
+        let runs: Vec<(u64, u64)> = self.reported.iter().copied().zip(starts.iter().copied()).collect();
+        let over_starts = |agent: &Agent, label: &str| -> Result<Vec<PhaseMetrics>, ToolError> {
+            let bar = self.progress.bar(runs.len() as u64, label);
+            map_ordered(&runs, &bar, |&(seed, start)| {
+                let moved = red_period_at::starting_at(red, start)
+                    .ok_or_else(|| ToolError::Options(format!("arena `{}` has no red period", red.name)))?;
+                let steps = (start + self.scale.red_period_steps as u64).saturating_sub(paper_start) as usize;
+                let run = run_seeded_with(&self.perturbed(), &moved, agent, seed, Stop::steps(steps))?;
+                Ok(PhaseMetrics::of(&run, red_period(&moved).unwrap_or((0, u64::MAX))))
+            })
+            .into_iter()
+            .collect()
+        };
+        Ok(RedPeriodStarts {
+            rc: over_starts(&c.rc, "red period at other starts")?,
+            switch_teacher: over_starts(&c.switch_teacher, "red period at other starts: switch teacher")?,
+            starts,
+        })
+    }
+
     /// Step 6: Table I, scenario 1 with the object at each of [`SCENARIO1_PLACEMENTS`], and the
     /// Fig. 10a plots.
     fn table_1(&mut self, c: &Contestants) -> Result<(Table1, Vec<Scenario1Placement>), ToolError> {
@@ -1118,6 +1147,7 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
     };
     // 5. Fig. 8/9.
     let (fig8, red_period_over_seeds, switch_teacher_red_period) = run.red_periods(&red, &contestants)?;
+    let red_period_starts = run.red_period_starts(&red, &contestants)?;
     // 6. Table I.
     let (table1, scenario1_placements) = run.table_1(&contestants)?;
     // 7. Fig. 10b.
@@ -1158,6 +1188,7 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
         fig8,
         red_period_over_seeds,
         switch_teacher_red_period,
+        red_period_starts,
         table1,
         scenario1_placements,
         risky,
