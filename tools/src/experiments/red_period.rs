@@ -7,7 +7,7 @@
 //!
 //! The paper starts the red period after 1164 samples, when a robot going round the room is at
 //! one point of its loop; whether the object comes into view before it is removed depends on
-//! that point. [`starts`] and [`starting_at`] move the period to other start times, so the same
+//! that point. [`spread_starts`] and [`with_red_period_at`] move the period to other start times, so the same
 //! experiment can be run from every point of the loop ([`RedPeriodStarts`]).
 
 use modrc_sim::metrics::{classify, Motion, MOTION_WINDOW_S};
@@ -58,22 +58,22 @@ pub fn red_period(arena: &Arena) -> Option<(u64, u64)> {
     Some((r.appear_step, r.disappear_step.unwrap_or(u64::MAX)))
 }
 
-/// The earliest start of [`starts`], steps (≈ 23 s: the robot has left its start pose).
+/// The earliest start of [`spread_starts`], steps (≈ 23 s: the robot has left its start pose).
 pub const EARLIEST_START_STEP: u64 = 364;
 
-/// Steps between successive [`starts`] (6.4 s).
+/// Steps between successive [`spread_starts`] (6.4 s).
 pub const START_SPACING_STEPS: u64 = 100;
 
 /// `count` red-period starts, steps: [`EARLIEST_START_STEP`] onwards, [`START_SPACING_STEPS`]
 /// apart. Twenty of them span 1900 steps (2 min), about one loop of the `hierarchy` room for a
 /// robot following its walls, and include the paper's 1164.
-pub fn starts(count: usize) -> Vec<u64> {
+pub fn spread_starts(count: usize) -> Vec<u64> {
     (0..count as u64).map(|k| EARLIEST_START_STEP + k * START_SPACING_STEPS).collect()
 }
 
 /// `arena` with its first target's red period moved to begin at `start` (steps), as long as
 /// before; `None` if it has no target.
-pub fn starting_at(arena: &Arena, start: u64) -> Option<Arena> {
+pub fn with_red_period_at(arena: &Arena, start: u64) -> Option<Arena> {
     let mut moved = arena.clone();
     let route = moved.routes.first_mut()?;
     route.disappear_step = route.disappear_step.map(|d| start + (d - route.appear_step));
@@ -146,7 +146,7 @@ mod tests {
 
     #[test]
     fn the_starts_cover_a_loop_of_the_room_and_include_the_papers() {
-        let s = starts(20);
+        let s = spread_starts(20);
         assert_eq!(s.len(), 20);
         assert_eq!(s[0], EARLIEST_START_STEP);
         assert!(s.windows(2).all(|w| w[1] - w[0] == START_SPACING_STEPS));
@@ -159,7 +159,7 @@ mod tests {
     fn a_moved_red_period_keeps_its_length_and_nothing_else_changes() {
         let paper = modrc_sim::builtin::arena("hierarchy").unwrap();
         let (a, d) = red_period(&paper).unwrap();
-        let moved = starting_at(&paper, 364).unwrap();
+        let moved = with_red_period_at(&paper, 364).unwrap();
         assert_eq!(red_period(&moved), Some((364, 364 + d - a)));
         let target = moved.routes[0].object;
         assert!(!moved.objects[target].present);
@@ -167,7 +167,7 @@ mod tests {
         back.routes[0].appear_step = a;
         back.routes[0].disappear_step = Some(d);
         assert_eq!(back, paper);
-        assert!(starting_at(&paper, 0).unwrap().objects[target].present);
-        assert_eq!(starting_at(&modrc_sim::builtin::arena("oa-test").unwrap(), 364), None);
+        assert!(with_red_period_at(&paper, 0).unwrap().objects[target].present);
+        assert_eq!(with_red_period_at(&modrc_sim::builtin::arena("oa-test").unwrap(), 364), None);
     }
 }

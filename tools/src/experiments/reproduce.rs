@@ -11,7 +11,7 @@
 //!    ([`super::ablation`]); the best variant becomes the default hierarchy (retrained at the
 //!    paper's size);
 //! 5. Fig. 8/9 with the default hierarchy, and its red period over seeds, starting where the
-//!    paper's does and at other times ([`super::red_period::starts`]);
+//!    paper's does and at other times ([`super::red_period::spread_starts`]);
 //! 6. Table I (scenario 1 and 2, RC vs vector method, ≥ 20 seeds), scenario 1 again with the red
 //!    object at each of [`SCENARIO1_PLACEMENTS`], and the Fig. 10a plots;
 //! 7. Fig. 10b: the risky configuration over seeds;
@@ -53,7 +53,7 @@ use super::pipeline::{
     train_exploring_oa, train_first_layer, train_paper_oa, train_scm_variant, vector_modules_agent, Demonstrations,
     Modules, ScmVariant, Sizes, TrainedHierarchy, TrainedModule, TrainedScm, EXPLORING_OA_TEACHER,
 };
-use super::red_period::{self as red_period_at, red_period, PhaseMetrics, RedPeriodStarts};
+use super::red_period::{red_period, spread_starts, with_red_period_at, PhaseMetrics, RedPeriodStarts};
 use super::stats::{PairedTimes, Summary};
 use crate::dyn_esn::DynEsn;
 use crate::error::ToolError;
@@ -901,15 +901,15 @@ impl Reproduction<'_> {
     }
 
     /// Step 5, continued: the red period over the reported seeds, the `k`-th starting at
-    /// `red_period::starts(…)[k]`, as long as the paper's and followed by as many steps.
+    /// `spread_starts(…)[k]`, as long as the paper's and followed by as many steps.
     fn red_period_starts(&self, red: &modrc_sim::Arena, c: &Contestants) -> Result<RedPeriodStarts, ToolError> {
-        let starts = red_period_at::starts(self.reported.len());
+        let starts = spread_starts(self.reported.len());
         let paper_start = red_period(red).map_or(0, |(a, _)| a);
         let runs: Vec<(u64, u64)> = self.reported.iter().copied().zip(starts.iter().copied()).collect();
         let over_starts = |agent: &Agent, label: &str| -> Result<Vec<PhaseMetrics>, ToolError> {
             let bar = self.progress.bar(runs.len() as u64, label);
             map_ordered(&runs, &bar, |&(seed, start)| {
-                let moved = red_period_at::starting_at(red, start)
+                let moved = with_red_period_at(red, start)
                     .ok_or_else(|| ToolError::Options(format!("arena `{}` has no red period", red.name)))?;
                 let steps = (start + self.scale.red_period_steps as u64).saturating_sub(paper_start) as usize;
                 let run = run_seeded_with(&self.perturbed(), &moved, agent, seed, Stop::steps(steps))?;
