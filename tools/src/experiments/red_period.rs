@@ -7,8 +7,8 @@
 //!
 //! The paper starts the red period after 1164 samples, when a robot going round the room is at
 //! one point of its loop; whether the object comes into view before it is removed depends on
-//! that point. [`spread_starts`] and [`with_red_period_at`] move the period to other start times, so the same
-//! experiment can be run from every point of the loop ([`RedPeriodStarts`]).
+//! that point. [`spread_starts`] and [`with_red_period_at`] move the period to other start
+//! times, so the same experiment can be run from every point of the loop ([`RedPeriodStarts`]).
 
 use modrc_sim::metrics::{classify, Motion, MOTION_WINDOW_S};
 use modrc_sim::Arena;
