@@ -11,6 +11,7 @@ use serde::Serialize;
 use super::closed_loop::{perturbed_start, run_episode, Agent, Episode, Perturbation, Stop};
 use super::metrics::RunMetrics;
 use super::parallel::map_ordered;
+use super::red_period::{red_period, spread_starts, with_red_period_at};
 use super::stats::{PairedTimes, SuccessRate, Summary};
 use crate::error::ToolError;
 use crate::progress::Progress;
@@ -90,6 +91,36 @@ where
     map_ordered(seeds, bar, |&seed| run_seeded_with(conditions, arena, agent, seed, stop).map(|e| measure(&e)))
         .into_iter()
         .collect()
+}
+
+/// Runs `agent` once per seed of `seeds` in the red-period arena `red`, in parallel: the `k`-th
+/// run with its red period starting at [`spread_starts`]`(seeds.len())[k]` and `steps` (a run
+/// of the paper's period) moved as far. `measure` gets each episode and its red period; results
+/// in seed order. Fails if `red` has no red period.
+pub fn sweep_red_period_starts<T, F>(
+    conditions: &Conditions,
+    red: &Arena,
+    agent: &Agent,
+    seeds: &[u64],
+    steps: usize,
+    bar: &ProgressBar,
+    measure: F,
+) -> Result<Vec<T>, ToolError>
+where
+    T: Send,
+    F: Fn(&Episode, (u64, u64)) -> T + Sync + Send,
+{
+    let no_period = || ToolError::Options(format!("arena `{}` has no red object to start a red period", red.name));
+    let (paper_start, _) = red_period(red).ok_or_else(no_period)?;
+    let runs: Vec<(u64, u64)> = seeds.iter().copied().zip(spread_starts(seeds.len())).collect();
+    map_ordered(&runs, bar, |&(seed, start)| {
+        let moved = with_red_period_at(red, start).ok_or_else(no_period)?;
+        let period = red_period(&moved).ok_or_else(no_period)?;
+        let steps = (start + steps as u64).saturating_sub(paper_start) as usize;
+        run_seeded_with(conditions, &moved, agent, seed, Stop::steps(steps)).map(|e| measure(&e, period))
+    })
+    .into_iter()
+    .collect()
 }
 
 /// Runs `agent` once in each seeded random room `room-<seed>` of `rooms` ([`modrc_sim::rooms`])

@@ -44,7 +44,9 @@ use super::ablation::{
     ablation_variants, evaluate_variant, finalists, keep_first_best, Ablation, AblationRow, FINALISTS,
 };
 use super::closed_loop::{teacher_oa, teacher_switch, vector_teachers, Agent, Episode, Perturbation, Stop};
-use super::evaluate::{paired_times, run_seeded_with, sweep, sweep_map, sweep_rooms, Conditions, ReachSummary};
+use super::evaluate::{
+    paired_times, run_seeded_with, sweep, sweep_map, sweep_red_period_starts, sweep_rooms, Conditions, ReachSummary,
+};
 use super::figures::{arena_scene, behaviour_trajectories, collision_points, fig9_series, trajectory};
 use super::metrics::{collisions_by_solid, RunMetrics};
 use super::parallel::map_ordered;
@@ -53,7 +55,7 @@ use super::pipeline::{
     train_exploring_oa, train_first_layer, train_paper_oa, train_scm_variant, vector_modules_agent, Demonstrations,
     Modules, ScmVariant, Sizes, TrainedHierarchy, TrainedModule, TrainedScm, EXPLORING_OA_TEACHER,
 };
-use super::red_period::{red_period, spread_starts, with_red_period_at, PhaseMetrics, RedPeriodStarts};
+use super::red_period::{red_period, spread_starts, PhaseMetrics, RedPeriodStarts};
 use super::stats::{PairedTimes, Summary};
 use crate::dyn_esn::DynEsn;
 use crate::error::ToolError;
@@ -901,27 +903,17 @@ impl Reproduction<'_> {
     }
 
     /// Step 5, continued: the red period over the reported seeds, the `k`-th starting at
-    /// `spread_starts(…)[k]`, as long as the paper's and followed by as many steps.
+    /// `spread_starts(…)[k]` ([`sweep_red_period_starts`]).
     fn red_period_starts(&self, red: &modrc_sim::Arena, c: &Contestants) -> Result<RedPeriodStarts, ToolError> {
-        let starts = spread_starts(self.reported.len());
-        let paper_start = red_period(red).map_or(0, |(a, _)| a);
-        let runs: Vec<(u64, u64)> = self.reported.iter().copied().zip(starts.iter().copied()).collect();
-        let over_starts = |agent: &Agent, label: &str| -> Result<Vec<PhaseMetrics>, ToolError> {
-            let bar = self.progress.bar(runs.len() as u64, label);
-            map_ordered(&runs, &bar, |&(seed, start)| {
-                let moved = with_red_period_at(red, start)
-                    .ok_or_else(|| ToolError::Options(format!("arena `{}` has no red period", red.name)))?;
-                let steps = (start + self.scale.red_period_steps as u64).saturating_sub(paper_start) as usize;
-                let run = run_seeded_with(&self.perturbed(), &moved, agent, seed, Stop::steps(steps))?;
-                Ok(PhaseMetrics::of(&run, red_period(&moved).unwrap_or((0, u64::MAX))))
-            })
-            .into_iter()
-            .collect()
+        let over_starts = |agent: &Agent, label: &str| {
+            let bar = self.progress.bar(self.reported.len() as u64, label);
+            let steps = self.scale.red_period_steps;
+            sweep_red_period_starts(&self.perturbed(), red, agent, &self.reported, steps, &bar, PhaseMetrics::of)
         };
         Ok(RedPeriodStarts {
+            starts: spread_starts(self.reported.len()),
             rc: over_starts(&c.rc, "red period at other starts")?,
             switch_teacher: over_starts(&c.switch_teacher, "red period at other starts: switch teacher")?,
-            starts,
         })
     }
 
