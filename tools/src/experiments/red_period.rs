@@ -76,7 +76,7 @@ pub fn spread_starts(count: usize) -> Vec<u64> {
 pub fn with_red_period_at(arena: &Arena, start: u64) -> Option<Arena> {
     let mut moved = arena.clone();
     let route = moved.routes.first_mut()?;
-    route.disappear_step = route.disappear_step.map(|d| start + (d - route.appear_step));
+    route.disappear_step = route.disappear_step.map(|d| start.saturating_add(d.saturating_sub(route.appear_step)));
     route.appear_step = start;
     let object = moved.objects.get_mut(route.object)?;
     object.present = start == 0;
