@@ -76,27 +76,7 @@ pub fn write_report(r: &Results, path: &Path) -> Result<(), crate::error::ToolEr
         selection_seeds(r),
         reported_seeds(r),
     ));
-    md.paragraph(match r.sensors {
-        SensorModel::SingleRay => {
-            "**Distance sensors**: the paper's, eight single rays (`--sensors single-ray`). A 2 cm board's tip ahead \
-             of the robot and 1–2 cm off its axis falls between them; `--sensors lobe` runs everything with beams \
-             that see it (`docs/oa-teacher.md`)."
-        }
-        SensorModel::Cone => {
-            "**Distance sensors**: not the paper's single rays but 7-ray cones over ±10°, each reading the mean of its \
-             rays (`--sensors cone`)."
-        }
-        SensorModel::Lobe => {
-            "**Distance sensors**: not the paper's single rays but lobes, each the nearest surface among 9 rays over \
-             ±30° whose reach falls from 80 cm on the axis to 16 cm at the edge (`--sensors lobe`; the paper's \
-             model is `--sensors single-ray`, the default). Demonstrations, DAgger rounds and every run use them."
-        }
-        SensorModel::FrontStrip => {
-            "**Distance sensors**: the paper's single rays, but the forward one reads the nearest surface in the \
-             strip the body sweeps driving straight ahead (9 parallel rays across its 7.4 cm; `--sensors \
-             front-strip`). Demonstrations, DAgger rounds and every run use them, and the wall follower follows              walls from ≈ 23 cm with them instead of ≈ 19 cm (`WallFollowerParams::WIDE_FOLLOW_GATE`)."
-        }
-    });
+    md.paragraph(sensors_paragraph(r.sensors));
     if r.search == SearchTurn::WallGated {
         let (gated, constant) = (SearchTurn::WallGated.switch(), SearchTurn::Constant.switch());
         md.paragraph(&format!(
@@ -799,6 +779,32 @@ fn paired_difference(paired: &PairedTimes) -> String {
     }
 }
 
+/// The report's paragraph on the distance sensors, for the model `sensors`.
+fn sensors_paragraph(sensors: SensorModel) -> &'static str {
+    match sensors {
+        SensorModel::SingleRay => {
+            "**Distance sensors**: the paper's, eight single rays (`--sensors single-ray`). A 2 cm board's tip ahead \
+             of the robot and 1–2 cm off its axis falls between them; `--sensors lobe` runs everything with beams \
+             that see it (`docs/oa-teacher.md`)."
+        }
+        SensorModel::Cone => {
+            "**Distance sensors**: not the paper's single rays but 7-ray cones over ±10°, each reading the mean of its \
+             rays (`--sensors cone`)."
+        }
+        SensorModel::Lobe => {
+            "**Distance sensors**: not the paper's single rays but lobes, each the nearest surface among 9 rays over \
+             ±30° whose reach falls from 80 cm on the axis to 16 cm at the edge (`--sensors lobe`; the paper's \
+             model is `--sensors single-ray`, the default). Demonstrations, DAgger rounds and every run use them."
+        }
+        SensorModel::FrontStrip => {
+            "**Distance sensors**: the paper's single rays, but the forward one reads the nearest surface in the \
+             strip the body sweeps driving straight ahead (9 parallel rays across its 7.4 cm; `--sensors \
+             front-strip`). Demonstrations, DAgger rounds and every run use them, and the wall follower follows \
+             walls from ≈ 23 cm with them instead of ≈ 19 cm (`WallFollowerParams::WIDE_FOLLOW_GATE`)."
+        }
+    }
+}
+
 /// `why`, where it holds: an explanation that blames the paper's single rays, or nothing with beams.
 fn with_single_rays(sensors: SensorModel, why: &str) -> &str {
     if sensors == SensorModel::SingleRay {
@@ -945,6 +951,15 @@ fn red_period_starts_paragraph(r: &Results) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn every_sensors_paragraph_names_its_flag_and_reads_cleanly() {
+        for sensors in <SensorModel as clap::ValueEnum>::value_variants() {
+            let text = sensors_paragraph(*sensors);
+            assert!(text.contains(&format!("`--sensors {}", sensors.name())), "{text}");
+            assert!(!text.contains("  "), "a run of spaces: {text}");
+        }
+    }
 
     fn rows(collisions: &[usize], stalled: &[usize]) -> Vec<RecipeSeedFig5a> {
         (0..)
