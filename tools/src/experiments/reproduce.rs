@@ -305,8 +305,8 @@ pub struct Results {
     /// The same runs driven by the switch teacher over the default's OA teacher (`RedSwitch`, what
     /// the demonstrated construction imitates): what its sensors let a hand-written controller do.
     pub switch_teacher_red_period: Vec<PhaseMetrics>,
-    /// The red period over the same seeds, each starting at another time: from every point of a
-    /// loop round the room, instead of the paper's one.
+    /// The red period over the same seeds, each starting at its own time (the paper's among
+    /// them): from every point of a loop round the room, not only the paper's one.
     pub red_period_starts: RedPeriodStarts,
     /// Table I.
     pub table1: Table1,
