@@ -509,6 +509,7 @@ fn the_ablation_runs_every_variant_everywhere_and_ships_the_best_construction() 
     for row in rows {
         for experiment in [
             &row["caught"],
+            &row["caught_from_starts"],
             &row["scenario1"]["success"],
             &row["scenario2"]["success"],
             &row["risky"]["success"],

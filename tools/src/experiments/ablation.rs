@@ -3,15 +3,16 @@
 //! ships.
 //!
 //! [`ablation_variants`] lists the variants (the short or the full [`Ablation`] list);
-//! [`evaluate_variant`] runs one in the red-period arena, scenarios 1 and 2, the risky
-//! configuration and seeded rooms and scores its [`AblationRow`]; [`finalists`] and
-//! [`keep_first_best`] rank them, [`best_row`] names the one that ships.
+//! [`evaluate_variant`] runs one in the red-period arena (at the paper's start and from the spread
+//! starts), scenarios 1 and 2, the risky configuration and seeded rooms and scores its
+//! [`AblationRow`]; [`finalists`] and [`keep_first_best`] rank them, [`best_row`] names the one
+//! that ships.
 
 use modrc_sim::SimConfig;
 use serde::Serialize;
 
 use super::closed_loop::Stop;
-use super::evaluate::{sweep, sweep_map, sweep_rooms, Conditions, ReachSummary};
+use super::evaluate::{sweep, sweep_map, sweep_red_period_starts, sweep_rooms, Conditions, ReachSummary};
 use super::metrics::RunMetrics;
 use super::pipeline::{hierarchy_agent, OaRecipe, ScmVariant, TrainedScm};
 use super::red_period::{red_period, PhaseMetrics};
@@ -47,6 +48,11 @@ pub struct AblationRow {
     pub catches: Summary,
     /// Red-period arena: runs with at least one catch.
     pub caught: SuccessRate,
+    /// Red-period arena, the period started once from each of the spread starts
+    /// ([`spread_starts`](super::red_period::spread_starts)) instead of the paper's: runs with at
+    /// least one catch. Shown, not scored: at the paper's start alone a hierarchy that loops
+    /// round the room catches by where its loop happens to be after 74 s, and this shows how much.
+    pub caught_from_starts: SuccessRate,
     /// Red-period arena: steps from the object's appearance to the first catch.
     pub steps_to_first_catch: Summary,
     /// Collisions per run over the scored runs (red period, scenario 1, 2).
@@ -242,7 +248,9 @@ fn finite_or(v: f64, fallback: f64) -> f64 {
 }
 
 /// A row's score (higher is better): the fractions of runs that catch, reach and keep moving,
-/// less collisions and stalls, plus the rooms reached, with a small tie-breaker for speed.
+/// less collisions and stalls, plus the rooms reached, with a small tie-breaker for speed. The
+/// red period scores at the paper's start; its catches from the spread starts are shown, not
+/// scored (`docs/oa-teacher.md` measures scoring them).
 fn score(row: &AblationRow) -> f64 {
     let runs = (row.caught.trials + row.scenario1.success.trials + row.scenario2.success.trials).max(1) as f64;
     let collision_rate = row.collisions.mean.max(0.0);
@@ -278,6 +286,9 @@ pub fn evaluate_variant(
     let phases = sweep_map(&conditions, &red, &agent, seed_list, Stop::steps(scale.red_period_steps), &bar, |e| {
         (PhaseMetrics::of(e, period), RunMetrics::of(e, "hierarchy"))
     })?;
+    let bar = progress.bar(seed_list.len() as u64, &format!("ablation {}: red period at other starts", variant.name));
+    let from_starts =
+        sweep_red_period_starts(&conditions, &red, &agent, seed_list, scale.red_period_steps, &bar, PhaseMetrics::of)?;
     let reach = |name: &str, stop: Stop| -> Result<(Vec<RunMetrics>, ReachSummary), ToolError> {
         let label = format!("ablation {}: {name}", variant.name);
         let runs = sweep(&conditions, &resolve_arena(name)?, &agent, seed_list, stop, progress, &label)?;
@@ -298,6 +309,7 @@ pub fn evaluate_variant(
         training: TrainingSummary::of_scm(scm, variant.neurons as usize),
         catches: Summary::of(phases.iter().map(|(p, _)| p.catches as f64)),
         caught: SuccessRate::of(phases.iter().map(|(p, _)| p.catches > 0)),
+        caught_from_starts: SuccessRate::of(from_starts.iter().map(|p| p.catches > 0)),
         steps_to_first_catch: Summary::of(phases.iter().filter_map(|(p, _)| p.steps_to_first_catch.map(|s| s as f64))),
         collisions: Summary::of(all.iter().map(|r| r.collisions as f64)),
         stalled_runs: all.iter().filter(|r| r.stalled).count(),
@@ -337,6 +349,7 @@ mod tests {
             },
             catches: Summary::of([1.0; 20]),
             caught: all,
+            caught_from_starts: all,
             steps_to_first_catch: Summary::of([100.0; 20]),
             collisions: Summary::of([0.0; 60]),
             stalled_runs: 0,
@@ -363,6 +376,7 @@ mod tests {
             best - score(&row)
         };
         assert!(close(with(&|r| r.caught.successes = 15), 0.25), "a quarter of the red periods missed");
+        assert!(close(with(&|r| r.caught_from_starts.successes = 0), 0.0), "shown, not scored");
         assert!(close(with(&|r| r.collisions = Summary::of([0.4; 60])), 0.2), "half the collisions per run");
         assert!(close(with(&|r| r.stalled_runs = 6), 0.1), "a stall over the 60 scored runs");
         assert!(close(with(&|r| r.risky.stalled_runs = 5), 0.25), "risky stalls count, risky catches do not");

@@ -218,7 +218,11 @@ pub fn write_report(r: &Results, path: &Path) -> Result<(), crate::error::ToolEr
          the target as a small tie-breaker. In the risky configuration ({} steps, on after the catch) the \
          hierarchy must not stall, so the fraction of its runs that stall there is subtracted too; its catches \
          there are shown but not scored (a score with them picked a construction that did worse in the red \
-         period at the shipped size, `docs/oa-teacher.md`). Last, one seeded random room per selection seed \
+         period at the shipped size, `docs/oa-teacher.md`). So are the catches when the red period is run once \
+         more per seed, seed k's starting after 364 + 100·k samples, from every point of a loop round the room (as \
+         below Fig. 8): they show how much a construction's catches at the paper's start owe to where its loop \
+         happens to be after 74 s (scoring them half and half with those is measured in `docs/oa-teacher.md`). \
+         Last, one seeded random room per selection seed \
          (`room-{}` … `room-{}`, unlike any of the paper's arenas, and other rooms than the unseen ones \
          below), run like those: the fraction of rooms where it reaches the red object is added and the \
          fraction where it stalls subtracted.",
@@ -249,7 +253,7 @@ pub fn write_report(r: &Results, path: &Path) -> Result<(), crate::error::ToolEr
             "**Default hierarchy**: `{}` ({}), the highest-scoring construction (of the final round, where there is one){}; \
              trained with {} S&CM neurons, all of the data and N(0, 1) weights for the results below (the ablation chooses how the \
              S&CM is trained, not its size or weights). On the selection runs that row caught a target in the red period in {} of \
-             the runs, reached the target in scenario 1 in {} and in scenario 2 in {}, caught it in the risky \
+             the runs ({} from the other starts), reached the target in scenario 1 in {} and in scenario 2 in {}, caught it in the risky \
              configuration in {} ({} runs stalled there), and kept moving outside the red period in {}.",
             r.default_variant.name,
             r.default_variant.describe(),
@@ -260,6 +264,7 @@ pub fn write_report(r: &Results, path: &Path) -> Result<(), crate::error::ToolEr
             },
             r.default_variant.neurons,
             b.caught.display(),
+            b.caught_from_starts.display(),
             b.scenario1.success.display(),
             b.scenario2.success.display(),
             b.risky.success.display(),
@@ -462,6 +467,7 @@ fn ablation_table(md: &mut Markdown, rows_in: &[AblationRow]) {
                 if a.training.degenerate == Some(true) { "yes".into() } else { "no".into() },
                 a.catches.display(1),
                 a.caught.display(),
+                a.caught_from_starts.display(),
                 a.steps_to_first_catch.display(0),
                 a.keeps_moving.display(),
                 a.spinning_steps.display(0),
@@ -486,6 +492,7 @@ fn ablation_table(md: &mut Markdown, rows_in: &[AblationRow]) {
             "degenerate",
             "catches (red period)",
             "runs with a catch",
+            "a catch from other starts",
             "steps to 1st catch",
             "keeps moving",
             "spinning steps",
