@@ -134,6 +134,7 @@ fn shipped_row(s: &Seed) -> Result<String> {
     let r = &s.results;
     let (t, fw) = (at(r, &["table1"])?, at(r, &["firmware"])?);
     let red = list(r, &["red_period_over_seeds"])?;
+    let red_from_starts = list(r, &["red_period_starts", "rc"])?;
     let risky = list(r, &["risky", "rc"])?;
     let rooms = |who: &str| -> Result<String> {
         let summary = at(r, &["unseen_rooms", who, "summary"])?;
@@ -144,7 +145,7 @@ fn shipped_row(s: &Seed) -> Result<String> {
         .position(|row| row["variant"] == fw["variant"])
         .map_or("—".into(), |i| (i + 1).to_string());
     Ok(format!(
-        "| {} | {} | {} | {}, {} | {}/{}, {} | {}/{}, {} | {} | {}; {}, {}; {}; {} |",
+        "| {} | {} | {} | {}, {} | {}/{}, {}; {}/{} | {}/{}, {} | {} | {}; {}, {}; {}; {} |",
         s.name,
         text(r, &["default_variant", "name"])?,
         number(r, &["default_variant", "dagger_rounds"])?,
@@ -153,6 +154,8 @@ fn shipped_row(s: &Seed) -> Result<String> {
         caught(red)?,
         red.len(),
         count(red, "collisions")?,
+        caught(red_from_starts)?,
+        red_from_starts.len(),
         caught(risky)?,
         risky.len(),
         stalled(risky)?,
@@ -199,7 +202,7 @@ fn main() -> Result<()> {
     let seeds = dirs.iter().map(|d| load(Path::new(d))).collect::<Result<Vec<_>>>()?;
 
     let mut out = String::new();
-    writeln!(out, "| seed | shipped | DAgger rounds | scenario 1, 2 (RC) | red periods: caught, collisions | risky: caught, stalled | rooms: reached, stalled | the firmware's: candidate; scenario 1, 2; risky caught; rooms: reached, stalled |")?;
+    writeln!(out, "| seed | shipped | DAgger rounds | scenario 1, 2 (RC) | red periods: caught, collisions; caught from other starts | risky: caught, stalled | rooms: reached, stalled | the firmware's: candidate; scenario 1, 2; risky caught; rooms: reached, stalled |")?;
     writeln!(out, "|---|---|---|---|---|---|---|---|")?;
     for s in &seeds {
         writeln!(out, "{}", shipped_row(s)?)?;
