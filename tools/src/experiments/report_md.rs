@@ -9,7 +9,7 @@ use super::closed_loop::CONTROL_STEP_S;
 use super::evaluate::ReachSummary;
 use super::metrics::RunMetrics;
 use super::pipeline::OaRecipe;
-use super::red_period::{PhaseMetrics, RedPeriodStarts};
+use super::red_period::{PhaseMetrics, RedPeriodStarts, EARLIEST_START_STEP, START_SPACING_STEPS};
 use super::reproduce::{
     paper, time_pm, Fig5aWithSensors, RecipeSeedFig5a, Results, Scenario1Placement, Table1, FIRMWARE_DIR,
 };
@@ -219,10 +219,10 @@ pub fn write_report(r: &Results, path: &Path) -> Result<(), crate::error::ToolEr
          hierarchy must not stall, so the fraction of its runs that stall there is subtracted too; its catches \
          there are shown but not scored (a score with them picked a construction that did worse in the red \
          period at the shipped size, `docs/oa-teacher.md`). So are the catches when the red period is run once \
-         more per seed, seed k's starting after 364 + 100·k samples, from every point of a loop round the room (as \
-         below Fig. 8): they show how much a construction's catches at the paper's start owe to where its loop \
-         happens to be after 74 s (scoring them half and half with those is measured in `docs/oa-teacher.md`). \
-         Last, one seeded random room per selection seed \
+         more per seed, seed k's starting after {EARLIEST_START_STEP} + {START_SPACING_STEPS}·k samples, from \
+         every point of a loop round the room (as below Fig. 8): they show how much a construction's catches at \
+         the paper's start owe to where its loop happens to be when that period starts (scoring them half and half \
+         with those is measured in `docs/oa-teacher.md`). Last, one seeded random room per selection seed \
          (`room-{}` … `room-{}`, unlike any of the paper's arenas, and other rooms than the unseen ones \
          below), run like those: the fraction of rooms where it reaches the red object is added and the \
          fraction where it stalls subtracted.",
