@@ -137,6 +137,7 @@ pub fn demo_blob(kind: ModuleKind) -> Result<Vec<u8>, Box<dyn Error>> {
         mean: &mean,
         deviation: &deviation,
         clip: modrc_core::normalise::DEFAULT_CLIP,
+        input_map: modrc_core::normalise::InputMap::Linear,
         w_u: &w_u,
         w_x: &w_x,
         w_y: &w_y,

@@ -7,8 +7,11 @@
 //! | 0..4 | magic `MRCB` |
 //! | 4..6 | format version ([`FORMAT_VERSION`]) |
 //! | 6..10 | payload length `L` |
-//! | 10..10+L | payload, postcard-serialised: module kind, dimensions, [`ReservoirDef`], normalisation statistics, readout, [`TrainingInfo`] |
+//! | 10..10+L | payload, postcard-serialised: module kind, dimensions, [`ReservoirDef`], normalisation statistics, readout, [`TrainingInfo`]; from version 2 on, then the [`InputMap`] |
 //! | 10+L..14+L | CRC-32 (ISO-HDLC) of bytes `0..10+L` |
+//!
+//! A module whose input map is [`InputMap::Linear`] (the paper's) is written in version 1, which
+//! has no map, so such blobs keep their bytes; any other map needs version 2. Both are read.
 //!
 //! [`BlobView::parse`] checks, in this order, and names the first failure: length, magic,
 //! version, CRC, payload structure, the definition's sizes against the payload's, the definition,
@@ -24,15 +27,17 @@ use serde::{Deserialize, Serialize};
 
 use crate::definition::{DefinitionError, ModuleKind, ReservoirDef};
 use crate::esn::Esn;
-use crate::normalise::{StatisticsError, ZScore};
+use crate::normalise::{InputMap, StatisticsError, ZScore};
 use crate::readout::Readout;
 use crate::recurrent::{FormError, FromDefinition, Recurrent};
 use crate::reservoir::Reservoir;
 
 /// The four bytes every blob starts with.
 pub const MAGIC: [u8; 4] = *b"MRCB";
-/// The format version this crate reads and writes.
-pub const FORMAT_VERSION: u16 = 1;
+/// The newest format version, which this crate writes for a module with an input map.
+pub const FORMAT_VERSION: u16 = 2;
+/// The oldest format version this crate reads, and writes for a module without an input map.
+pub const OLDEST_FORMAT_VERSION: u16 = 1;
 /// Bytes before the payload: magic, version, payload length.
 pub const HEADER_LEN: usize = 10;
 /// Bytes after the payload: the CRC.
@@ -123,7 +128,7 @@ impl fmt::Display for BlobError {
             }
             Self::BadMagic => f.write_str("not a modrc weight blob (bad magic)"),
             Self::UnsupportedVersion { found } => {
-                write!(f, "unsupported blob format version {found} (this build reads {FORMAT_VERSION})")
+                write!(f, "unsupported blob format version {found} (this build reads {OLDEST_FORMAT_VERSION} to {FORMAT_VERSION})")
             }
             Self::CrcMismatch { stored, computed } => {
                 write!(f, "blob is corrupt: CRC {stored:#010x} stored, {computed:#010x} computed")
@@ -192,6 +197,8 @@ pub struct ModuleParts<'a> {
     pub deviation: &'a [f32],
     /// Normalisation clip bound.
     pub clip: f32,
+    /// The map of each raw input before the normalisation.
+    pub input_map: InputMap,
     /// Readout weights on the inputs, `O × I` row-major.
     pub w_u: &'a [f32],
     /// Readout weights on the states, `O × N`.
@@ -271,12 +278,20 @@ pub fn encode(parts: &ModuleParts<'_>, buf: &mut [u8]) -> Result<usize, BlobErro
         w_b: F32Le(parts.w_b),
         training: parts.training,
     };
+    parts.input_map.validate().map_err(BlobError::Statistics)?;
     let body = buf.get_mut(HEADER_LEN..).ok_or(BlobError::BufferTooSmall)?;
-    let len = postcard::to_slice(&payload, body).map_err(|_| BlobError::BufferTooSmall)?.len();
+    let mut len = postcard::to_slice(&payload, body).map_err(|_| BlobError::BufferTooSmall)?.len();
+    let version = if parts.input_map == InputMap::Linear {
+        OLDEST_FORMAT_VERSION
+    } else {
+        let rest = body.get_mut(len..).ok_or(BlobError::BufferTooSmall)?;
+        len += postcard::to_slice(&parts.input_map, rest).map_err(|_| BlobError::BufferTooSmall)?.len();
+        FORMAT_VERSION
+    };
     let total = HEADER_LEN + len + TRAILER_LEN;
     let header = buf.get_mut(..HEADER_LEN).ok_or(BlobError::BufferTooSmall)?;
     header[..4].copy_from_slice(&MAGIC);
-    header[4..6].copy_from_slice(&FORMAT_VERSION.to_le_bytes());
+    header[4..6].copy_from_slice(&version.to_le_bytes());
     header[6..10].copy_from_slice(&(len as u32).to_le_bytes());
     let crc = CRC.checksum(buf.get(..HEADER_LEN + len).ok_or(BlobError::BufferTooSmall)?);
     buf.get_mut(HEADER_LEN + len..total).ok_or(BlobError::BufferTooSmall)?.copy_from_slice(&crc.to_le_bytes());
@@ -292,10 +307,12 @@ pub fn encoded_len_bound(inputs: usize, neurons: usize, outputs: usize, options_
 /// A validated blob, borrowing its bytes.
 #[derive(Clone, Copy, Debug)]
 pub struct BlobView<'a> {
+    version: u16,
     kind: ModuleKind,
     outputs: u32,
     definition: ReservoirDef,
     clip: f32,
+    input_map: InputMap,
     mean: &'a [u8],
     deviation: &'a [u8],
     w_u: &'a [u8],
@@ -338,7 +355,7 @@ impl<'a> BlobView<'a> {
             return Err(BlobError::BadMagic);
         }
         let version = u16::from_le_bytes([bytes[4], bytes[5]]);
-        if version != FORMAT_VERSION {
+        if !(OLDEST_FORMAT_VERSION..=FORMAT_VERSION).contains(&version) {
             return Err(BlobError::UnsupportedVersion { found: version });
         }
         let len = read_u32(bytes, 6) as usize;
@@ -355,7 +372,11 @@ impl<'a> BlobView<'a> {
             return Err(BlobError::CrcMismatch { stored, computed });
         }
         let body = &bytes[HEADER_LEN..HEADER_LEN + len];
-        let (p, rest) = postcard::take_from_bytes::<DecodePayload<'a>>(body).map_err(|_| BlobError::Malformed)?;
+        let (p, mut rest) = postcard::take_from_bytes::<DecodePayload<'a>>(body).map_err(|_| BlobError::Malformed)?;
+        let mut input_map = InputMap::Linear;
+        if version >= 2 {
+            (input_map, rest) = postcard::take_from_bytes::<InputMap>(rest).map_err(|_| BlobError::Malformed)?;
+        }
         if !rest.is_empty() {
             return Err(BlobError::Malformed);
         }
@@ -382,10 +403,12 @@ impl<'a> BlobView<'a> {
             return Err(BlobError::NonFinite { field: "training" });
         }
         let view = Self {
+            version,
             kind: p.kind,
             outputs: p.outputs,
             definition: d,
             clip: p.clip,
+            input_map,
             mean: p.mean,
             deviation: p.deviation,
             w_u: p.w_u,
@@ -402,6 +425,7 @@ impl<'a> BlobView<'a> {
         if !(self.clip.is_finite() && self.clip > 0.0) {
             return Err(BlobError::Statistics(StatisticsError::Clip));
         }
+        self.input_map.validate().map_err(BlobError::Statistics)?;
         if let Some(channel) = f32s(self.deviation).position(|s| s.is_nan() || s <= 0.0) {
             return Err(BlobError::Statistics(StatisticsError::Deviation { channel }));
         }
@@ -431,6 +455,16 @@ impl<'a> BlobView<'a> {
     /// The normalisation clip bound.
     pub fn clip(&self) -> f32 {
         self.clip
+    }
+
+    /// The blob's format version (the encoder writes 1 without an input map, 2 with one).
+    pub fn version(&self) -> u16 {
+        self.version
+    }
+
+    /// The map of each raw input before the normalisation ([`InputMap::Linear`] in version 1).
+    pub fn input_map(&self) -> InputMap {
+        self.input_map
     }
 
     /// Normalisation means.
@@ -492,7 +526,7 @@ impl<'a> BlobView<'a> {
         let (mut mean, mut dev) = ([0.0; I], [0.0; I]);
         fill(&mut mean, self.mean, "mean")?;
         fill(&mut dev, self.deviation, "deviation")?;
-        ZScore::new(mean, dev, self.clip).map_err(BlobError::Statistics)
+        ZScore::new(mean, dev, self.clip).and_then(|z| z.with_map(self.input_map)).map_err(BlobError::Statistics)
     }
 
     /// The readout as a typed value.
@@ -549,6 +583,10 @@ mod tests {
     use std::vec::Vec; // test-only
 
     pub(crate) fn sample_blob() -> Vec<u8> {
+        sample_blob_with(InputMap::Linear)
+    }
+
+    fn sample_blob_with(input_map: InputMap) -> Vec<u8> {
         let def = ReservoirDef { neurons: 6, inputs: 3, scale: 0.7, ..ReservoirDef::paper_oa(11) };
         let w_x: Vec<f32> = (0..12).map(|k| k as f32 * 0.01 - 0.05).collect();
         let parts = ModuleParts {
@@ -558,6 +596,7 @@ mod tests {
             mean: &[1.0, 2.0, 3.0],
             deviation: &[0.5, 1.0, 2.0],
             clip: 5.0,
+            input_map,
             w_u: &[0.1, 0.2, 0.3, 0.4, 0.5, 0.6],
             w_x: &w_x,
             w_y: &[0.9, 0.0, 0.0, 0.9],
@@ -625,5 +664,59 @@ mod tests {
         let mut long = blob.clone();
         long.push(0);
         assert!(matches!(BlobView::parse(&long), Err(BlobError::TrailingBytes { .. })));
+    }
+
+    #[test]
+    fn an_input_map_needs_version_2_and_reaches_the_normaliser() {
+        let linear = sample_blob();
+        assert_eq!(u16::from_le_bytes([linear[4], linear[5]]), OLDEST_FORMAT_VERSION, "no map: version 1");
+        let map = InputMap::NearBand { centre: 2.0, width: 0.5, mix: 0.25 };
+        let mapped = sample_blob_with(map);
+        assert_eq!(u16::from_le_bytes([mapped[4], mapped[5]]), FORMAT_VERSION);
+        assert_eq!(BlobView::parse(&linear).unwrap().input_map(), InputMap::Linear);
+        assert_eq!(BlobView::parse(&mapped).unwrap().input_map(), map);
+        assert_eq!(BlobView::parse(&mapped).unwrap().version(), FORMAT_VERSION);
+        let esn = Esn::<3, 6, 2, SeededF32<6>>::from_blob(&mapped, ModuleKind::ObstacleAvoidance).unwrap();
+        assert_eq!(esn.normaliser().map(), map);
+        let raw = [1.0, 2.0, 3.0];
+        let by_hand = raw.map(|x| map.apply(x));
+        let plain = ZScore::new([1.0, 2.0, 3.0], [0.5, 1.0, 2.0], 5.0).unwrap();
+        assert_eq!(esn.normaliser().apply(&raw).unwrap(), plain.apply(&by_hand).unwrap());
+    }
+
+    #[test]
+    fn an_unusable_input_map_is_neither_written_nor_read() {
+        let bad = InputMap::NearBand { centre: 0.0, width: 0.0, mix: 0.5 };
+        let def = ReservoirDef { neurons: 6, inputs: 3, ..ReservoirDef::paper_oa(11) };
+        let blob = sample_blob();
+        let view = BlobView::parse(&blob).unwrap();
+        let (mean, deviation): (Vec<f32>, Vec<f32>) = (view.mean().collect(), view.deviation().collect());
+        let (w_u, w_x, w_y, w_b): (Vec<f32>, Vec<f32>, Vec<f32>, Vec<f32>) =
+            (view.w_u().collect(), view.w_x().collect(), view.w_y().collect(), view.w_b().collect());
+        let parts = ModuleParts {
+            kind: ModuleKind::ObstacleAvoidance,
+            outputs: 2,
+            definition: ReservoirDef { scale: 0.7, ..def },
+            mean: &mean,
+            deviation: &deviation,
+            clip: 5.0,
+            input_map: bad,
+            w_u: &w_u,
+            w_x: &w_x,
+            w_y: &w_y,
+            w_b: &w_b,
+            training: TrainingInfo::default(),
+        };
+        let mut buf = vec![0u8; encoded_len_bound(3, 6, 2, 0)];
+        assert_eq!(encode(&parts, &mut buf), Err(BlobError::Statistics(StatisticsError::InputMap)));
+        // The same bytes written by hand: a version 2 blob whose map has a zero width.
+        let good = sample_blob_with(InputMap::NearBand { centre: 0.0, width: 1.0, mix: 0.5 });
+        let body_len = u32::from_le_bytes([good[6], good[7], good[8], good[9]]) as usize;
+        let mut forged = good[..HEADER_LEN + body_len].to_vec();
+        let width_at = HEADER_LEN + body_len - 8; // centre, width, mix: three f32 at the end
+        forged[width_at..width_at + 4].copy_from_slice(&0.0f32.to_le_bytes());
+        let crc = CRC.checksum(&forged);
+        forged.extend_from_slice(&crc.to_le_bytes());
+        assert_eq!(BlobView::parse(&forged).err(), Some(BlobError::Statistics(StatisticsError::InputMap)));
     }
 }

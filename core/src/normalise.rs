@@ -5,8 +5,14 @@
 //! when the statistics are computed: the host floors σ (see [`ZScore::from_moments`]), so no
 //! division by zero and no huge z-values; `clip` bounds what an unseen value can do.
 //! Non-finite inputs are **rejected** ([`InputError::NonFinite`]) and the state is left untouched.
+//! An [`InputMap`] may reshape each raw value before eq. (5) (the paper's modules use
+//! [`InputMap::Linear`], no map).
 
 use core::fmt;
+
+use serde::{Deserialize, Serialize};
+
+use crate::teacher::WallFollowerParams;
 
 /// The paper's maximum wheel speed, in e-puck steps/s (≈ 3.9 cm/s).
 pub const MAX_WHEEL_SPEED: f32 = 300.0;
@@ -72,6 +78,8 @@ pub enum StatisticsError {
     },
     /// The clip bound is not finite and positive.
     Clip,
+    /// The input map's parameters are not finite, its width not positive or its mix not in 0..=1.
+    InputMap,
 }
 
 impl fmt::Display for StatisticsError {
@@ -82,6 +90,9 @@ impl fmt::Display for StatisticsError {
                 write!(f, "normalisation deviation of channel {channel} is not finite and positive")
             }
             Self::Clip => f.write_str("normalisation clip bound is not finite and positive"),
+            Self::InputMap => f.write_str(
+                "input map is not usable: its centre and width must be finite, the width positive and the mix in 0..=1",
+            ),
         }
     }
 }
@@ -90,6 +101,72 @@ impl core::error::Error for StatisticsError {}
 
 /// Default bound on |z|: beyond 5 σ an input carries no more information the reservoir can use.
 pub const DEFAULT_CLIP: f32 = 5.0;
+
+/// The raw scale's full reading, the paper's distance sensors' 255: an [`InputMap::NearBand`]
+/// step rises from 0 to this.
+pub const RAW_FULL_SCALE: f32 = 255.0;
+
+/// A fixed map of every raw value of a module's inputs, applied before eq. (5), in training and in
+/// closed loop alike.
+///
+/// The paper's distance sensors are linear in distance (255 at 4 cm, 0 at 80 cm), so everything
+/// a wall follower decides on, from touching to ≈ 20 cm, lies in a band of ≈ 40 raw units that
+/// eq. (5) and the input weights of 0.1 squeeze further. [`InputMap::NearBand`] blends the raw
+/// value with a logistic step at the teacher's own decision point, which spreads that band out
+/// (`docs/oa-teacher.md` measures it).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub enum InputMap {
+    /// The raw value itself: eq. (5) alone, as in the paper.
+    #[default]
+    Linear,
+    /// `mix · 255 · σ((raw − centre) / width) + (1 − mix) · raw`, with σ the logistic function.
+    NearBand {
+        /// Raw value where the step is half way.
+        centre: f32,
+        /// Raw units per e-fold of the step.
+        width: f32,
+        /// Share of the step in the blend, 0..=1 (0: the raw value).
+        mix: f32,
+    },
+}
+
+impl InputMap {
+    /// A step at the default [`WallFollower`](crate::teacher::WallFollower)'s follow gate (raw 205,
+    /// ≈ 19 cm, e-fold 8), blended half and half with the raw value.
+    pub const WALL_FOLLOWER_GATE: Self = Self::follow_gate_of(&WallFollowerParams::DEFAULT);
+
+    /// A step at a wall follower's follow gate (its centre and e-fold), blended half and half with
+    /// the raw value: the module sees the band where its teacher starts to follow a wall spread out.
+    pub const fn follow_gate_of(teacher: &WallFollowerParams) -> Self {
+        Self::NearBand { centre: teacher.follow_gate, width: teacher.follow_gate_width, mix: 0.5 }
+    }
+
+    /// Checks the parameters.
+    pub fn validate(&self) -> Result<(), StatisticsError> {
+        match *self {
+            Self::Linear => Ok(()),
+            Self::NearBand { centre, width, mix } => {
+                if centre.is_finite() && width.is_finite() && width > 0.0 && (0.0..=1.0).contains(&mix) {
+                    Ok(())
+                } else {
+                    Err(StatisticsError::InputMap)
+                }
+            }
+        }
+    }
+
+    /// The mapped value (finite for a finite `raw` and validated parameters).
+    #[inline]
+    pub fn apply(&self, raw: f32) -> f32 {
+        match *self {
+            Self::Linear => raw,
+            Self::NearBand { centre, width, mix } => {
+                let step = RAW_FULL_SCALE / (1.0 + libm::expf(-(raw - centre) / width));
+                mix * step + (1.0 - mix) * raw
+            }
+        }
+    }
+}
 
 /// Checks raw input values before they reach a network.
 pub fn check_finite(values: &[f32]) -> Result<(), InputError> {
@@ -105,18 +182,25 @@ pub struct ZScore<const C: usize> {
     mean: [f32; C],
     deviation: [f32; C],
     clip: f32,
+    map: InputMap,
 }
 
 impl<const C: usize> ZScore<C> {
-    /// Statistics as given; each σ must be finite and positive.
+    /// Statistics as given, with no input map; each σ must be finite and positive.
     pub fn new(mean: [f32; C], deviation: [f32; C], clip: f32) -> Result<Self, StatisticsError> {
         validate(&mean, &deviation, clip)?;
-        Ok(Self { mean, deviation, clip })
+        Ok(Self { mean, deviation, clip, map: InputMap::Linear })
+    }
+
+    /// The same statistics of values mapped by `map` first.
+    pub fn with_map(self, map: InputMap) -> Result<Self, StatisticsError> {
+        map.validate()?;
+        Ok(Self { map, ..self })
     }
 
     /// The identity (μ = 0, σ = 1): for inputs that are already normalised.
     pub fn identity() -> Self {
-        Self { mean: [0.0; C], deviation: [1.0; C], clip: f32::MAX }
+        Self { mean: [0.0; C], deviation: [1.0; C], clip: f32::MAX, map: InputMap::Linear }
     }
 
     /// Statistics from a sample mean and standard deviation, with σ floored at `deviation_floor`
@@ -146,10 +230,15 @@ impl<const C: usize> ZScore<C> {
         self.clip
     }
 
-    /// Eq. (5) on every channel; rejects a non-finite value.
+    /// The map applied to each raw value before eq. (5).
+    pub fn map(&self) -> InputMap {
+        self.map
+    }
+
+    /// The map, then eq. (5), on every channel; rejects a non-finite value.
     pub fn apply(&self, raw: &[f32; C]) -> Result<[f32; C], InputError> {
         let mut z = [0.0; C];
-        normalise_into(&self.mean, &self.deviation, self.clip, raw, &mut z)?;
+        normalise_into(&self.mean, &self.deviation, self.clip, self.map, raw, &mut z)?;
         Ok(z)
     }
 }
@@ -168,17 +257,19 @@ pub fn validate(mean: &[f32], deviation: &[f32], clip: f32) -> Result<(), Statis
     Ok(())
 }
 
-/// Eq. (5) on slices: `z_c = clamp((raw_c − μ_c) / σ_c, −clip, clip)`; rejects non-finite input.
+/// The map and eq. (5) on slices: `z_c = clamp((map(raw_c) − μ_c) / σ_c, −clip, clip)`; rejects
+/// non-finite input.
 pub fn normalise_into(
     mean: &[f32],
     deviation: &[f32],
     clip: f32,
+    map: InputMap,
     raw: &[f32],
     z: &mut [f32],
 ) -> Result<(), InputError> {
     check_finite(raw)?;
     for (((z, &x), &m), &s) in z.iter_mut().zip(raw).zip(mean).zip(deviation) {
-        *z = limit((x - m) / s, clip);
+        *z = limit((map.apply(x) - m) / s, clip);
     }
     Ok(())
 }
@@ -234,8 +325,40 @@ mod tests {
     fn slice_normalisation_cannot_panic_on_an_unchecked_clip() {
         for (clip, want) in [(-2.0, [2.0, -0.5]), (f32::NAN, [0.0, 0.0])] {
             let mut z = [9.0; 2];
-            normalise_into(&[0.0, 0.0], &[1.0, 1.0], clip, &[5.0, -0.5], &mut z).unwrap();
+            normalise_into(&[0.0, 0.0], &[1.0, 1.0], clip, InputMap::Linear, &[5.0, -0.5], &mut z).unwrap();
             assert_eq!(z, want, "clip {clip}");
         }
+    }
+
+    #[test]
+    fn near_band_map_by_hand() {
+        let map = InputMap::NearBand { centre: 200.0, width: 10.0, mix: 0.5 };
+        assert_eq!(map.apply(200.0), 0.5 * 127.5 + 100.0, "half way at the centre");
+        assert!((map.apply(255.0) - (0.5 * 255.0 / (1.0 + libm::expf(-5.5)) + 127.5)).abs() < 1e-4);
+        assert!(map.apply(0.0) < 1e-6, "nothing in range stays 0");
+        let (lo, hi) = (map.apply(190.0), map.apply(210.0));
+        assert!(hi - lo > 2.0 * 20.0 * 0.5, "the band around the centre is spread out: {lo} → {hi}");
+        assert_eq!(InputMap::Linear.apply(123.0), 123.0);
+        let z = ZScore::new([0.0], [1.0], 1e9).unwrap().with_map(map).unwrap();
+        assert_eq!(z.apply(&[200.0]).unwrap(), [map.apply(200.0)]);
+        assert_eq!(z.apply(&[f32::NAN]), Err(InputError::NonFinite { channel: 0 }));
+    }
+
+    #[test]
+    fn unusable_maps_are_refused() {
+        let z = ZScore::new([0.0], [1.0], 1.0).unwrap();
+        for (centre, width, mix) in [
+            (f32::NAN, 1.0, 0.5),
+            (0.0, 0.0, 0.5),
+            (0.0, -1.0, 0.5),
+            (0.0, f32::INFINITY, 0.5),
+            (0.0, 1.0, 1.5),
+            (0.0, 1.0, -0.1),
+            (0.0, 1.0, f32::NAN),
+        ] {
+            let map = InputMap::NearBand { centre, width, mix };
+            assert_eq!(z.with_map(map), Err(StatisticsError::InputMap), "{map:?}");
+        }
+        assert!(z.with_map(InputMap::WALL_FOLLOWER_GATE).is_ok());
     }
 }

@@ -3,8 +3,8 @@
 //! decoder (the CI-sized sibling of the `blob_decode` fuzz target).
 
 use modrc_core::blob::{
-    encode, encoded_len_bound, BlobError, BlobView, ModuleParts, TrainingInfo, FORMAT_VERSION, HEADER_LEN, MAGIC,
-    TRAILER_LEN,
+    encode, encoded_len_bound, BlobError, BlobView, ModuleParts, TrainingInfo, HEADER_LEN, MAGIC,
+    OLDEST_FORMAT_VERSION, TRAILER_LEN,
 };
 use modrc_core::recurrent::{SeededF32, SeededQ15};
 use modrc_core::{Esn, ModuleKind, ReservoirDef, WeightScheme};
@@ -39,6 +39,7 @@ impl Module {
             mean: &self.mean,
             deviation: &self.deviation,
             clip: self.clip,
+            input_map: modrc_core::normalise::InputMap::Linear,
             w_u: &self.w_u,
             w_x: &self.w_x,
             w_y: &self.w_y,
@@ -151,7 +152,7 @@ fn slice_bits(values: &[f32]) -> Vec<u32> {
 fn seal(payload: &[u8]) -> Vec<u8> {
     let mut blob = Vec::with_capacity(payload.len() + HEADER_LEN + TRAILER_LEN);
     blob.extend_from_slice(&MAGIC);
-    blob.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
+    blob.extend_from_slice(&OLDEST_FORMAT_VERSION.to_le_bytes());
     blob.extend_from_slice(&(payload.len() as u32).to_le_bytes());
     blob.extend_from_slice(payload);
     let crc = crc::Crc::<u32>::new(&crc::CRC_32_ISO_HDLC).checksum(&blob);

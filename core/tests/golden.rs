@@ -6,7 +6,7 @@
 //! checks the first outputs of the decoded module bit for bit against committed values (so any
 //! change of the generator, the kernels or `tanh` shows up here too).
 //!
-//! To regenerate after an intended format or arithmetic change (bump [`FORMAT_VERSION`] for a
+//! To regenerate after an intended format or arithmetic change (bump `FORMAT_VERSION` for a
 //! format change!):
 //!
 //! ```text
@@ -15,7 +15,8 @@
 //!
 //! which rewrites the file and prints the new `EXPECTED_OUTPUT_BITS` to paste below.
 
-use modrc_core::blob::{encode, encoded_len_bound, BlobView, ModuleParts, TrainingInfo, FORMAT_VERSION};
+use modrc_core::blob::{encode, encoded_len_bound, BlobView, ModuleParts, TrainingInfo, OLDEST_FORMAT_VERSION};
+use modrc_core::normalise::InputMap;
 use modrc_core::recurrent::{DenseF32, SeededF32};
 use modrc_core::{Esn, ModuleKind, ReservoirDef};
 
@@ -80,6 +81,7 @@ fn encode_golden() -> Vec<u8> {
         mean: &g.mean,
         deviation: &g.deviation,
         clip: 5.0,
+        input_map: InputMap::Linear,
         w_u: &g.w_u,
         w_x: &g.w_x,
         w_y: &g.w_y,
@@ -114,7 +116,7 @@ fn golden_blob_bytes_are_reproduced_exactly() {
     let fresh = encode_golden();
     assert_eq!(fresh.len(), GOLDEN.len(), "encoded length changed");
     assert!(fresh == GOLDEN, "encoding changed; see the module docs to regenerate (and bump FORMAT_VERSION)");
-    assert_eq!(u16::from_le_bytes([GOLDEN[4], GOLDEN[5]]), FORMAT_VERSION);
+    assert_eq!(u16::from_le_bytes([GOLDEN[4], GOLDEN[5]]), OLDEST_FORMAT_VERSION, "no input map: version 1");
 }
 
 #[test]

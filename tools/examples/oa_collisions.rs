@@ -16,15 +16,20 @@
 //! `oa-test`: a built-in name, `room-<seed>` or an arena TOML file (`modrc arena oa-test -o
 //! room.toml` writes one to edit); the teachers' tip runs need a box named `board-west` there.
 //!
+//! With `--follow-gate` anywhere among the arguments the modules map their raw readings by
+//! [`InputMap::WALL_FOLLOWER_GATE`] before the normalisation (`modrc train oa --input-map
+//! follow-gate`), and `--from N` starts the pipeline seeds at `N` instead of 1.
+//!
 //! ```text
-//! cargo run --release -p modrc-tools --example oa_collisions [-- SEEDS [single-ray|cone|lobe|front-strip [ARENA]]]
+//! cargo run --release -p modrc-tools --example oa_collisions [-- [--follow-gate] [--from N] SEEDS [single-ray|cone|lobe|front-strip [ARENA]]]
 //! ```
-//! (default: pipeline seeds 1–6 with single rays; about 30 s on two cores).
+//! (default: pipeline seeds 1–6 with single rays; about 10 s on two cores).
 
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
 
 use clap::ValueEnum;
+use modrc_core::normalise::InputMap;
 use modrc_sim::geometry::Vec2;
 use modrc_sim::world::Shape;
 use modrc_sim::Pose;
@@ -32,7 +37,7 @@ use modrc_tools::experiments::closed_loop::{teacher_oa, Perturbation, Stop};
 use modrc_tools::experiments::evaluate::{run_seeded_with, Conditions};
 use modrc_tools::experiments::metrics::{collisions_by_solid, RunMetrics};
 use modrc_tools::experiments::pipeline::{
-    module_agent, record_exploring_oa, train_exploring_oa, Sizes, EXPLORING_OA_TEACHER,
+    module_agent, record_exploring_oa, train_exploring_oa_with, ExploringOa, Sizes, EXPLORING_OA_TEACHER,
 };
 use modrc_tools::experiments::reproduce::FIG5A_STARTS;
 use modrc_tools::progress::Progress;
@@ -44,10 +49,32 @@ const RUNS: u64 = 16;
 const STEPS: usize = 4000;
 
 fn main() {
-    let args: Vec<String> = std::env::args().skip(1).collect();
+    let mut args: Vec<String> = std::env::args().skip(1).collect();
+    let input_map = match args.iter().position(|a| a == "--follow-gate") {
+        Some(at) => {
+            args.remove(at);
+            InputMap::WALL_FOLLOWER_GATE
+        }
+        None => InputMap::Linear,
+    };
+    let first_seed: u64 = match args.iter().position(|a| a == "--from") {
+        Some(at) if at + 1 < args.len() => {
+            let value = args.remove(at + 1);
+            args.remove(at);
+            value.parse().unwrap_or_else(|_| {
+                eprintln!("oa_collisions: --from {value} is not a seed");
+                std::process::exit(2);
+            })
+        }
+        Some(_) => {
+            eprintln!("oa_collisions: --from needs a seed");
+            std::process::exit(2);
+        }
+        None => 1,
+    };
     let usage = || -> ! {
         eprintln!(
-            "usage: oa_collisions [SEEDS [single-ray|cone|lobe|front-strip [ARENA]]] (SEEDS a positive integer; default 6 single-ray oa-test)"
+            "usage: oa_collisions [--follow-gate] [--from N] [SEEDS [single-ray|cone|lobe|front-strip [ARENA]]] (SEEDS a positive integer; default 6 single-ray oa-test)"
         );
         std::process::exit(2);
     };
@@ -67,12 +94,15 @@ fn main() {
         std::process::exit(2);
     });
     let sim = sensors.sim();
-    let per_seed: Vec<(BTreeMap<String, usize>, usize)> = (1..=seeds)
+    let recipe = ExploringOa { teacher: EXPLORING_OA_TEACHER, input_map };
+    let pipeline_seeds = first_seed..first_seed.saturating_add(seeds);
+    let per_seed: Vec<(BTreeMap<String, usize>, usize)> = pipeline_seeds
+        .clone()
         .into_par_iter()
         .map(|seed| {
             let p = Progress::hidden();
             let data = record_exploring_oa(EXPLORING_OA_TEACHER, &Sizes::PAPER, &sim, seed, &p).expect("recorded");
-            let oa = train_exploring_oa(EXPLORING_OA_TEACHER, &data, &Sizes::PAPER, &sim, Scheme::NormalF32, seed, &p)
+            let oa = train_exploring_oa_with(recipe, &data, &Sizes::PAPER, &sim, Scheme::NormalF32, seed, &p)
                 .expect("trained");
             let agent = module_agent(&oa.esn).expect("an OA module");
             let runs: Vec<_> = (0..RUNS)
@@ -87,12 +117,13 @@ fn main() {
         })
         .collect();
     println!(
-        "Exploring OA module (300 neurons), {RUNS} runs of {STEPS} steps in {arena_name} per pipeline seed, {} sensors:\n",
+        "Exploring OA module (300 neurons{}), {RUNS} runs of {STEPS} steps in {arena_name} per pipeline seed, {} sensors:\n",
+        if input_map == InputMap::Linear { "" } else { ", inputs mapped at the follow gate" },
         sensors.to_possible_value().expect("no skipped values").get_name()
     );
     println!("| pipeline seed | collisions | by obstacle | runs with a stall |");
     println!("|---|---|---|---|");
-    for (seed, (by, stalled)) in (1..).zip(&per_seed) {
+    for (seed, (by, stalled)) in pipeline_seeds.zip(&per_seed) {
         let list: Vec<String> = by.iter().map(|(k, v)| format!("{k} {v}")).collect();
         println!("| {seed} | {} | {} | {stalled} |", by.values().sum::<usize>(), list.join(", "));
     }

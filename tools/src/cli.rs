@@ -6,7 +6,7 @@
 use std::path::{Path, PathBuf};
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
-use modrc_core::normalise::MAX_WHEEL_SPEED;
+use modrc_core::normalise::{InputMap, MAX_WHEEL_SPEED};
 use modrc_core::teacher::RedSwitchParams;
 use modrc_core::ModuleKind;
 
@@ -196,6 +196,30 @@ pub struct FitArgs {
     /// Standard deviation of Gaussian noise on the normalised inputs (z units).
     #[arg(long, default_value_t = 0.0)]
     pub input_noise: f32,
+    /// A map of each raw distance reading before the normalisation (OA modules only).
+    #[arg(long, value_enum, default_value_t = InputMapArg::Linear)]
+    pub input_map: InputMapArg,
+}
+
+/// `--input-map`: how an OA module's raw distance readings are mapped before eq. (5).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum InputMapArg {
+    /// None: the raw readings, as in the paper.
+    #[default]
+    Linear,
+    /// The readings blended half and half with a logistic step at the wall follower's follow gate
+    /// (raw 205, ≈ 19 cm; `InputMap::WALL_FOLLOWER_GATE`).
+    FollowGate,
+}
+
+impl InputMapArg {
+    /// The core's map.
+    pub fn map(self) -> InputMap {
+        match self {
+            Self::Linear => InputMap::Linear,
+            Self::FollowGate => InputMap::WALL_FOLLOWER_GATE,
+        }
+    }
 }
 
 impl FitArgs {
@@ -208,6 +232,7 @@ impl FitArgs {
             feedback_noise: self.feedback_noise,
             input_noise: self.input_noise,
             noise_seed: seed,
+            input_map: self.input_map.map(),
             ..TrainOptions::default()
         }
     }

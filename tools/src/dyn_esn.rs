@@ -14,7 +14,7 @@ use modrc_core::blob::{self, BlobError, BlobView, ModuleParts, TrainingInfo};
 use modrc_core::controller::{ControlError, Controller, Observation, WheelSpeeds, CAMERA_BLOCKS, DISTANCE_SENSORS};
 use modrc_core::hierarchy::{scm_input, HierarchyOutputs, SCM_INPUTS};
 use modrc_core::kernel;
-use modrc_core::normalise::{self, check_finite, unit_to_speed, InputError};
+use modrc_core::normalise::{self, check_finite, unit_to_speed, InputError, InputMap};
 use modrc_core::rng::RowLcg;
 use modrc_core::{ModuleKind, ReservoirDef, WeightScheme};
 use rayon::prelude::*;
@@ -209,6 +209,8 @@ pub struct DynZScore {
     pub deviation: Vec<f32>,
     /// Bound on `|z|`.
     pub clip: f32,
+    /// The map of each raw value before eq. (5).
+    pub map: InputMap,
 }
 
 impl DynZScore {
@@ -222,12 +224,18 @@ impl DynZScore {
             )));
         }
         normalise::validate(&mean, &deviation, clip).map_err(|e| ToolError::Options(format!("normalisation: {e}")))?;
-        Ok(Self { mean, deviation, clip })
+        Ok(Self { mean, deviation, clip, map: InputMap::Linear })
     }
 
-    /// Eq. (5) into `z`; rejects non-finite input.
+    /// The same statistics of values mapped by `map` first.
+    pub fn with_map(self, map: InputMap) -> Result<Self, ToolError> {
+        map.validate().map_err(|e| ToolError::Options(format!("normalisation: {e}")))?;
+        Ok(Self { map, ..self })
+    }
+
+    /// The map, then eq. (5), into `z`; rejects non-finite input.
     pub fn apply(&self, raw: &[f32], z: &mut [f32]) -> Result<(), InputError> {
-        normalise::normalise_into(&self.mean, &self.deviation, self.clip, raw, z)
+        normalise::normalise_into(&self.mean, &self.deviation, self.clip, self.map, raw, z)
     }
 }
 
@@ -356,8 +364,12 @@ impl DynEsn {
             nrmse_free_run: t.nrmse_free_run,
             options: t.options.to_owned(),
         };
-        let normaliser =
-            DynZScore { mean: view.mean().collect(), deviation: view.deviation().collect(), clip: view.clip() };
+        let normaliser = DynZScore {
+            mean: view.mean().collect(),
+            deviation: view.deviation().collect(),
+            clip: view.clip(),
+            map: view.input_map(),
+        };
         let readout = DynReadout {
             w_u: view.w_u().collect(),
             w_x: view.w_x().collect(),
@@ -387,6 +399,7 @@ impl DynEsn {
             mean: &self.normaliser.mean,
             deviation: &self.normaliser.deviation,
             clip: self.normaliser.clip,
+            input_map: self.normaliser.map,
             w_u: &self.readout.w_u,
             w_x: &self.readout.w_x,
             w_y: &self.readout.w_y,
@@ -657,6 +670,35 @@ pub(crate) mod tests {
         assert_eq!(state_bits(core_f.reservoir().state()), state_bits(dyn_f.reservoir().state()));
         assert_eq!(state_bits(core_q.reservoir().state()), state_bits(dyn_q.reservoir().state()));
         assert!(dyn_f.reservoir().state().iter().any(|&x| x.abs() > 0.01));
+    }
+
+    #[test]
+    fn a_module_with_an_input_map_keeps_it_in_its_blob_and_the_core_bits() {
+        let def = ReservoirDef { neurons: 20, inputs: 8, scale: 0.21, ..ReservoirDef::paper_oa(3) };
+        let plain = DynEsn::from_blob(&small_blob(ModuleKind::ObstacleAvoidance, def, 1)).unwrap();
+        let map = InputMap::WALL_FOLLOWER_GATE;
+        let normaliser = plain.normaliser().clone().with_map(map).unwrap();
+        let mapped = DynEsn::from_parts(
+            ModuleKind::ObstacleAvoidance,
+            normaliser,
+            DynReservoir::new(&def).unwrap(),
+            plain.readout().clone(),
+            TrainingRecord::default(),
+        )
+        .unwrap();
+        let blob = mapped.to_blob();
+        assert_eq!(BlobView::parse(&blob).unwrap().input_map(), map);
+        let mut core = Esn::<8, 20, 2, SeededF32<20>>::from_blob(&blob, ModuleKind::ObstacleAvoidance).unwrap();
+        let (mut host, mut unmapped) = (DynEsn::from_blob(&blob).unwrap(), plain.clone());
+        let mut differs = false;
+        for k in 0..200 {
+            let raw: [f32; 8] = core::array::from_fn(|j| ((k * 37 + j * 11) % 256) as f32);
+            let a = core.step(&raw).unwrap().map(f32::to_bits).to_vec();
+            let b: Vec<u32> = host.step(&raw).unwrap().iter().map(|v| v.to_bits()).collect();
+            assert_eq!(a, b, "step {k}");
+            differs |= unmapped.step(&raw).unwrap().iter().map(|v| v.to_bits()).collect::<Vec<_>>() != b;
+        }
+        assert!(differs, "the map changes what the module sees");
     }
 
     #[test]

@@ -3,6 +3,7 @@
 use std::fmt::Write as _;
 
 use modrc_core::blob::{BlobError, BlobView};
+use modrc_core::normalise::InputMap;
 use modrc_core::WeightScheme;
 
 /// A human-readable description of a blob, after full validation.
@@ -16,7 +17,7 @@ pub fn describe(bytes: &[u8]) -> Result<String, BlobError> {
         WeightScheme::UniformQ15 => "uniform-q15 (Q15 weights, Q15 states, exact integer products)",
     };
     let _ = writeln!(s, "module            {} ({:?})", v.kind(), v.kind());
-    let _ = writeln!(s, "blob              {} bytes, format {}, CRC ok", bytes.len(), modrc_core::blob::FORMAT_VERSION);
+    let _ = writeln!(s, "blob              {} bytes, format {}, CRC ok", bytes.len(), v.version());
     let _ = writeln!(s, "sizes             {} inputs, {} neurons, {} outputs", d.inputs, d.neurons, v.outputs());
     let _ = writeln!(s, "scheme            {scheme}");
     let _ = writeln!(s, "seed              {}", d.seed);
@@ -33,6 +34,13 @@ pub fn describe(bytes: &[u8]) -> Result<String, BlobError> {
         "normalisation     z = clamp((raw − μ) / σ, −{0}, {0}); σ ≥ {floor} × span (255 distances, 1 camera)",
         v.clip()
     );
+    if let InputMap::NearBand { centre, width, mix } = v.input_map() {
+        let _ = writeln!(
+            s,
+            "input map         raw ← {mix}·255·σ((raw − {centre}) / {width}) + {}·raw, before the normalisation",
+            1.0 - mix
+        );
+    }
     let kinds = crate::train::channel_kinds(v.kind());
     let mut counts = [0usize; 3];
     for (c, (m, sd)) in v.mean().zip(v.deviation()).enumerate() {

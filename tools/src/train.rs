@@ -32,7 +32,7 @@ use std::sync::Arc;
 use indicatif::ProgressBar;
 use modrc_core::definition::{DefinitionError, MAX_NEURONS};
 use modrc_core::kernel;
-use modrc_core::normalise::DEFAULT_CLIP;
+use modrc_core::normalise::{InputMap, DEFAULT_CLIP};
 use modrc_core::rng::{mix64, normal_f32};
 use modrc_core::{ModuleKind, ReservoirDef, WeightScheme};
 use nalgebra::{DMatrix, DVector};
@@ -202,6 +202,8 @@ pub struct TrainOptions {
     pub deviation_floor: f32,
     /// Bound on `|z|`.
     pub clip: f32,
+    /// The map of each raw input before eq. (5) ([`InputMap::Linear`]: the paper's, none).
+    pub input_map: InputMap,
 }
 
 impl Default for TrainOptions {
@@ -216,6 +218,7 @@ impl Default for TrainOptions {
             noise_seed: 0,
             deviation_floor: 0.05,
             clip: DEFAULT_CLIP,
+            input_map: InputMap::Linear,
         }
     }
 }
@@ -236,9 +239,13 @@ impl TrainOptions {
             (Some(a), Some(b)) => format!("{a:e}..{b:e}x{}", self.ridges.len()),
             _ => "none".into(),
         };
+        let map = match self.input_map {
+            InputMap::Linear => String::new(),
+            InputMap::NearBand { centre, width, mix } => format!(" input_map=near-band:{centre}:{width}:{mix}"),
+        };
         format!(
             "washout={} validation={} ridge_grid={grid} select=free-run direct_inputs={} feedback_noise={} \
-             input_noise={} noise_seed={} deviation_floor={}*span clip={}",
+             input_noise={} noise_seed={} deviation_floor={}*span clip={}{map}",
             self.washout,
             self.validation_fraction,
             yes_no(self.direct_inputs),
@@ -268,6 +275,7 @@ impl TrainOptions {
         if !(self.clip.is_finite() && self.clip > 0.0) {
             return Err(ToolError::Options("the clip bound must be positive".into()));
         }
+        self.input_map.validate().map_err(|e| ToolError::Options(format!("--input-map: {e}")))?;
         Ok(())
     }
 }
@@ -369,18 +377,21 @@ pub struct Trained {
     pub report: TrainReport,
 }
 
-/// Statistics of eq. (5) over every row of every sequence, σ floored per channel kind.
+/// Statistics of eq. (5) over every row of every sequence, each value mapped by `map` first, σ
+/// floored per channel kind.
 pub fn statistics(
     sequences: &[Sequence],
     kinds: &[ChannelKind],
     deviation_floor: f32,
     clip: f32,
+    map: InputMap,
 ) -> Result<DynZScore, ToolError> {
     let m = kinds.len();
     let (mut sum, mut sum_sq, mut count) = (vec![0.0f64; m], vec![0.0f64; m], 0usize);
     for s in sequences {
         for row in s.inputs.chunks_exact(m) {
             for ((a, b), &v) in sum.iter_mut().zip(sum_sq.iter_mut()).zip(row) {
+                let v = map.apply(v);
                 *a += f64::from(v);
                 *b += f64::from(v) * f64::from(v);
             }
@@ -401,7 +412,7 @@ pub fn statistics(
         mean.push(mu as f32);
         deviation.push((var.sqrt() as f32).max(deviation_floor * kind.span()));
     }
-    DynZScore::new(mean, deviation, clip)
+    DynZScore::new(mean, deviation, clip)?.with_map(map)
 }
 
 /// Deterministic standard normal noise for `(seed, stream, sequence, row, channel)`.
@@ -804,6 +815,11 @@ pub fn fit(
 ) -> Result<Trained, ToolError> {
     options.check()?;
     let kinds = channel_kinds(kind);
+    if options.input_map != InputMap::Linear && kinds.iter().any(|k| *k != ChannelKind::Distance) {
+        return Err(ToolError::Options(format!(
+            "--input-map maps distance readings; module {kind} reads other inputs"
+        )));
+    }
     let m = kinds.len();
     if def.inputs as usize != m {
         return Err(ToolError::Options(format!("module {kind} has {m} inputs, the definition {}", def.inputs)));
@@ -845,7 +861,7 @@ pub fn fit(
     let (def, rho) = spectral::with_scale(def)?;
     spinner.finish_and_clear();
     lap("eigensolver", &mut timings);
-    let normaliser = statistics(sequences, &kinds, options.deviation_floor, options.clip)?;
+    let normaliser = statistics(sequences, &kinds, options.deviation_floor, options.clip, options.input_map)?;
     let weights = Arc::new(RecurrentWeights::materialise(&def));
     let n = def.neurons as usize;
     let noisy = options.input_noise > 0.0;

@@ -225,6 +225,22 @@ fn record_train_inspect_predict_and_scm() {
     assert!(ok(&["inspect", "plain-lobe.blob"], p).contains("sensors=lobe"));
     ok(&["train", "oa", "--data", "oa.csv", "--neurons", "30", "-o", "plain.blob", "-q"], p);
     assert!(!ok(&["inspect", "plain.blob"], p).contains("sensors="), "the paper's sensors are not recorded");
+    let plain = ok(&["inspect", "plain.blob"], p);
+    assert!(plain.contains("format 1,") && !plain.contains("input map"), "{plain}");
+    // An input map is trained in, kept in the blob (format 2) and shown; it is for distances only.
+    ok(
+        &["train", "oa", "--data", "oa.csv", "--neurons", "30", "--input-map", "follow-gate", "-o", "gate.blob", "-q"],
+        p,
+    );
+    let gate = ok(&["inspect", "gate.blob"], p);
+    assert!(
+        gate.contains("format 2,") && gate.contains("input map         raw ← 0.5·255·σ((raw − 205) / 8)"),
+        "{gate}"
+    );
+    assert!(gate.contains("input_map=near-band:205:8:0.5"), "{gate}");
+    ok(&["predict", "--blob", "gate.blob", "--data", "oa.csv", "--out", "gate.csv", "-q"], p);
+    let e = fails(&["train", "gs", "--data", "gs.csv", "--neurons", "30", "--input-map", "follow-gate", "-q"], p);
+    assert!(e.contains("--input-map maps distance readings; module gs reads other inputs"), "{e}");
     // A dataset recorded with other sensors names them, so `train` needs no `--sensors` and
     // refuses other ones, and `predict` refuses a module trained on others.
     ok(&["record", "oa", "--steps", "400", "--sensors", "lobe", "--out", "lobe-oa.csv", "-q"], p);

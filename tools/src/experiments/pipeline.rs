@@ -3,6 +3,7 @@
 //! paper's Fig. 7 protocol or a variant of it). Calls the library behind `modrc record` and
 //! `modrc train`, never the binary.
 
+use modrc_core::normalise::InputMap;
 use modrc_core::teacher::RedSwitchParams;
 use modrc_core::ModuleKind;
 use modrc_sim::SimConfig;
@@ -192,6 +193,38 @@ pub fn train_exploring_oa(
     seed: u64,
     progress: &Progress,
 ) -> Result<TrainedModule, ToolError> {
+    train_exploring_oa_with(
+        ExploringOa { teacher, input_map: InputMap::Linear },
+        data,
+        sizes,
+        sim,
+        scheme,
+        seed,
+        progress,
+    )
+}
+
+/// An exploring OA recipe's choices beside the shipped constants: the teacher, and the map of the
+/// module's raw distance readings before the normalisation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ExploringOa {
+    /// The memoryless teacher (`reproduce`: [`EXPLORING_OA_TEACHER`]).
+    pub teacher: OaTeacher,
+    /// `reproduce`: [`InputMap::Linear`]; `docs/oa-teacher.md` measures
+    /// [`InputMap::WALL_FOLLOWER_GATE`].
+    pub input_map: InputMap,
+}
+
+/// [`train_exploring_oa`] with the choices of `recipe`.
+pub fn train_exploring_oa_with(
+    recipe: ExploringOa,
+    data: &Dataset,
+    sizes: &Sizes,
+    sim: &SimConfig,
+    scheme: Scheme,
+    seed: u64,
+    progress: &Progress,
+) -> Result<TrainedModule, ToolError> {
     let over = ReservoirOverrides {
         neurons: Some(sizes.oa_neurons),
         bias: Some(EXPLORING_OA_BIAS),
@@ -200,12 +233,17 @@ pub fn train_exploring_oa(
         seed,
         ..ReservoirOverrides::default()
     };
-    let fit = TrainOptions { noise_seed: seed, feedback_noise: EXPLORING_OA_FEEDBACK_NOISE, ..TrainOptions::default() };
+    let fit = TrainOptions {
+        noise_seed: seed,
+        feedback_noise: EXPLORING_OA_FEEDBACK_NOISE,
+        input_map: recipe.input_map,
+        ..TrainOptions::default()
+    };
     let dagger = DaggerOptions {
         iterations: EXPLORING_OA_DAGGER_ROUNDS,
         steps: sizes.oa_rows,
         arena: "oa-train".into(),
-        teacher,
+        teacher: recipe.teacher,
         switch: modrc_core::teacher::RedSwitchParams::DEFAULT,
         teacher_share: TEACHER_SHARE,
         sim: *sim,
