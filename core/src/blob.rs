@@ -587,6 +587,10 @@ mod tests {
     }
 
     fn sample_blob_with(input_map: InputMap) -> Vec<u8> {
+        encode_sample(input_map).unwrap()
+    }
+
+    fn encode_sample(input_map: InputMap) -> Result<Vec<u8>, BlobError> {
         let def = ReservoirDef { neurons: 6, inputs: 3, scale: 0.7, ..ReservoirDef::paper_oa(11) };
         let w_x: Vec<f32> = (0..12).map(|k| k as f32 * 0.01 - 0.05).collect();
         let parts = ModuleParts {
@@ -604,9 +608,9 @@ mod tests {
             training: TrainingInfo { samples: 100, washout: 10, ridge: 1e-4, options: "fill=0", ..Default::default() },
         };
         let mut buf = vec![0u8; encoded_len_bound(3, 6, 2, 6)];
-        let len = encode(&parts, &mut buf).unwrap();
+        let len = encode(&parts, &mut buf)?;
         buf.truncate(len);
-        buf
+        Ok(buf)
     }
 
     #[test]
@@ -687,28 +691,7 @@ mod tests {
     #[test]
     fn an_unusable_input_map_is_neither_written_nor_read() {
         let bad = InputMap::NearBand { centre: 0.0, width: 0.0, mix: 0.5 };
-        let def = ReservoirDef { neurons: 6, inputs: 3, ..ReservoirDef::paper_oa(11) };
-        let blob = sample_blob();
-        let view = BlobView::parse(&blob).unwrap();
-        let (mean, deviation): (Vec<f32>, Vec<f32>) = (view.mean().collect(), view.deviation().collect());
-        let (w_u, w_x, w_y, w_b): (Vec<f32>, Vec<f32>, Vec<f32>, Vec<f32>) =
-            (view.w_u().collect(), view.w_x().collect(), view.w_y().collect(), view.w_b().collect());
-        let parts = ModuleParts {
-            kind: ModuleKind::ObstacleAvoidance,
-            outputs: 2,
-            definition: ReservoirDef { scale: 0.7, ..def },
-            mean: &mean,
-            deviation: &deviation,
-            clip: 5.0,
-            input_map: bad,
-            w_u: &w_u,
-            w_x: &w_x,
-            w_y: &w_y,
-            w_b: &w_b,
-            training: TrainingInfo::default(),
-        };
-        let mut buf = vec![0u8; encoded_len_bound(3, 6, 2, 0)];
-        assert_eq!(encode(&parts, &mut buf), Err(BlobError::Statistics(StatisticsError::InputMap)));
+        assert_eq!(encode_sample(bad), Err(BlobError::Statistics(StatisticsError::InputMap)));
         // The same bytes written by hand: a version 2 blob whose map has a zero width.
         let good = sample_blob_with(InputMap::NearBand { centre: 0.0, width: 1.0, mix: 0.5 });
         let body_len = u32::from_le_bytes([good[6], good[7], good[8], good[9]]) as usize;
