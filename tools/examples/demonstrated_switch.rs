@@ -38,7 +38,7 @@ use modrc_tools::experiments::closed_loop::{teacher_switch, vector_teachers, Age
 use modrc_tools::experiments::evaluate::{sweep, sweep_map, Conditions, ReachSummary};
 use modrc_tools::experiments::pipeline::{
     hierarchy_agent, record_demonstrations, record_exploring_oa, train_exploring_oa, train_first_layer,
-    train_scm_variant, ScmVariant, Sizes,
+    train_scm_variant, ExploringOa, ScmVariant, Sizes,
 };
 use modrc_tools::experiments::red_period::{red_period, PhaseMetrics};
 use modrc_tools::experiments::reproduce::PERTURBATION;
@@ -167,7 +167,8 @@ fn main() {
     let exploring = |teacher| {
         let data = record_exploring_oa(teacher, &sizes, &SimConfig::default(), seed, &quiet)
             .expect("recordable demonstration");
-        train_exploring_oa(teacher, &data, &sizes, &SimConfig::default(), Scheme::NormalF32, seed, &quiet)
+        let recipe = ExploringOa { teacher, ..ExploringOa::SHIPPED };
+        train_exploring_oa(recipe, &data, &sizes, &SimConfig::default(), Scheme::NormalF32, seed, &quiet)
             .expect("trainable")
             .esn
     };

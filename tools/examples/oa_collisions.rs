@@ -37,7 +37,7 @@ use modrc_tools::experiments::closed_loop::{teacher_oa, Perturbation, Stop};
 use modrc_tools::experiments::evaluate::{run_seeded_with, Conditions};
 use modrc_tools::experiments::metrics::{collisions_by_solid, RunMetrics};
 use modrc_tools::experiments::pipeline::{
-    module_agent, record_exploring_oa, train_exploring_oa_with, ExploringOa, Sizes, EXPLORING_OA_TEACHER,
+    module_agent, record_exploring_oa, train_exploring_oa, ExploringOa, Sizes, EXPLORING_OA_TEACHER,
 };
 use modrc_tools::experiments::reproduce::FIG5A_STARTS;
 use modrc_tools::progress::Progress;
@@ -94,7 +94,7 @@ fn main() {
         std::process::exit(2);
     });
     let sim = sensors.sim();
-    let recipe = ExploringOa { teacher: EXPLORING_OA_TEACHER, input_map };
+    let recipe = ExploringOa { input_map, ..ExploringOa::SHIPPED };
     let pipeline_seeds = first_seed..first_seed.saturating_add(seeds);
     let per_seed: Vec<(BTreeMap<String, usize>, usize)> = pipeline_seeds
         .clone()
@@ -102,8 +102,8 @@ fn main() {
         .map(|seed| {
             let p = Progress::hidden();
             let data = record_exploring_oa(EXPLORING_OA_TEACHER, &Sizes::PAPER, &sim, seed, &p).expect("recorded");
-            let oa = train_exploring_oa_with(recipe, &data, &Sizes::PAPER, &sim, Scheme::NormalF32, seed, &p)
-                .expect("trained");
+            let oa =
+                train_exploring_oa(recipe, &data, &Sizes::PAPER, &sim, Scheme::NormalF32, seed, &p).expect("trained");
             let agent = module_agent(&oa.esn).expect("an OA module");
             let runs: Vec<_> = (0..RUNS)
                 .map(|start| {

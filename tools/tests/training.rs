@@ -2,12 +2,12 @@
 //! bits on any number of threads and on every platform, `predict` reproduces the training fit, and
 //! the S&CM's degenerate fit is detected.
 
+use modrc_core::normalise::InputMap;
 use modrc_core::teacher::RedSwitchParams;
 use modrc_core::ModuleKind;
 use modrc_sim::SimConfig;
 use modrc_tools::experiments::pipeline::{
-    record_demonstrations, train_exploring_oa, train_first_layer, train_scm_variant, ScmVariant, Sizes,
-    EXPLORING_OA_TEACHER,
+    record_demonstrations, train_exploring_oa, train_first_layer, train_scm_variant, ExploringOa, ScmVariant, Sizes,
 };
 use modrc_tools::predict::{predict, Feedback};
 use modrc_tools::progress::Progress;
@@ -97,28 +97,27 @@ fn training_gives_the_same_bits_on_every_platform() {
     let (sizes, seed, p) = (Sizes::QUICK, 1, Progress::hidden());
     let demos = record_demonstrations(&sizes, &SimConfig::default(), RedSwitchParams::DEFAULT, seed, &p).unwrap();
     let (paper_oa, gs) = train_first_layer(&demos, &sizes, Scheme::NormalF32, seed, &p).unwrap();
-    let exploring_oa = train_exploring_oa(
-        EXPLORING_OA_TEACHER,
-        &demos.exploring.oa,
-        &sizes,
-        &SimConfig::default(),
-        Scheme::NormalF32,
-        seed,
-        &p,
-    )
-    .unwrap();
+    let exploring = |recipe| {
+        train_exploring_oa(recipe, &demos.exploring.oa, &sizes, &SimConfig::default(), Scheme::NormalF32, seed, &p)
+            .unwrap()
+    };
+    let exploring_oa = exploring(ExploringOa::SHIPPED);
+    // The input map's logistic (libm's expf) must give the same bits on every platform too.
+    let gated_oa = exploring(ExploringOa { input_map: InputMap::WALL_FOLLOWER_GATE, ..ExploringOa::SHIPPED });
     let scm =
         train_scm_variant(&demos, &paper_oa.esn, &gs.esn, &ScmVariant::paper(sizes.scm_neurons), seed, &p).unwrap();
     let got = [
         ("paper OA", blob_digest(&paper_oa.esn.to_blob())),
         ("GS", blob_digest(&gs.esn.to_blob())),
         ("exploring OA", blob_digest(&exploring_oa.esn.to_blob())),
+        ("exploring OA, follow-gate map", blob_digest(&gated_oa.esn.to_blob())),
         ("paper S&CM", blob_digest(&scm.esn.to_blob())),
     ];
     let pinned = [
         ("paper OA", 0x59B4_A520_F7CB_1C06),
         ("GS", 0x3470_2E54_B4BD_E82D),
         ("exploring OA", 0x91DD_5A60_CC11_58CD),
+        ("exploring OA, follow-gate map", 0x45E7_F04B_B57B_4118),
         ("paper S&CM", 0x2497_18D6_9437_9753),
     ];
     assert_eq!(got, pinned, "a pipeline seed trained other bits: {got:x?}");

@@ -178,45 +178,30 @@ pub fn exploring_recipe_seeds(seed: u64, count: usize) -> Vec<u64> {
 /// Start of [`exploring_recipe_seeds`].
 pub const EXPLORING_RECIPE_SEEDS_FROM: u64 = 1_000_000;
 
-/// The exploring OA recipe of `docs/oa-teacher.md`: a memoryless `teacher` (`reproduce` uses
-/// [`EXPLORING_OA_TEACHER`]) whose demonstration `data` was recorded by [`record_exploring_oa`],
-/// trained with a bias of [`EXPLORING_OA_BIAS`] on half the neurons and noise
-/// [`EXPLORING_OA_FEEDBACK_NOISE`] on `y_prev`, then [`EXPLORING_OA_DAGGER_ROUNDS`] rounds of
-/// DAgger in `oa-train` ([`crate::dagger`]), each as long as the demonstration, half of the steps
-/// driven by the teacher, simulated with `sim` (as the demonstration was).
-pub fn train_exploring_oa(
-    teacher: OaTeacher,
-    data: &Dataset,
-    sizes: &Sizes,
-    sim: &SimConfig,
-    scheme: Scheme,
-    seed: u64,
-    progress: &Progress,
-) -> Result<TrainedModule, ToolError> {
-    train_exploring_oa_with(
-        ExploringOa { teacher, input_map: InputMap::Linear },
-        data,
-        sizes,
-        sim,
-        scheme,
-        seed,
-        progress,
-    )
-}
-
-/// An exploring OA recipe's choices beside the shipped constants: the teacher, and the map of the
+/// An exploring OA recipe's choices beside its fixed constants: the teacher, and the map of the
 /// module's raw distance readings before the normalisation.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ExploringOa {
-    /// The memoryless teacher (`reproduce`: [`EXPLORING_OA_TEACHER`]).
+    /// The memoryless teacher.
     pub teacher: OaTeacher,
-    /// `reproduce`: [`InputMap::Linear`]; `docs/oa-teacher.md` measures
-    /// [`InputMap::WALL_FOLLOWER_GATE`].
+    /// The map of each raw reading before eq. (5).
     pub input_map: InputMap,
 }
 
-/// [`train_exploring_oa`] with the choices of `recipe`.
-pub fn train_exploring_oa_with(
+impl ExploringOa {
+    /// What `reproduce` trains: [`EXPLORING_OA_TEACHER`] on raw readings. `docs/oa-teacher.md`
+    /// also measures [`InputMap::WALL_FOLLOWER_GATE`].
+    pub const SHIPPED: Self = Self { teacher: EXPLORING_OA_TEACHER, input_map: InputMap::Linear };
+}
+
+/// The exploring OA recipe of `docs/oa-teacher.md`: the memoryless teacher of `recipe` (`reproduce`:
+/// [`ExploringOa::SHIPPED`]), whose demonstration `data` was recorded by [`record_exploring_oa`],
+/// trained on the readings mapped by the recipe's input map, with a bias of
+/// [`EXPLORING_OA_BIAS`] on half the neurons and noise [`EXPLORING_OA_FEEDBACK_NOISE`] on
+/// `y_prev`, then [`EXPLORING_OA_DAGGER_ROUNDS`] rounds of DAgger in `oa-train`
+/// ([`crate::dagger`]), each as long as the demonstration, half of the steps driven by the
+/// teacher, simulated with `sim` (as the demonstration was).
+pub fn train_exploring_oa(
     recipe: ExploringOa,
     data: &Dataset,
     sizes: &Sizes,
@@ -536,7 +521,7 @@ impl Modules {
         progress: &Progress,
     ) -> Result<Self, ToolError> {
         let exploring =
-            || train_exploring_oa(EXPLORING_OA_TEACHER, &demos.exploring.oa, sizes, &demos.sim, scheme, seed, progress);
+            || train_exploring_oa(ExploringOa::SHIPPED, &demos.exploring.oa, sizes, &demos.sim, scheme, seed, progress);
         let paper_and_gs = || train_first_layer(demos, sizes, scheme, seed, progress);
         let (exploring_oa, paper_and_gs) = rayon::join(exploring, paper_and_gs);
         let (paper_oa, gs) = paper_and_gs?;

@@ -53,7 +53,7 @@ use super::parallel::map_ordered;
 use super::pipeline::{
     exploring_recipe_seeds, hierarchy_agent, module_agent, record_demonstrations, record_exploring_oa, record_paper_oa,
     train_exploring_oa, train_first_layer, train_paper_oa, train_scm_variant, vector_modules_agent, Demonstrations,
-    Modules, ScmVariant, Sizes, TrainedHierarchy, TrainedModule, TrainedScm, EXPLORING_OA_TEACHER,
+    ExploringOa, Modules, ScmVariant, Sizes, TrainedHierarchy, TrainedModule, TrainedScm, EXPLORING_OA_TEACHER,
 };
 use super::red_period::{red_period, spread_starts, PhaseMetrics, RedPeriodStarts};
 use super::stats::{PairedTimes, Summary};
@@ -667,7 +667,7 @@ impl Reproduction<'_> {
 
         self.note("Fig. 5a with the exploring OA recipe (wall follower, action and y_prev noise, DAgger)");
         let exploring = train_exploring_oa(
-            EXPLORING_OA_TEACHER,
+            ExploringOa::SHIPPED,
             &demos.exploring.oa,
             &sizes,
             &sim,
@@ -714,7 +714,7 @@ impl Reproduction<'_> {
         map_ordered(&exploring_recipe_seeds(self.options.seed, FIG5A_RECIPE_SEEDS), &bar, |&s| {
             let quiet = Progress::hidden();
             let data = record_exploring_oa(EXPLORING_OA_TEACHER, &sizes, &sim, s, &quiet)?;
-            let module = train_exploring_oa(EXPLORING_OA_TEACHER, &data, &sizes, &sim, Scheme::NormalF32, s, &quiet)?;
+            let module = train_exploring_oa(ExploringOa::SHIPPED, &data, &sizes, &sim, Scheme::NormalF32, s, &quiet)?;
             Ok(RecipeSeedFig5a::of(s, &fig5a_runs(oa_test, &module.esn, sim, steps)?))
         })
         .into_iter()
@@ -743,7 +743,7 @@ impl Reproduction<'_> {
         self.plots.scene(&fig5a_scene(oa_test, &paper_runs, &title), &format!("fig5a_oa_{name}"))?;
         let data = record_exploring_oa(EXPLORING_OA_TEACHER, &sizes, &sim, seed, self.progress)?;
         let exploring =
-            train_exploring_oa(EXPLORING_OA_TEACHER, &data, &sizes, &sim, Scheme::NormalF32, seed, self.progress)?;
+            train_exploring_oa(ExploringOa::SHIPPED, &data, &sizes, &sim, Scheme::NormalF32, seed, self.progress)?;
         let exploring_runs = fig5a_runs(oa_test, &exploring.esn, sim, steps)?;
         let label = format!("Fig. 5a with {name} sensors, exploring recipe over more seeds");
         Ok(Some(Fig5aWithSensors {
