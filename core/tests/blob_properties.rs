@@ -3,9 +3,10 @@
 //! decoder (the CI-sized sibling of the `blob_decode` fuzz target).
 
 use modrc_core::blob::{
-    encode, encoded_len_bound, BlobError, BlobView, ModuleParts, TrainingInfo, HEADER_LEN, MAGIC,
+    encode, encoded_len_bound, BlobError, BlobView, ModuleParts, TrainingInfo, FORMAT_VERSION, HEADER_LEN, MAGIC,
     OLDEST_FORMAT_VERSION, TRAILER_LEN,
 };
+use modrc_core::normalise::InputMap;
 use modrc_core::recurrent::{SeededF32, SeededQ15};
 use modrc_core::{Esn, ModuleKind, ReservoirDef, WeightScheme};
 use proptest::prelude::*;
@@ -19,6 +20,7 @@ struct Module {
     mean: Vec<f32>,
     deviation: Vec<f32>,
     clip: f32,
+    input_map: InputMap,
     w_u: Vec<f32>,
     w_x: Vec<f32>,
     w_y: Vec<f32>,
@@ -39,7 +41,7 @@ impl Module {
             mean: &self.mean,
             deviation: &self.deviation,
             clip: self.clip,
-            input_map: modrc_core::normalise::InputMap::Linear,
+            input_map: self.input_map,
             w_u: &self.w_u,
             w_x: &self.w_x,
             w_y: &self.w_y,
@@ -100,6 +102,15 @@ fn module_with(inputs: u32, neurons: u32, outputs: u32) -> impl Strategy<Value =
             }
         });
     let stats = (prop::collection::vec(-300.0f32..300.0, i), prop::collection::vec(1e-3f32..100.0, i), 0.1f32..10.0);
+    // Half without a map (version 1), half with one (version 2).
+    let input_map = prop_oneof![
+        Just(InputMap::Linear),
+        (-300.0f32..300.0, 1e-3f32..100.0, 0.0f32..=1.0).prop_map(|(centre, width, mix)| InputMap::NearBand {
+            centre,
+            width,
+            mix
+        }),
+    ];
     let readout = (
         prop::collection::vec(weight(), o * i),
         prop::collection::vec(weight(), o * n),
@@ -107,11 +118,11 @@ fn module_with(inputs: u32, neurons: u32, outputs: u32) -> impl Strategy<Value =
         prop::collection::vec(weight(), o),
     );
     let training = (any::<u32>(), any::<u32>(), 0.0f32..1.0, prop::array::uniform3(0.0f32..10.0), "[ -~]{0,40}");
-    (kind(), def, stats, readout, training).prop_map(
+    (kind(), def, (stats, input_map), readout, training).prop_map(
         move |(
             kind,
             definition,
-            (mean, deviation, clip),
+            ((mean, deviation, clip), input_map),
             (w_u, w_x, w_y, w_b),
             (samples, washout, ridge, nrmse, options),
         )| {
@@ -122,6 +133,7 @@ fn module_with(inputs: u32, neurons: u32, outputs: u32) -> impl Strategy<Value =
                 mean,
                 deviation,
                 clip,
+                input_map,
                 w_u,
                 w_x,
                 w_y,
@@ -167,9 +179,23 @@ fn crc_of(bytes: &[u8]) -> u32 {
 /// The error a blob with byte `at` replaced must give.
 fn expected_corruption_error(original: &[u8], corrupted: &[u8], at: usize) -> BlobError {
     let len = corrupted.len();
+    let crc_mismatch = || {
+        let body = len - TRAILER_LEN;
+        let stored =
+            u32::from_le_bytes([corrupted[body], corrupted[body + 1], corrupted[body + 2], corrupted[body + 3]]);
+        BlobError::CrcMismatch { stored, computed: crc_of(&corrupted[..body]) }
+    };
     match at {
         0..4 => BlobError::BadMagic,
-        4..6 => BlobError::UnsupportedVersion { found: u16::from_le_bytes([corrupted[4], corrupted[5]]) },
+        4..6 => {
+            let found = u16::from_le_bytes([corrupted[4], corrupted[5]]);
+            if (OLDEST_FORMAT_VERSION..=FORMAT_VERSION).contains(&found) {
+                // Another version this crate reads: the CRC, which covers the header, catches it.
+                crc_mismatch()
+            } else {
+                BlobError::UnsupportedVersion { found }
+            }
+        }
         6..10 => {
             let payload = u32::from_le_bytes([corrupted[6], corrupted[7], corrupted[8], corrupted[9]]) as usize;
             let total = HEADER_LEN + payload + TRAILER_LEN;
@@ -180,11 +206,8 @@ fn expected_corruption_error(original: &[u8], corrupted: &[u8], at: usize) -> Bl
             }
         }
         _ => {
-            let body = len - TRAILER_LEN;
-            let stored =
-                u32::from_le_bytes([corrupted[body], corrupted[body + 1], corrupted[body + 2], corrupted[body + 3]]);
             assert_eq!(&original[..HEADER_LEN], &corrupted[..HEADER_LEN]);
-            BlobError::CrcMismatch { stored, computed: crc_of(&corrupted[..body]) }
+            crc_mismatch()
         }
     }
 }
@@ -215,6 +238,9 @@ proptest! {
         prop_assert_eq!(view.outputs(), m.outputs as usize);
         prop_assert_eq!(view.definition(), &m.definition);
         prop_assert_eq!(view.clip().to_bits(), m.clip.to_bits());
+        prop_assert_eq!(view.input_map(), m.input_map);
+        let version = if m.input_map == InputMap::Linear { OLDEST_FORMAT_VERSION } else { FORMAT_VERSION };
+        prop_assert_eq!(view.version(), version);
         prop_assert_eq!(bits(view.mean()), slice_bits(&m.mean));
         prop_assert_eq!(bits(view.deviation()), slice_bits(&m.deviation));
         prop_assert_eq!(bits(view.w_u()), slice_bits(&m.w_u));
@@ -354,6 +380,7 @@ fn non_finite_weights_and_bad_statistics_are_named() {
         mean: vec![0.0, 1.0],
         deviation: vec![1.0, 1.0],
         clip: 5.0,
+        input_map: InputMap::Linear,
         w_u: vec![0.0; 4],
         w_x: vec![0.0; 8],
         w_y: vec![0.0; 4],
