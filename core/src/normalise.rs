@@ -110,8 +110,8 @@ pub const RAW_FULL_SCALE: f32 = 255.0;
 /// closed loop alike.
 ///
 /// The paper's distance sensors are linear in distance (255 at 4 cm, 0 at 80 cm), so everything
-/// a wall follower decides on, from touching to ≈ 20 cm, lies in a band of ≈ 40 raw units that
-/// eq. (5) and the input weights of 0.1 squeeze further. [`InputMap::NearBand`] blends the raw
+/// a wall follower decides on, from touching to ≈ 19 cm, lies in a band of ≈ 50 raw units (255 to
+/// ≈ 205) that eq. (5) and the input weights of 0.1 squeeze further. [`InputMap::NearBand`] blends the raw
 /// value with a logistic step at the teacher's own decision point, which spreads that band out
 /// (`docs/oa-teacher.md` measures it).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -337,7 +337,7 @@ mod tests {
         assert!((map.apply(255.0) - (0.5 * 255.0 / (1.0 + libm::expf(-5.5)) + 127.5)).abs() < 1e-4);
         assert!(map.apply(0.0) < 1e-6, "nothing in range stays 0");
         let (lo, hi) = (map.apply(190.0), map.apply(210.0));
-        assert!(hi - lo > 2.0 * 20.0 * 0.5, "the band around the centre is spread out: {lo} → {hi}");
+        assert!(hi - lo > 2.0 * (210.0 - 190.0), "the band round the centre is spread to over twice: {lo} → {hi}");
         assert_eq!(InputMap::Linear.apply(123.0), 123.0);
         let z = ZScore::new([0.0], [1.0], 1e9).unwrap().with_map(map).unwrap();
         assert_eq!(z.apply(&[200.0]).unwrap(), [map.apply(200.0)]);
