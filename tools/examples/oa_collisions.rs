@@ -16,9 +16,10 @@
 //! `oa-test`: a built-in name, `room-<seed>` or an arena TOML file (`modrc arena oa-test -o
 //! room.toml` writes one to edit); the teachers' tip runs need a box named `board-west` there.
 //!
-//! With `--follow-gate` anywhere among the arguments the modules map their raw readings by
-//! [`InputMap::WALL_FOLLOWER_GATE`] before the normalisation (`modrc train oa --input-map
-//! follow-gate`), and `--from N` starts the pipeline seeds at `N` instead of 1.
+//! With `--follow-gate` anywhere among the arguments the modules map their raw readings at the
+//! follow gate of the sensors' wall follower before the normalisation (`modrc train oa
+//! --input-map follow-gate`; [`InputMap::WALL_FOLLOWER_GATE`] for single rays), and `--from N`
+//! starts the pipeline seeds at `N` instead of 1.
 //!
 //! ```text
 //! cargo run --release -p modrc-tools --example oa_collisions [-- [--follow-gate] [--from N] SEEDS [single-ray|cone|lobe|front-strip [ARENA]]]
@@ -33,6 +34,7 @@ use modrc_core::normalise::InputMap;
 use modrc_sim::geometry::Vec2;
 use modrc_sim::world::Shape;
 use modrc_sim::Pose;
+use modrc_tools::cli::InputMapArg;
 use modrc_tools::experiments::closed_loop::{teacher_oa, Perturbation, Stop};
 use modrc_tools::experiments::evaluate::{run_seeded_with, Conditions};
 use modrc_tools::experiments::metrics::{collisions_by_solid, RunMetrics};
@@ -53,9 +55,9 @@ fn main() {
     let input_map = match args.iter().position(|a| a == "--follow-gate") {
         Some(at) => {
             args.remove(at);
-            InputMap::WALL_FOLLOWER_GATE
+            InputMapArg::FollowGate
         }
-        None => InputMap::Linear,
+        None => InputMapArg::Linear,
     };
     let first_seed: u64 = match args.iter().position(|a| a == "--from") {
         Some(at) if at + 1 < args.len() => {
@@ -94,7 +96,7 @@ fn main() {
         std::process::exit(2);
     });
     let sim = sensors.sim();
-    let recipe = ExploringOa { input_map, ..ExploringOa::SHIPPED };
+    let recipe = ExploringOa { input_map: input_map.map(&sensors.wall_follower()), ..ExploringOa::SHIPPED };
     let pipeline_seeds = first_seed..first_seed.saturating_add(seeds);
     let per_seed: Vec<(BTreeMap<String, usize>, usize)> = pipeline_seeds
         .clone()
@@ -118,7 +120,7 @@ fn main() {
         .collect();
     println!(
         "Exploring OA module (300 neurons{}), {RUNS} runs of {STEPS} steps in {arena_name} per pipeline seed, {} sensors:\n",
-        if input_map == InputMap::Linear { "" } else { ", inputs mapped at the follow gate" },
+        if recipe.input_map == InputMap::Linear { "" } else { ", inputs mapped at the follow gate" },
         sensors.to_possible_value().expect("no skipped values").get_name()
     );
     println!("| pipeline seed | collisions | by obstacle | runs with a stall |");

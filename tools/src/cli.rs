@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use modrc_core::normalise::{InputMap, MAX_WHEEL_SPEED};
-use modrc_core::teacher::RedSwitchParams;
+use modrc_core::teacher::{RedSwitchParams, WallFollowerParams};
 use modrc_core::ModuleKind;
 
 use crate::atomic::{read_bytes, write_bytes};
@@ -207,23 +207,25 @@ pub enum InputMapArg {
     /// None: the raw readings, as in the paper.
     #[default]
     Linear,
-    /// The readings blended half and half with a logistic step at the wall follower's follow gate
-    /// (raw 205, ≈ 19 cm; `InputMap::WALL_FOLLOWER_GATE`).
+    /// The readings blended half and half with a logistic step at the follow gate of the wall
+    /// follower for `--sensors` (raw 205, ≈ 19 cm, for the paper's single rays; 190 for a forward
+    /// strip).
     FollowGate,
 }
 
 impl InputMapArg {
-    /// The core's map.
-    pub fn map(self) -> InputMap {
+    /// The core's map, for a wall follower with `teacher`'s parameters.
+    pub fn map(self, teacher: &WallFollowerParams) -> InputMap {
         match self {
             Self::Linear => InputMap::Linear,
-            Self::FollowGate => InputMap::WALL_FOLLOWER_GATE,
+            Self::FollowGate => InputMap::follow_gate_of(teacher),
         }
     }
 }
 
 impl FitArgs {
-    fn options(&self, seed: u64) -> TrainOptions {
+    /// The fit for `sensors` (an input map at the follow gate is that of their wall follower).
+    fn options(&self, seed: u64, sensors: SensorModel) -> TrainOptions {
         TrainOptions {
             washout: self.washout,
             validation_fraction: self.validation,
@@ -232,7 +234,7 @@ impl FitArgs {
             feedback_noise: self.feedback_noise,
             input_noise: self.input_noise,
             noise_seed: seed,
-            input_map: self.input_map.map(),
+            input_map: self.input_map.map(&sensors.wall_follower()),
             ..TrainOptions::default()
         }
     }
@@ -592,7 +594,7 @@ fn train_single(kind: ModuleKind, args: &ModuleArgs, progress: &Progress) -> Res
     };
     let data = Dataset::read_csv(&args.data)?;
     let sensors = SensorModel::for_inputs(args.sensors, &[], &[(&args.data, &data)])?;
-    let options = args.fit.options(args.reservoir.seed);
+    let options = args.fit.options(args.reservoir.seed, sensors);
     let trained = if let Some(teacher) = teacher {
         let dagger = DaggerOptions {
             iterations: args.dagger.dagger,
@@ -698,7 +700,7 @@ fn train_switch(args: &ScmArgs, progress: &Progress) -> Result<(), ToolError> {
     let sensors = SensorModel::for_inputs(args.sensors, &blobs, &datasets)?;
     let layer = modules.as_ref().map(|(oa, gs)| FirstLayer { oa, gs });
     let scm = ScmOptions { fill, speed_source: args.speed_source, construction: args.construction };
-    let options = args.fit.options(args.reservoir.seed);
+    let options = args.fit.options(args.reservoir.seed, sensors);
     let trained = match (dagger_teacher, layer, data) {
         (Some(teacher), Some(layer), ScmData::Switch([demo])) => {
             let dagger = DaggerOptions {

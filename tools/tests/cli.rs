@@ -238,6 +238,12 @@ fn record_train_inspect_predict_and_scm() {
         "{gate}"
     );
     assert!(gate.contains("input_map=near-band:205:8:0.5"), "{gate}");
+    // The gate is that of the sensors' wall follower: a forward strip's follows from farther off.
+    ok(&["record", "oa", "--steps", "400", "--sensors", "front-strip", "--out", "strip-oa.csv", "-q"], p);
+    let strip = ["train", "oa", "--data", "strip-oa.csv", "--neurons", "30", "--input-map", "follow-gate"];
+    ok(&[&strip[..], &["-o", "strip-gate.blob", "-q"]].concat(), p);
+    let strip_gate = ok(&["inspect", "strip-gate.blob"], p);
+    assert!(strip_gate.contains("input_map=near-band:190:8:0.5"), "{strip_gate}");
     ok(&["predict", "--blob", "gate.blob", "--data", "oa.csv", "--out", "gate.csv", "-q"], p);
     let e = fails(&["train", "gs", "--data", "gs.csv", "--neurons", "30", "--input-map", "follow-gate", "-q"], p);
     assert!(e.contains("--input-map maps distance readings; module gs reads other inputs"), "{e}");
