@@ -214,6 +214,42 @@ fn fig5a_runs_again_with_lobe_sensors_that_see_a_boards_tip() {
     assert!(report.contains("The same with lobe sensors") && report.contains("fig5a_oa_lobe.png"));
 }
 
+/// Fig. 5a again for the exploring recipe on readings mapped at the wall follower's follow gate, on
+/// the same demonstrations as the exploring recipe's rows. On quick seed 1 the mapped module drives
+/// its 4 starts clean (3 collisions on raw readings), and so do 3 of its 8 modules of other seeds
+/// (0 of 8 on raw readings).
+#[test]
+fn fig5a_runs_again_on_readings_mapped_at_the_follow_gate() {
+    use modrc_core::normalise::InputMap;
+    let r = &run().results;
+    let mapped = &r["fig5a_follow_gate"];
+    assert_eq!(mapped["input_map"], serde_json::to_value(InputMap::WALL_FOLLOWER_GATE).unwrap());
+    let runs = mapped["exploring"].as_array().unwrap();
+    assert_eq!(runs.len(), r["fig5a_exploring"].as_array().unwrap().len(), "Fig. 5a's starts");
+    assert!(runs.iter().all(|m| f(m, &["steps"]) == 4000.0 && f(m, &["distance_m"]) > 1.0), "{runs:?}");
+    let collisions = |runs: &Value| runs.as_array().unwrap().iter().map(|m| f(m, &["collisions"])).sum::<f64>();
+    let by_obstacle = mapped["exploring_touched"].as_object().unwrap();
+    assert_eq!(by_obstacle.values().map(|v| v.as_f64().unwrap()).sum::<f64>(), collisions(&mapped["exploring"]));
+    assert!(
+        collisions(&mapped["exploring"]) < collisions(&r["fig5a_exploring"]),
+        "mapped {}, raw {}",
+        collisions(&mapped["exploring"]),
+        collisions(&r["fig5a_exploring"])
+    );
+
+    let (mapped_rows, raw_rows) =
+        (mapped["exploring_over_seeds"].as_array().unwrap(), r["fig5a_exploring_over_seeds"].as_array().unwrap());
+    assert_eq!(mapped_rows.len(), raw_rows.len());
+    for (m, raw) in mapped_rows.iter().zip(raw_rows) {
+        assert_eq!(m["seed"], raw["seed"], "the same demonstrations");
+        assert_ne!(f(m, &["distance_m"]), f(raw, &["distance_m"]), "the map changes the module: {m}");
+    }
+    let clean = |rows: &[Value]| rows.iter().filter(|x| f(x, &["collisions"]) == 0.0).count();
+    assert!(clean(mapped_rows) > clean(raw_rows), "clean: mapped {}, raw {}", clean(mapped_rows), clean(raw_rows));
+    let report = std::fs::read_to_string(run().dir.join("report.md")).unwrap();
+    assert!(report.contains("mapped at the follow gate") && report.contains("fig5a_oa_follow_gate.png"));
+}
+
 #[test]
 fn learned_gs_catches_the_four_successive_targets() {
     let m = &run().results["fig5b"];

@@ -17,9 +17,9 @@
 //! room.toml` writes one to edit); the teachers' tip runs need a box named `board-west` there.
 //!
 //! With `--follow-gate` anywhere among the arguments the modules map their raw readings at the
-//! follow gate of the sensors' wall follower before the normalisation (`modrc train oa
-//! --input-map follow-gate`; [`InputMap::WALL_FOLLOWER_GATE`] for single rays), and `--from N`
-//! starts the pipeline seeds at `N` instead of 1.
+//! follow gate of the sensors' wall follower before the normalisation ([`ExploringOa::follow_gate`],
+//! as `modrc train oa --input-map follow-gate` and `reproduce`; [`InputMap::WALL_FOLLOWER_GATE`]
+//! for single rays), and `--from N` starts the pipeline seeds at `N` instead of 1.
 //!
 //! ```text
 //! cargo run --release -p modrc-tools --example oa_collisions [-- [--follow-gate] [--from N] SEEDS [single-ray|cone|lobe|front-strip [ARENA]]]
@@ -34,7 +34,6 @@ use modrc_core::normalise::InputMap;
 use modrc_sim::geometry::Vec2;
 use modrc_sim::world::Shape;
 use modrc_sim::Pose;
-use modrc_tools::cli::InputMapArg;
 use modrc_tools::experiments::closed_loop::{teacher_oa, Perturbation, Stop};
 use modrc_tools::experiments::evaluate::{run_seeded_with, Conditions};
 use modrc_tools::experiments::metrics::{collisions_by_solid, RunMetrics};
@@ -52,12 +51,12 @@ const STEPS: usize = 4000;
 
 fn main() {
     let mut args: Vec<String> = std::env::args().skip(1).collect();
-    let input_map = match args.iter().position(|a| a == "--follow-gate") {
+    let follow_gate = match args.iter().position(|a| a == "--follow-gate") {
         Some(at) => {
             args.remove(at);
-            InputMapArg::FollowGate
+            true
         }
-        None => InputMapArg::Linear,
+        None => false,
     };
     let first_seed: u64 = match args.iter().position(|a| a == "--from") {
         Some(at) if at + 1 < args.len() => {
@@ -96,7 +95,7 @@ fn main() {
         std::process::exit(2);
     });
     let sim = sensors.sim();
-    let recipe = ExploringOa { input_map: input_map.map(&sensors.wall_follower()), ..ExploringOa::SHIPPED };
+    let recipe = if follow_gate { ExploringOa::follow_gate(sensors) } else { ExploringOa::SHIPPED };
     let pipeline_seeds = first_seed..first_seed.saturating_add(seeds);
     let per_seed: Vec<(BTreeMap<String, usize>, usize)> = pipeline_seeds
         .clone()

@@ -15,7 +15,7 @@ use crate::error::ToolError;
 use crate::progress::Progress;
 
 use crate::dagger::{train_scm_with_dagger, train_with_dagger, DaggerOptions, TEACHER_SHARE};
-use crate::record::{ActionNoise, OaTeacher, RecordOptions};
+use crate::record::{ActionNoise, OaTeacher, RecordOptions, SensorModel};
 use crate::scm::{train_scm, Construction, Fill, FirstLayer, ScmData, ScmOptions, SpeedSource};
 use crate::train::{train_module, ReservoirOverrides, Scheme, TrainOptions, TrainReport};
 
@@ -192,6 +192,12 @@ impl ExploringOa {
     /// What `reproduce` trains: [`EXPLORING_OA_TEACHER`] on raw readings. `docs/oa-teacher.md`
     /// also measures [`InputMap::WALL_FOLLOWER_GATE`].
     pub const SHIPPED: Self = Self { teacher: EXPLORING_OA_TEACHER, input_map: InputMap::Linear };
+
+    /// [`SHIPPED`](Self::SHIPPED) on readings mapped at the follow gate of `sensors`' wall
+    /// follower ([`InputMap::follow_gate_of`]; `modrc train oa --input-map follow-gate`).
+    pub const fn follow_gate(sensors: SensorModel) -> Self {
+        Self { input_map: InputMap::follow_gate_of(&sensors.wall_follower()), ..Self::SHIPPED }
+    }
 }
 
 /// The exploring OA recipe of `docs/oa-teacher.md`: the memoryless teacher of `recipe` (`reproduce`:

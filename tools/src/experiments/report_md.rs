@@ -4,6 +4,8 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
+use modrc_core::normalise::InputMap;
+
 use super::ablation::{best_row, AblationRow};
 use super::closed_loop::CONTROL_STEP_S;
 use super::evaluate::ReachSummary;
@@ -172,6 +174,7 @@ pub fn write_report(r: &Results, path: &Path) -> Result<(), crate::error::ToolEr
         md.paragraph(&over_seeds(&r.fig5a_exploring_over_seeds, "fig5a_exploring_over_seeds"));
     }
     image(&mut md, r, "fig5a_oa_exploring", "Fig. 5a, exploring recipe");
+    fig5a_follow_gate(&mut md, r);
     if let Some(lobe) = &r.fig5a_lobe {
         fig5a_with_lobes(&mut md, r, lobe);
     }
@@ -843,6 +846,41 @@ fn on_thin_boards(
         100.0 * modrc_sim::rooms::MIN_BOX_SIDE,
         thin_boards.iter().map(|b| format!("`{b}`")).collect::<Vec<_>>().join(", ")
     )
+}
+
+/// Fig. 5a's subsection for the exploring recipe on readings mapped at the follow gate.
+fn fig5a_follow_gate(md: &mut Markdown, r: &Results) {
+    let mapped = &r.fig5a_follow_gate;
+    md.heading(3, "The same on readings mapped at the follow gate (`--input-map follow-gate`)");
+    let map = match mapped.input_map {
+        InputMap::Linear => "no map".to_owned(),
+        InputMap::NearBand { centre, width, mix } => {
+            format!("`{mix} · 255 · σ((r − {centre}) / {width}) + {} · r` (σ the logistic function)", 1.0 - mix)
+        }
+    };
+    let collisions = |runs: &[RunMetrics]| runs.iter().map(|m| m.collisions).sum::<usize>();
+    let clean = |rows: &[RecipeSeedFig5a]| rows.iter().filter(|x| x.collisions == 0).count();
+    md.paragraph(&format!(
+        "The exploring recipe on the same demonstration, reservoir, noise and DAgger runs, but each raw reading `r` \
+         becomes {map} before eq. (5): a step at the wall follower's follow gate, which spreads out the band where \
+         the teacher starts to follow a wall. Over the same 4 starts: {} collisions ({}) and {} stalled steps, \
+         against {} collisions on raw readings above. On the same demonstrations of the other seeds, {} of {} \
+         mapped modules drive without a collision ({} of {} on raw readings). It is an option, not the default: \
+         the hierarchy above a mapped first layer was measured in `docs/oa-teacher.md`.",
+        collisions(&mapped.exploring),
+        by_obstacle(&mapped.exploring_touched),
+        mapped.exploring.iter().map(|m| m.stalled_steps).sum::<usize>(),
+        collisions(&r.fig5a_exploring),
+        clean(&mapped.exploring_over_seeds),
+        mapped.exploring_over_seeds.len(),
+        clean(&r.fig5a_exploring_over_seeds),
+        r.fig5a_exploring_over_seeds.len(),
+    ));
+    md.table(&FIG5A_COLUMNS, &fig5a_rows(&mapped.exploring));
+    if !mapped.exploring_over_seeds.is_empty() {
+        md.paragraph(&over_seeds(&mapped.exploring_over_seeds, "fig5a_follow_gate.exploring_over_seeds"));
+    }
+    image(md, r, "fig5a_oa_follow_gate", "Fig. 5a, exploring recipe on mapped readings");
 }
 
 /// Fig. 5a's subsection with lobe sensors: both recipes recorded, trained and run with them.

@@ -3,8 +3,9 @@
 //! 1. record both demonstrations (§IV, Fig. 4) and train OA and GS at the paper's sizes;
 //! 2. Fig. 5a: the OA network for 4000 steps in the unseen `oa-test` room from several starts,
 //!    and the same for an OA module trained by the exploring recipe (`train_exploring_oa`), and
-//!    for that recipe recorded and trained again with [`FIG5A_RECIPE_SEEDS`] other seeds; all of
-//!    it again with lobe sensors, which see a 2 cm board's tip;
+//!    for that recipe recorded and trained again with [`FIG5A_RECIPE_SEEDS`] other seeds; the
+//!    exploring recipe again on readings mapped at the wall follower's follow gate
+//!    ([`ExploringOa::follow_gate`]); all of it again with lobe sensors, which see a 2 cm board's tip;
 //!    Fig. 5b: the GS network in `gs-test`, the target shown at 1 → 2 → 3 → 4;
 //! 3. the S&CM trained by the paper's Fig. 7 protocol as written, run in the red-period arena;
 //! 4. an ablation over the choices Fig. 7 leaves open, ≥ 20 seeds per variant
@@ -35,6 +36,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+use modrc_core::normalise::InputMap;
 use modrc_sim::geometry::{wrap_angle, Vec2};
 use modrc_sim::world::Shape;
 use modrc_sim::{builtin, Pose, SimConfig};
@@ -241,6 +243,20 @@ pub struct Fig5aWithSensors {
     pub exploring_over_seeds: Vec<RecipeSeedFig5a>,
 }
 
+/// Fig. 5a for the exploring recipe on the same demonstrations, with each raw reading mapped at
+/// the follow gate of the sensors' wall follower before eq. (5) ([`ExploringOa::follow_gate`]).
+#[derive(Clone, Debug, Serialize)]
+pub struct Fig5aMapped {
+    /// The map of each raw distance reading.
+    pub input_map: InputMap,
+    /// One run per start pose.
+    pub exploring: Vec<RunMetrics>,
+    /// Its collisions over the starts by what was touched.
+    pub exploring_touched: BTreeMap<String, usize>,
+    /// The mapped recipe on the demonstrations of [`Results::fig5a_exploring_over_seeds`].
+    pub exploring_over_seeds: Vec<RecipeSeedFig5a>,
+}
+
 /// The controller name of the exploring OA module's Fig. 5a runs.
 const EXPLORING_OA_LABEL: &str = "learned OA, exploring";
 
@@ -280,6 +296,8 @@ pub struct Results {
     /// Fig. 5a for the exploring recipe recorded and trained again with [`FIG5A_RECIPE_SEEDS`] other
     /// seeds ([`exploring_recipe_seeds`]): how much the one module above owes to its seed.
     pub fig5a_exploring_over_seeds: Vec<RecipeSeedFig5a>,
+    /// Fig. 5a for the exploring recipe on readings mapped at the follow gate.
+    pub fig5a_follow_gate: Fig5aMapped,
     /// `oa-test`'s boxes thinner than `modrc_sim::rooms::MIN_BOX_SIDE`: boards whose tips, seen
     /// head-on, fall between the eight single rays.
     pub fig5a_thin_boards: Vec<String>,
@@ -546,6 +564,7 @@ struct Fig5 {
     fig5a_exploring: Vec<RunMetrics>,
     fig5a_exploring_touched: BTreeMap<String, usize>,
     fig5a_exploring_over_seeds: Vec<RecipeSeedFig5a>,
+    fig5a_follow_gate: Fig5aMapped,
     fig5a_lobe: Option<Fig5aWithSensors>,
     fig5b: RunMetrics,
 }
@@ -680,8 +699,26 @@ impl Reproduction<'_> {
         let fig5a_exploring_touched = collisions_by_solid(&oa_test, &runs);
         let title = "Fig. 5a, exploring OA recipe (wall-follower teacher)";
         self.plots.scene(&fig5a_scene(&oa_test, &runs, title), "fig5a_oa_exploring")?;
-        let fig5a_exploring_over_seeds =
-            self.exploring_over_seeds(&oa_test, sim, "Fig. 5a, exploring recipe over more seeds")?;
+
+        let follow_gate = ExploringOa::follow_gate(self.options.sensors);
+        self.note("Fig. 5a with the exploring recipe on readings mapped at the follow gate");
+        let mapped =
+            train_exploring_oa(follow_gate, &demos.exploring.oa, &sizes, &sim, Scheme::NormalF32, seed, self.progress)?;
+        let mapped_runs = fig5a_runs(&oa_test, &mapped.esn, sim, steps)?;
+        let title = "Fig. 5a, exploring OA recipe on readings mapped at the follow gate";
+        self.plots.scene(&fig5a_scene(&oa_test, &mapped_runs, title), "fig5a_oa_follow_gate")?;
+        let [fig5a_exploring_over_seeds, mapped_over_seeds] = self.exploring_over_seeds(
+            &oa_test,
+            sim,
+            [ExploringOa::SHIPPED, follow_gate],
+            "Fig. 5a, exploring recipe over more seeds (raw and mapped readings)",
+        )?;
+        let fig5a_follow_gate = Fig5aMapped {
+            input_map: follow_gate.input_map,
+            exploring: mapped_runs.iter().map(|e| RunMetrics::of(e, EXPLORING_OA_LABEL)).collect(),
+            exploring_touched: collisions_by_solid(&oa_test, &mapped_runs),
+            exploring_over_seeds: mapped_over_seeds,
+        };
         let fig5a_lobe = self.fig5a_with(&oa_test, SensorModel::Lobe)?;
 
         let gs_test = arena("gs-test")?;
@@ -695,30 +732,39 @@ impl Reproduction<'_> {
             fig5a_exploring,
             fig5a_exploring_touched,
             fig5a_exploring_over_seeds,
+            fig5a_follow_gate,
             fig5a_lobe,
             fig5b: RunMetrics::of(&fig5b_run, "learned GS"),
         };
         Ok((fig5, exploring))
     }
 
-    /// The exploring OA recipe recorded and trained in `sim` with each of the
-    /// [`FIG5A_RECIPE_SEEDS`] other seeds, and each module's Fig. 5a runs summed.
-    fn exploring_over_seeds(
+    /// The exploring OA recipe's demonstration recorded in `sim` with each of the
+    /// [`FIG5A_RECIPE_SEEDS`] other seeds, a module trained on it by each of `recipes`, and each
+    /// module's Fig. 5a runs summed: one list per recipe, in the order given.
+    fn exploring_over_seeds<const N: usize>(
         &self,
         oa_test: &modrc_sim::Arena,
         sim: SimConfig,
+        recipes: [ExploringOa; N],
         label: &str,
-    ) -> Result<Vec<RecipeSeedFig5a>, ToolError> {
+    ) -> Result<[Vec<RecipeSeedFig5a>; N], ToolError> {
         let (sizes, steps) = (self.scale.sizes, self.scale.fig5_steps);
         let bar = self.progress.bar(FIG5A_RECIPE_SEEDS as u64, label);
-        map_ordered(&exploring_recipe_seeds(self.options.seed, FIG5A_RECIPE_SEEDS), &bar, |&s| {
+        let per_seed = map_ordered(&exploring_recipe_seeds(self.options.seed, FIG5A_RECIPE_SEEDS), &bar, |&s| {
             let quiet = Progress::hidden();
             let data = record_exploring_oa(EXPLORING_OA_TEACHER, &sizes, &sim, s, &quiet)?;
-            let module = train_exploring_oa(ExploringOa::SHIPPED, &data, &sizes, &sim, Scheme::NormalF32, s, &quiet)?;
-            Ok(RecipeSeedFig5a::of(s, &fig5a_runs(oa_test, &module.esn, sim, steps)?))
+            recipes
+                .iter()
+                .map(|&recipe| {
+                    let module = train_exploring_oa(recipe, &data, &sizes, &sim, Scheme::NormalF32, s, &quiet)?;
+                    Ok(RecipeSeedFig5a::of(s, &fig5a_runs(oa_test, &module.esn, sim, steps)?))
+                })
+                .collect::<Result<Vec<_>, ToolError>>()
         })
         .into_iter()
-        .collect()
+        .collect::<Result<Vec<_>, ToolError>>()?;
+        Ok(std::array::from_fn(|k| per_seed.iter().filter_map(|rows| rows.get(k).cloned()).collect()))
     }
 
     /// Fig. 5a again with `sensors`: both OA recipes recorded, trained and run with them (the
@@ -746,13 +792,14 @@ impl Reproduction<'_> {
             train_exploring_oa(ExploringOa::SHIPPED, &data, &sizes, &sim, Scheme::NormalF32, seed, self.progress)?;
         let exploring_runs = fig5a_runs(oa_test, &exploring.esn, sim, steps)?;
         let label = format!("Fig. 5a with {name} sensors, exploring recipe over more seeds");
+        let [exploring_over_seeds] = self.exploring_over_seeds(oa_test, sim, [ExploringOa::SHIPPED], &label)?;
         Ok(Some(Fig5aWithSensors {
             sensors,
             paper: paper_runs.iter().map(|e| RunMetrics::of(e, "learned OA")).collect(),
             paper_touched: collisions_by_solid(oa_test, &paper_runs),
             exploring: exploring_runs.iter().map(|e| RunMetrics::of(e, EXPLORING_OA_LABEL)).collect(),
             exploring_touched: collisions_by_solid(oa_test, &exploring_runs),
-            exploring_over_seeds: self.exploring_over_seeds(oa_test, sim, &label)?,
+            exploring_over_seeds,
         }))
     }
 
@@ -1169,6 +1216,7 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
         fig5a_touched: fig5.fig5a_touched,
         fig5a_exploring_touched: fig5.fig5a_exploring_touched,
         fig5a_exploring_over_seeds: fig5.fig5a_exploring_over_seeds,
+        fig5a_follow_gate: fig5.fig5a_follow_gate,
         fig5a_thin_boards: thin_boards(&arena("oa-test")?),
         fig5a_lobe: fig5.fig5a_lobe,
         fig5b: fig5.fig5b,
