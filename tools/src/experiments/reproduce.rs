@@ -5,7 +5,8 @@
 //!    and the same for an OA module trained by the exploring recipe (`train_exploring_oa`), and
 //!    for that recipe recorded and trained again with [`FIG5A_RECIPE_SEEDS`] other seeds; the
 //!    exploring recipe again on readings mapped at the wall follower's follow gate
-//!    ([`ExploringOa::follow_gate`]); all of it again with lobe sensors, which see a 2 cm board's tip;
+//!    ([`ExploringOa::follow_gate`](super::pipeline::ExploringOa::follow_gate)); all of it again
+//!    with lobe sensors, which see a 2 cm board's tip;
 //!    Fig. 5b: the GS network in `gs-test`, the target shown at 1 → 2 → 3 → 4;
 //! 3. the S&CM trained by the paper's Fig. 7 protocol as written, run in the red-period arena;
 //! 4. an ablation over the choices Fig. 7 leaves open, ≥ 20 seeds per variant
@@ -23,7 +24,8 @@
 //!    that no choice saw;
 //!
 //! then `report.md`, `results.json` and the PNG + SVG plots, all written atomically into `--out`.
-//! [`reproduce`] reads as that list: one method of its private `Reproduction` per step.
+//! [`reproduce`] reads as that list: one method of its private `Reproduction` per step (step 2's,
+//! with Fig. 5's results, in the submodule `fig5`).
 //!
 //! Every choice (steps 4 and 8) is made on selection runs, seeds from [`SELECTION_SEEDS_FROM`]
 //! (start poses and sensor noise in the paper's arenas, and rooms `room-<seed>`); every result
@@ -36,9 +38,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use modrc_core::normalise::InputMap;
 use modrc_sim::geometry::{wrap_angle, Vec2};
-use modrc_sim::world::Shape;
 use modrc_sim::{builtin, Pose, SimConfig};
 use serde::Serialize;
 
@@ -50,12 +50,11 @@ use super::evaluate::{
     paired_times, run_seeded_with, sweep, sweep_map, sweep_red_period_starts, sweep_rooms, Conditions, ReachSummary,
 };
 use super::figures::{arena_scene, behaviour_trajectories, collision_points, fig9_series, trajectory};
-use super::metrics::{collisions_by_solid, RunMetrics};
+use super::metrics::RunMetrics;
 use super::parallel::map_ordered;
 use super::pipeline::{
-    exploring_recipe_seeds, hierarchy_agent, module_agent, record_demonstrations, record_exploring_oa, record_paper_oa,
-    train_exploring_oa, train_first_layer, train_paper_oa, train_scm_variant, vector_modules_agent, Demonstrations,
-    ExploringOa, Modules, ScmVariant, Sizes, TrainedHierarchy, TrainedModule, TrainedScm, EXPLORING_OA_TEACHER,
+    hierarchy_agent, module_agent, record_demonstrations, train_first_layer, train_scm_variant, vector_modules_agent,
+    Demonstrations, Modules, ScmVariant, Sizes, TrainedHierarchy, TrainedScm,
 };
 use super::red_period::{red_period, spread_starts, PhaseMetrics, RedPeriodStarts};
 use super::stats::{PairedTimes, Summary};
@@ -67,6 +66,11 @@ use crate::record::{OaTeacher, SearchTurn, SensorModel};
 use crate::report::{minutes_seconds, write_json};
 use crate::scm::FirstLayer;
 use crate::train::{Scheme, TrainReport};
+
+mod fig5;
+
+use fig5::thin_boards;
+pub use fig5::{Fig5aMapped, Fig5aWithSensors, RecipeSeedFig5a, FIG5A_RECIPE_SEEDS, FIG5A_STARTS};
 
 /// What `reproduce` is asked to do.
 #[derive(Clone, Debug)]
@@ -200,69 +204,6 @@ impl TrainingSummary {
     }
 }
 
-/// Fig. 5a's 4 runs of one exploring OA module recorded and trained with `seed`, summed.
-#[derive(Clone, Debug, Serialize)]
-pub struct RecipeSeedFig5a {
-    /// The seed of the demonstration, the reservoir, the `y_prev` noise and the DAgger runs.
-    pub seed: u64,
-    /// Collisions over the 4 starts.
-    pub collisions: usize,
-    /// Stalled steps over the 4 starts.
-    pub stalled_steps: usize,
-    /// Distance travelled over the 4 starts, metres.
-    pub distance_m: f64,
-}
-
-impl RecipeSeedFig5a {
-    fn of(seed: u64, runs: &[Episode]) -> Self {
-        let metrics: Vec<RunMetrics> = runs.iter().map(|e| RunMetrics::of(e, EXPLORING_OA_LABEL)).collect();
-        Self {
-            seed,
-            collisions: metrics.iter().map(|m| m.collisions).sum(),
-            stalled_steps: metrics.iter().map(|m| m.stalled_steps).sum(),
-            distance_m: metrics.iter().map(|m| m.distance_m).sum(),
-        }
-    }
-}
-
-/// Fig. 5a with other distance sensors than the reproduction's: both OA recipes recorded,
-/// trained and run with them, the exploring one with its other seeds too.
-#[derive(Clone, Debug, Serialize)]
-pub struct Fig5aWithSensors {
-    /// The sensors of these recordings and runs.
-    pub sensors: SensorModel,
-    /// The paper's recipe (the Braitenberg teacher), one run per start pose.
-    pub paper: Vec<RunMetrics>,
-    /// Its collisions over the starts by what was touched.
-    pub paper_touched: BTreeMap<String, usize>,
-    /// The exploring recipe, one run per start pose.
-    pub exploring: Vec<RunMetrics>,
-    /// Its collisions over the starts by what was touched.
-    pub exploring_touched: BTreeMap<String, usize>,
-    /// The exploring recipe recorded and trained again with the [`FIG5A_RECIPE_SEEDS`] other seeds.
-    pub exploring_over_seeds: Vec<RecipeSeedFig5a>,
-}
-
-/// Fig. 5a for the exploring recipe on the same demonstrations, with each raw reading mapped at
-/// the follow gate of the sensors' wall follower before eq. (5) ([`ExploringOa::follow_gate`]).
-#[derive(Clone, Debug, Serialize)]
-pub struct Fig5aMapped {
-    /// The map of each raw distance reading.
-    pub input_map: InputMap,
-    /// One run per start pose.
-    pub exploring: Vec<RunMetrics>,
-    /// Its collisions over the starts by what was touched.
-    pub exploring_touched: BTreeMap<String, usize>,
-    /// The mapped recipe on the demonstrations of [`Results::fig5a_exploring_over_seeds`].
-    pub exploring_over_seeds: Vec<RecipeSeedFig5a>,
-}
-
-/// The controller name of the exploring OA module's Fig. 5a runs.
-const EXPLORING_OA_LABEL: &str = "learned OA, exploring";
-
-/// Other seeds the exploring OA recipe is recorded and trained with for Fig. 5a's spread.
-pub const FIG5A_RECIPE_SEEDS: usize = 8;
-
 /// Everything `results.json` holds.
 #[derive(Clone, Debug, Serialize)]
 pub struct Results {
@@ -294,7 +235,8 @@ pub struct Results {
     /// The same for the exploring recipe.
     pub fig5a_exploring_touched: BTreeMap<String, usize>,
     /// Fig. 5a for the exploring recipe recorded and trained again with [`FIG5A_RECIPE_SEEDS`] other
-    /// seeds ([`exploring_recipe_seeds`]): how much the one module above owes to its seed.
+    /// seeds ([`exploring_recipe_seeds`](super::pipeline::exploring_recipe_seeds)): how much the one
+    /// module above owes to its seed.
     pub fig5a_exploring_over_seeds: Vec<RecipeSeedFig5a>,
     /// Fig. 5a for the exploring recipe on readings mapped at the follow gate.
     pub fig5a_follow_gate: Fig5aMapped,
@@ -515,60 +457,6 @@ fn arena(name: &str) -> Result<modrc_sim::Arena, ToolError> {
     builtin::arena(name).map_err(|e| ToolError::Arena { name: name.to_owned(), message: e.to_string() })
 }
 
-/// Names of `arena`'s boxes with a side below [`modrc_sim::rooms::MIN_BOX_SIDE`].
-fn thin_boards(arena: &modrc_sim::Arena) -> Vec<String> {
-    arena
-        .objects
-        .iter()
-        .filter(|o| matches!(o.shape, Shape::Box { size, .. } if size.x.min(size.y) < modrc_sim::rooms::MIN_BOX_SIDE))
-        .map(|o| o.name.clone())
-        .collect()
-}
-
-/// Fig. 5a's start poses after the arena's own: ±45 cm about it, any heading, no sensor noise.
-pub const FIG5A_STARTS: Perturbation =
-    Perturbation { position_m: 0.45, heading_rad: std::f64::consts::PI, sensor_noise: 0.0 };
-
-/// Fig. 5a's 4 runs of the OA module `oa` for `steps` in `oa_test` with `sim`: from the arena's
-/// start (seed 0), then from 3 drawn from [`FIG5A_STARTS`] (seeds 1–3).
-fn fig5a_runs(
-    oa_test: &modrc_sim::Arena,
-    oa: &DynEsn,
-    sim: SimConfig,
-    steps: usize,
-) -> Result<Vec<Episode>, ToolError> {
-    let agent = module_agent(oa)?;
-    (0..4u64)
-        .map(|s| {
-            let perturbation = if s == 0 { Perturbation::NONE } else { FIG5A_STARTS };
-            run_seeded_with(&Conditions { sim, perturbation }, oa_test, &agent, s, Stop::steps(steps))
-        })
-        .collect()
-}
-
-/// Fig. 5a's plot: each start's trajectory in its own shade, its collisions crossed.
-fn fig5a_scene(oa_test: &modrc_sim::Arena, runs: &[Episode], title: &str) -> crate::plot::Scene {
-    let mut scene = arena_scene(oa_test, title);
-    let shades = [Shade::Black, Shade::Gray, Shade::Blue, Shade::Green];
-    for (i, e) in runs.iter().enumerate() {
-        scene.trajectories.push(trajectory(e, shades[i % 4], &format!("start {}", i + 1)));
-        scene.crosses.extend(collision_points(e));
-    }
-    scene
-}
-
-/// Fig. 5's results.
-struct Fig5 {
-    fig5a: Vec<RunMetrics>,
-    fig5a_touched: BTreeMap<String, usize>,
-    fig5a_exploring: Vec<RunMetrics>,
-    fig5a_exploring_touched: BTreeMap<String, usize>,
-    fig5a_exploring_over_seeds: Vec<RecipeSeedFig5a>,
-    fig5a_follow_gate: Fig5aMapped,
-    fig5a_lobe: Option<Fig5aWithSensors>,
-    fig5b: RunMetrics,
-}
-
 /// What the ablation and the final round chose.
 struct Choice {
     /// The ablation's variants, as listed.
@@ -666,141 +554,6 @@ impl Reproduction<'_> {
     /// The single figure runs' conditions: this reproduction's simulator, unperturbed.
     fn unperturbed(&self) -> Conditions {
         Conditions { sim: self.sim, perturbation: Perturbation::NONE }
-    }
-
-    /// Step 2: Fig. 5a for both OA recipes (and the exploring one over more seeds), Fig. 5b.
-    fn fig5(
-        &mut self,
-        demos: &Demonstrations,
-        paper_oa: &TrainedModule,
-        gs: &TrainedModule,
-    ) -> Result<(Fig5, TrainedModule), ToolError> {
-        let (sizes, seed, steps, sim) = (self.scale.sizes, self.options.seed, self.scale.fig5_steps, self.sim);
-        self.note("Fig. 5a/5b");
-        let oa_test = arena("oa-test")?;
-        let runs = fig5a_runs(&oa_test, &paper_oa.esn, sim, steps)?;
-        let fig5a = runs.iter().map(|e| RunMetrics::of(e, "learned OA")).collect();
-        let fig5a_touched = collisions_by_solid(&oa_test, &runs);
-        let title = "Fig. 5a: learned OA network, unseen room, 4000 steps from 4 starts";
-        self.plots.scene(&fig5a_scene(&oa_test, &runs, title), "fig5a_oa")?;
-
-        self.note("Fig. 5a with the exploring OA recipe (wall follower, action and y_prev noise, DAgger)");
-        let exploring = train_exploring_oa(
-            ExploringOa::SHIPPED,
-            &demos.exploring.oa,
-            &sizes,
-            &sim,
-            Scheme::NormalF32,
-            seed,
-            self.progress,
-        )?;
-        let runs = fig5a_runs(&oa_test, &exploring.esn, sim, steps)?;
-        let fig5a_exploring = runs.iter().map(|e| RunMetrics::of(e, EXPLORING_OA_LABEL)).collect();
-        let fig5a_exploring_touched = collisions_by_solid(&oa_test, &runs);
-        let title = "Fig. 5a, exploring OA recipe (wall-follower teacher)";
-        self.plots.scene(&fig5a_scene(&oa_test, &runs, title), "fig5a_oa_exploring")?;
-
-        let follow_gate = ExploringOa::follow_gate(self.options.sensors);
-        self.note("Fig. 5a with the exploring recipe on readings mapped at the follow gate");
-        let mapped =
-            train_exploring_oa(follow_gate, &demos.exploring.oa, &sizes, &sim, Scheme::NormalF32, seed, self.progress)?;
-        let mapped_runs = fig5a_runs(&oa_test, &mapped.esn, sim, steps)?;
-        let title = "Fig. 5a, exploring OA recipe on readings mapped at the follow gate";
-        self.plots.scene(&fig5a_scene(&oa_test, &mapped_runs, title), "fig5a_oa_follow_gate")?;
-        let [fig5a_exploring_over_seeds, mapped_over_seeds] = self.exploring_over_seeds(
-            &oa_test,
-            sim,
-            [ExploringOa::SHIPPED, follow_gate],
-            "Fig. 5a, exploring recipe over more seeds (raw and mapped readings)",
-        )?;
-        let fig5a_follow_gate = Fig5aMapped {
-            input_map: follow_gate.input_map,
-            exploring: mapped_runs.iter().map(|e| RunMetrics::of(e, EXPLORING_OA_LABEL)).collect(),
-            exploring_touched: collisions_by_solid(&oa_test, &mapped_runs),
-            exploring_over_seeds: mapped_over_seeds,
-        };
-        let fig5a_lobe = self.fig5a_with(&oa_test, SensorModel::Lobe)?;
-
-        let gs_test = arena("gs-test")?;
-        let fig5b_run = run_seeded_with(&self.unperturbed(), &gs_test, &module_agent(&gs.esn)?, 0, Stop::steps(steps))?;
-        let mut scene = arena_scene(&gs_test, "Fig. 5b: learned GS network, target at 1 → 2 → 3 → 4");
-        scene.trajectories.push(trajectory(&fig5b_run, Shade::Black, "learned GS"));
-        self.plots.scene(&scene, "fig5b_gs")?;
-        let fig5 = Fig5 {
-            fig5a,
-            fig5a_touched,
-            fig5a_exploring,
-            fig5a_exploring_touched,
-            fig5a_exploring_over_seeds,
-            fig5a_follow_gate,
-            fig5a_lobe,
-            fig5b: RunMetrics::of(&fig5b_run, "learned GS"),
-        };
-        Ok((fig5, exploring))
-    }
-
-    /// The exploring OA recipe's demonstration recorded in `sim` with each of the
-    /// [`FIG5A_RECIPE_SEEDS`] other seeds, a module trained on it by each of `recipes`, and each
-    /// module's Fig. 5a runs summed: one list per recipe, in the order given.
-    fn exploring_over_seeds<const N: usize>(
-        &self,
-        oa_test: &modrc_sim::Arena,
-        sim: SimConfig,
-        recipes: [ExploringOa; N],
-        label: &str,
-    ) -> Result<[Vec<RecipeSeedFig5a>; N], ToolError> {
-        let (sizes, steps) = (self.scale.sizes, self.scale.fig5_steps);
-        let bar = self.progress.bar(FIG5A_RECIPE_SEEDS as u64, label);
-        let per_seed = map_ordered(&exploring_recipe_seeds(self.options.seed, FIG5A_RECIPE_SEEDS), &bar, |&s| {
-            let quiet = Progress::hidden();
-            let data = record_exploring_oa(EXPLORING_OA_TEACHER, &sizes, &sim, s, &quiet)?;
-            recipes
-                .iter()
-                .map(|&recipe| {
-                    let module = train_exploring_oa(recipe, &data, &sizes, &sim, Scheme::NormalF32, s, &quiet)?;
-                    Ok(RecipeSeedFig5a::of(s, &fig5a_runs(oa_test, &module.esn, sim, steps)?))
-                })
-                .collect::<Result<Vec<_>, ToolError>>()
-        })
-        .into_iter()
-        .collect::<Result<Vec<_>, ToolError>>()?;
-        Ok(std::array::from_fn(|k| per_seed.iter().filter_map(|rows| rows.get(k).cloned()).collect()))
-    }
-
-    /// Fig. 5a again with `sensors`: both OA recipes recorded, trained and run with them (the
-    /// paper's recipe plotted), the exploring one over its other seeds too; `None` when they are
-    /// this reproduction's own.
-    fn fig5a_with(
-        &mut self,
-        oa_test: &modrc_sim::Arena,
-        sensors: SensorModel,
-    ) -> Result<Option<Fig5aWithSensors>, ToolError> {
-        if sensors == self.options.sensors {
-            return Ok(None);
-        }
-        let name = sensors.name();
-        self.note(&format!("Fig. 5a with {name} sensors (both OA recipes recorded, trained and run with them)"));
-        let (sizes, seed, steps) = (self.scale.sizes, self.options.seed, self.scale.fig5_steps);
-        let sim = SimConfig { sensors: sensors.spec(), ..self.sim };
-        let data = record_paper_oa(&sizes, &sim, seed, self.progress)?;
-        let paper = train_paper_oa(&data, &sizes, Scheme::NormalF32, seed, self.progress)?;
-        let paper_runs = fig5a_runs(oa_test, &paper.esn, sim, steps)?;
-        let title = format!("Fig. 5a with {name} sensors: learned OA network (the paper's recipe)");
-        self.plots.scene(&fig5a_scene(oa_test, &paper_runs, &title), &format!("fig5a_oa_{name}"))?;
-        let data = record_exploring_oa(EXPLORING_OA_TEACHER, &sizes, &sim, seed, self.progress)?;
-        let exploring =
-            train_exploring_oa(ExploringOa::SHIPPED, &data, &sizes, &sim, Scheme::NormalF32, seed, self.progress)?;
-        let exploring_runs = fig5a_runs(oa_test, &exploring.esn, sim, steps)?;
-        let label = format!("Fig. 5a with {name} sensors, exploring recipe over more seeds");
-        let [exploring_over_seeds] = self.exploring_over_seeds(oa_test, sim, [ExploringOa::SHIPPED], &label)?;
-        Ok(Some(Fig5aWithSensors {
-            sensors,
-            paper: paper_runs.iter().map(|e| RunMetrics::of(e, "learned OA")).collect(),
-            paper_touched: collisions_by_solid(oa_test, &paper_runs),
-            exploring: exploring_runs.iter().map(|e| RunMetrics::of(e, EXPLORING_OA_LABEL)).collect(),
-            exploring_touched: collisions_by_solid(oa_test, &exploring_runs),
-            exploring_over_seeds,
-        }))
     }
 
     /// Step 3: the S&CM trained by the paper's Fig. 7 protocol as written, and its red-period run.
