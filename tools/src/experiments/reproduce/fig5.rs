@@ -20,7 +20,7 @@ use crate::experiments::metrics::{collisions_by_solid, RunMetrics};
 use crate::experiments::parallel::map_ordered;
 use crate::experiments::pipeline::{
     exploring_recipe_seeds, module_agent, record_exploring_oa, record_paper_oa, train_exploring_oa, train_paper_oa,
-    Demonstrations, ExploringOa, TrainedModule, EXPLORING_OA_TEACHER,
+    Demonstrations, ExploringOa, TrainedModule,
 };
 use crate::plot::Shade;
 use crate::progress::Progress;
@@ -188,7 +188,7 @@ impl Reproduction<'_> {
         let [fig5a_exploring_over_seeds, mapped_over_seeds] = self.exploring_over_seeds(
             &oa_test,
             sim,
-            [ExploringOa::SHIPPED, follow_gate],
+            [ExploringOa::SHIPPED.input_map, follow_gate.input_map],
             "Fig. 5a, exploring recipe over more seeds (raw and mapped readings)",
         )?;
         let fig5a_follow_gate = Fig5aMapped {
@@ -218,23 +218,24 @@ impl Reproduction<'_> {
     }
 
     /// The exploring OA recipe's demonstration recorded in `sim` with each of the
-    /// [`FIG5A_RECIPE_SEEDS`] other seeds, a module trained on it by each of `recipes`, and each
-    /// module's Fig. 5a runs summed: one list per recipe, in the order given.
+    /// [`FIG5A_RECIPE_SEEDS`] other seeds, a module trained on it by the recipe on readings mapped
+    /// by each of `input_maps`, and each module's Fig. 5a runs summed: one list per map, in order.
     fn exploring_over_seeds<const N: usize>(
         &self,
         oa_test: &modrc_sim::Arena,
         sim: SimConfig,
-        recipes: [ExploringOa; N],
+        input_maps: [InputMap; N],
         label: &str,
     ) -> Result<[Vec<RecipeSeedFig5a>; N], ToolError> {
         let (sizes, steps) = (self.scale.sizes, self.scale.fig5_steps);
         let bar = self.progress.bar(FIG5A_RECIPE_SEEDS as u64, label);
         let per_seed = map_ordered(&exploring_recipe_seeds(self.options.seed, FIG5A_RECIPE_SEEDS), &bar, |&s| {
             let quiet = Progress::hidden();
-            let data = record_exploring_oa(EXPLORING_OA_TEACHER, &sizes, &sim, s, &quiet)?;
-            recipes
+            let data = record_exploring_oa(ExploringOa::SHIPPED.teacher, &sizes, &sim, s, &quiet)?;
+            input_maps
                 .iter()
-                .map(|&recipe| {
+                .map(|&input_map| {
+                    let recipe = ExploringOa { input_map, ..ExploringOa::SHIPPED };
                     let module = train_exploring_oa(recipe, &data, &sizes, &sim, Scheme::NormalF32, s, &quiet)?;
                     Ok(RecipeSeedFig5a::of(s, &fig5a_runs(oa_test, &module.esn, sim, steps)?))
                 })
@@ -265,12 +266,13 @@ impl Reproduction<'_> {
         let paper_runs = fig5a_runs(oa_test, &paper.esn, sim, steps)?;
         let title = format!("Fig. 5a with {name} sensors: learned OA network (the paper's recipe)");
         self.plots.scene(&fig5a_scene(oa_test, &paper_runs, &title), &format!("fig5a_oa_{name}"))?;
-        let data = record_exploring_oa(EXPLORING_OA_TEACHER, &sizes, &sim, seed, self.progress)?;
+        let data = record_exploring_oa(ExploringOa::SHIPPED.teacher, &sizes, &sim, seed, self.progress)?;
         let exploring =
             train_exploring_oa(ExploringOa::SHIPPED, &data, &sizes, &sim, Scheme::NormalF32, seed, self.progress)?;
         let exploring_runs = fig5a_runs(oa_test, &exploring.esn, sim, steps)?;
         let label = format!("Fig. 5a with {name} sensors, exploring recipe over more seeds");
-        let [exploring_over_seeds] = self.exploring_over_seeds(oa_test, sim, [ExploringOa::SHIPPED], &label)?;
+        let [exploring_over_seeds] =
+            self.exploring_over_seeds(oa_test, sim, [ExploringOa::SHIPPED.input_map], &label)?;
         Ok(Some(Fig5aWithSensors {
             sensors,
             paper: paper_runs.iter().map(|e| RunMetrics::of(e, "learned OA")).collect(),
