@@ -848,6 +848,20 @@ fn on_thin_boards(
     )
 }
 
+/// How Fig. 5a's runs drove over their starts: `without a collision, 0 stalled steps and 23.0 m`,
+/// or `with 2 collisions (small-box 2), …`.
+fn drives(runs: &[RunMetrics], touched: &BTreeMap<String, usize>) -> String {
+    let collisions = match runs.iter().map(|m| m.collisions).sum::<usize>() {
+        0 => "without a collision".to_owned(),
+        n => format!("with {n} collisions ({})", by_obstacle(touched)),
+    };
+    format!(
+        "{collisions}, {} stalled steps and {:.1} m",
+        runs.iter().map(|m| m.stalled_steps).sum::<usize>(),
+        runs.iter().map(|m| m.distance_m).sum::<f64>()
+    )
+}
+
 /// Fig. 5a's subsection for the exploring recipe on readings mapped at the follow gate.
 fn fig5a_follow_gate(md: &mut Markdown, r: &Results) {
     let mapped = &r.fig5a_follow_gate;
@@ -858,19 +872,16 @@ fn fig5a_follow_gate(md: &mut Markdown, r: &Results) {
             format!("`{mix} · 255 · σ((r − {centre}) / {width}) + {} · r` (σ the logistic function)", 1.0 - mix)
         }
     };
-    let collisions = |runs: &[RunMetrics]| runs.iter().map(|m| m.collisions).sum::<usize>();
     let clean = |rows: &[RecipeSeedFig5a]| rows.iter().filter(|x| x.collisions == 0).count();
     md.paragraph(&format!(
         "The exploring recipe on the same demonstration, reservoir, noise and DAgger runs, but each raw reading `r` \
          becomes {map} before eq. (5): a step at the wall follower's follow gate, which spreads out the band where \
-         the teacher starts to follow a wall. Over the same 4 starts: {} collisions ({}) and {} stalled steps, \
-         against {} collisions on raw readings above. On the same demonstrations of the other seeds, {} of {} \
+         the teacher starts to follow a wall. Over the same 4 starts it drives {}, against {} collisions on raw \
+         readings above. On the same demonstrations of the other seeds, {} of {} \
          mapped modules drive without a collision ({} of {} on raw readings). It is an option, not the default: \
          the hierarchy above a mapped first layer was measured in `docs/oa-teacher.md`.",
-        collisions(&mapped.exploring),
-        by_obstacle(&mapped.exploring_touched),
-        mapped.exploring.iter().map(|m| m.stalled_steps).sum::<usize>(),
-        collisions(&r.fig5a_exploring),
+        drives(&mapped.exploring, &mapped.exploring_touched),
+        r.fig5a_exploring.iter().map(|m| m.collisions).sum::<usize>(),
         clean(&mapped.exploring_over_seeds),
         mapped.exploring_over_seeds.len(),
         clean(&r.fig5a_exploring_over_seeds),
@@ -886,17 +897,6 @@ fn fig5a_follow_gate(md: &mut Markdown, r: &Results) {
 /// Fig. 5a's subsection with lobe sensors: both recipes recorded, trained and run with them.
 fn fig5a_with_lobes(md: &mut Markdown, r: &Results, lobe: &Fig5aWithSensors) {
     md.heading(3, "The same with lobe sensors, which see a board's tip");
-    let drives = |runs: &[RunMetrics], touched: &BTreeMap<String, usize>| {
-        let collisions = match runs.iter().map(|m| m.collisions).sum::<usize>() {
-            0 => "without a collision".to_owned(),
-            n => format!("with {n} collisions ({})", by_obstacle(touched)),
-        };
-        format!(
-            "{collisions}, {} stalled steps and {:.1} m",
-            runs.iter().map(|m| m.stalled_steps).sum::<usize>(),
-            runs.iter().map(|m| m.distance_m).sum::<f64>()
-        )
-    };
     md.paragraph(&format!(
         "Each of the eight sensors the nearest surface in a lobe of 9 rays over ±30° whose reach falls from 80 cm on \
          the axis to 16 cm at the edge (`--sensors lobe`; a sensor model beyond the paper's), for the demonstrations, \
