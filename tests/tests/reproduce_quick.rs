@@ -214,40 +214,57 @@ fn fig5a_runs_again_with_lobe_sensors_that_see_a_boards_tip() {
     assert!(report.contains("The same with lobe sensors") && report.contains("fig5a_oa_lobe.png"));
 }
 
-/// Fig. 5a again for the exploring recipe on readings mapped at the wall follower's follow gate, on
-/// the same demonstrations as the exploring recipe's rows. On quick seed 1 the mapped module drives
-/// its 4 starts clean (3 collisions on raw readings), and so do 3 of its 8 modules of other seeds
-/// (0 of 8 on raw readings).
+/// Fig. 5a again for the exploring recipe with other inputs, on the same demonstrations as the
+/// exploring recipe's rows: readings mapped at the wall follower's follow gate, input weights of
+/// ±0.02 instead of ±0.1, and both. On quick seed 1 the module with both drives its 4 starts clean
+/// (3 collisions with the paper's inputs), and so do 5 of its 8 modules of other seeds (0 of 8;
+/// the map alone 3 of 8, the small weights alone 0 of 8).
 #[test]
-fn fig5a_runs_again_on_readings_mapped_at_the_follow_gate() {
+fn fig5a_runs_again_with_other_inputs() {
     use modrc_core::normalise::InputMap;
     let r = &run().results;
-    let mapped = &r["fig5a_follow_gate"];
-    assert_eq!(mapped["input_map"], serde_json::to_value(InputMap::WALL_FOLLOWER_GATE).unwrap());
-    let runs = mapped["exploring"].as_array().unwrap();
-    assert_eq!(runs.len(), r["fig5a_exploring"].as_array().unwrap().len(), "Fig. 5a's starts");
-    assert!(runs.iter().all(|m| f(m, &["steps"]) == 4000.0 && f(m, &["distance_m"]) > 1.0), "{runs:?}");
+    let rows = r["fig5a_inputs"].as_array().unwrap();
+    let inputs: Vec<(Value, f64)> = rows.iter().map(|x| (x["input_map"].clone(), f(x, &["input_magnitude"]))).collect();
+    let (gate, linear) =
+        (serde_json::to_value(InputMap::WALL_FOLLOWER_GATE).unwrap(), serde_json::to_value(InputMap::Linear).unwrap());
+    let (paper, small) = (0.1, 0.02);
+    assert_eq!(inputs, [(gate.clone(), paper), (linear, small), (gate, small)]);
+
     let collisions = |runs: &Value| runs.as_array().unwrap().iter().map(|m| f(m, &["collisions"])).sum::<f64>();
-    let by_obstacle = mapped["exploring_touched"].as_object().unwrap();
-    assert_eq!(by_obstacle.values().map(|v| v.as_f64().unwrap()).sum::<f64>(), collisions(&mapped["exploring"]));
+    let raw_rows = r["fig5a_exploring_over_seeds"].as_array().unwrap();
+    for x in rows {
+        let runs = x["exploring"].as_array().unwrap();
+        assert_eq!(runs.len(), r["fig5a_exploring"].as_array().unwrap().len(), "Fig. 5a's starts");
+        assert!(runs.iter().all(|m| f(m, &["steps"]) == 4000.0 && f(m, &["distance_m"]) > 1.0), "{runs:?}");
+        let by_obstacle = x["exploring_touched"].as_object().unwrap();
+        assert_eq!(by_obstacle.values().map(|v| v.as_f64().unwrap()).sum::<f64>(), collisions(&x["exploring"]));
+        let over = x["exploring_over_seeds"].as_array().unwrap();
+        assert_eq!(over.len(), raw_rows.len());
+        for (m, raw) in over.iter().zip(raw_rows) {
+            assert_eq!(m["seed"], raw["seed"], "the same demonstrations");
+            assert_ne!(f(m, &["distance_m"]), f(raw, &["distance_m"]), "other inputs, another module: {m}");
+        }
+    }
+
+    let both = &rows[2];
+    assert_eq!(collisions(&both["exploring"]), 0.0, "{}", both["exploring"]);
+    assert!(collisions(&r["fig5a_exploring"]) > 0.0, "the paper's inputs collide on quick seed 1");
+    let clean = |rows: &Value| rows.as_array().unwrap().iter().filter(|x| f(x, &["collisions"]) == 0.0).count();
+    let clean_with = |k: usize| clean(&rows[k]["exploring_over_seeds"]);
+    let raw = clean(&r["fig5a_exploring_over_seeds"]);
     assert!(
-        collisions(&mapped["exploring"]) < collisions(&r["fig5a_exploring"]),
-        "mapped {}, raw {}",
-        collisions(&mapped["exploring"]),
-        collisions(&r["fig5a_exploring"])
+        clean_with(2) > clean_with(0).max(clean_with(1)).max(raw),
+        "clean: {:?}",
+        [raw, clean_with(0), clean_with(1), clean_with(2)]
     );
 
-    let (mapped_rows, raw_rows) =
-        (mapped["exploring_over_seeds"].as_array().unwrap(), r["fig5a_exploring_over_seeds"].as_array().unwrap());
-    assert_eq!(mapped_rows.len(), raw_rows.len());
-    for (m, raw) in mapped_rows.iter().zip(raw_rows) {
-        assert_eq!(m["seed"], raw["seed"], "the same demonstrations");
-        assert_ne!(f(m, &["distance_m"]), f(raw, &["distance_m"]), "the map changes the module: {m}");
-    }
-    let clean = |rows: &[Value]| rows.iter().filter(|x| f(x, &["collisions"]) == 0.0).count();
-    assert!(clean(mapped_rows) > clean(raw_rows), "clean: mapped {}, raw {}", clean(mapped_rows), clean(raw_rows));
     let report = std::fs::read_to_string(run().dir.join("report.md")).unwrap();
-    assert!(report.contains("mapped at the follow gate") && report.contains("fig5a_oa_follow_gate.png"));
+    assert!(report.contains("### The same with other inputs"), "the report's section");
+    assert!(report.contains("As in the paper's Fig. 5a: with both changes"), "and its verdict");
+    for plot in ["fig5a_oa_follow_gate", "fig5a_oa_small_weights", "fig5a_oa_follow_gate_small_weights"] {
+        assert!(run().dir.join(format!("{plot}.png")).exists(), "{plot}.png");
+    }
+    assert!(report.contains("fig5a_oa_follow_gate_small_weights.png"));
 }
 
 #[test]

@@ -17,12 +17,14 @@
 //! room.toml` writes one to edit); the teachers' tip runs need a box named `board-west` there.
 //!
 //! With `--follow-gate` anywhere among the arguments the modules map their raw readings at the
-//! follow gate of the sensors' wall follower before the normalisation ([`ExploringOa::follow_gate`],
+//! follow gate of the sensors' wall follower before the normalisation ([`OaInputs::follow_gate`],
 //! as `modrc train oa --input-map follow-gate` and `reproduce`; [`InputMap::WALL_FOLLOWER_GATE`]
-//! for single rays), and `--from N` starts the pipeline seeds at `N` instead of 1.
+//! for single rays); with `--small-weights` their input weights are ±0.02 instead of the paper's
+//! ±0.1 ([`OaInputs::SMALL_WEIGHTS`]; both flags together: [`OaInputs::follow_gate_small_weights`]);
+//! and `--from N` starts the pipeline seeds at `N` instead of 1.
 //!
 //! ```text
-//! cargo run --release -p modrc-tools --example oa_collisions [-- [--follow-gate] [--from N] SEEDS [single-ray|cone|lobe|front-strip [ARENA]]]
+//! cargo run --release -p modrc-tools --example oa_collisions [-- [--follow-gate] [--small-weights] [--from N] SEEDS [single-ray|cone|lobe|front-strip [ARENA]]]
 //! ```
 //! (default: pipeline seeds 1–6 with single rays; about 10 s on two cores).
 
@@ -38,7 +40,7 @@ use modrc_tools::experiments::closed_loop::{teacher_oa, Perturbation, Stop};
 use modrc_tools::experiments::evaluate::{run_seeded_with, Conditions};
 use modrc_tools::experiments::metrics::{collisions_by_solid, RunMetrics};
 use modrc_tools::experiments::pipeline::{
-    module_agent, record_exploring_oa, train_exploring_oa, ExploringOa, Sizes, EXPLORING_OA_TEACHER,
+    module_agent, record_exploring_oa, train_exploring_oa, ExploringOa, OaInputs, Sizes, EXPLORING_OA_TEACHER,
 };
 use modrc_tools::experiments::reproduce::FIG5A_STARTS;
 use modrc_tools::progress::Progress;
@@ -51,13 +53,14 @@ const STEPS: usize = 4000;
 
 fn main() {
     let mut args: Vec<String> = std::env::args().skip(1).collect();
-    let follow_gate = match args.iter().position(|a| a == "--follow-gate") {
+    let mut flag = |name: &str| match args.iter().position(|a| a == name) {
         Some(at) => {
             args.remove(at);
             true
         }
         None => false,
     };
+    let (follow_gate, small_weights) = (flag("--follow-gate"), flag("--small-weights"));
     let first_seed: u64 = match args.iter().position(|a| a == "--from") {
         Some(at) if at + 1 < args.len() => {
             let value = args.remove(at + 1);
@@ -75,7 +78,7 @@ fn main() {
     };
     let usage = || -> ! {
         eprintln!(
-            "usage: oa_collisions [--follow-gate] [--from N] [SEEDS [single-ray|cone|lobe|front-strip [ARENA]]] (SEEDS a positive integer; default 6 single-ray oa-test)"
+            "usage: oa_collisions [--follow-gate] [--small-weights] [--from N] [SEEDS [single-ray|cone|lobe|front-strip [ARENA]]] (SEEDS a positive integer; default 6 single-ray oa-test)"
         );
         std::process::exit(2);
     };
@@ -95,7 +98,13 @@ fn main() {
         std::process::exit(2);
     });
     let sim = sensors.sim();
-    let recipe = if follow_gate { ExploringOa::follow_gate(sensors) } else { ExploringOa::SHIPPED };
+    let inputs = match (follow_gate, small_weights) {
+        (false, false) => OaInputs::PAPER,
+        (true, false) => OaInputs::follow_gate(sensors),
+        (false, true) => OaInputs::SMALL_WEIGHTS,
+        (true, true) => OaInputs::follow_gate_small_weights(sensors),
+    };
+    let recipe = ExploringOa::with_inputs(inputs);
     let pipeline_seeds = first_seed..first_seed.saturating_add(seeds);
     let per_seed: Vec<(BTreeMap<String, usize>, usize)> = pipeline_seeds
         .clone()
@@ -119,7 +128,14 @@ fn main() {
         .collect();
     println!(
         "Exploring OA module (300 neurons{}), {RUNS} runs of {STEPS} steps in {arena_name} per pipeline seed, {} sensors:\n",
-        if recipe.input_map == InputMap::Linear { "" } else { ", inputs mapped at the follow gate" },
+        match (inputs.map == InputMap::Linear, inputs.magnitude) {
+            (true, None) => String::new(),
+            (linear, magnitude) => format!(
+                "{}{}",
+                if linear { "" } else { ", inputs mapped at the follow gate" },
+                magnitude.map_or(String::new(), |m| format!(", input weights ±{m}"))
+            ),
+        },
         sensors.to_possible_value().expect("no skipped values").get_name()
     );
     println!("| pipeline seed | collisions | by obstacle | runs with a stall |");

@@ -7,7 +7,8 @@ use modrc_core::teacher::RedSwitchParams;
 use modrc_core::ModuleKind;
 use modrc_sim::SimConfig;
 use modrc_tools::experiments::pipeline::{
-    record_demonstrations, train_exploring_oa, train_first_layer, train_scm_variant, ExploringOa, ScmVariant, Sizes,
+    record_demonstrations, train_exploring_oa, train_first_layer, train_scm_variant, ExploringOa, OaInputs, ScmVariant,
+    Sizes, SMALL_OA_INPUT_MAGNITUDE,
 };
 use modrc_tools::predict::{predict, Feedback};
 use modrc_tools::progress::Progress;
@@ -103,7 +104,11 @@ fn training_gives_the_same_bits_on_every_platform() {
     };
     let exploring_oa = exploring(ExploringOa::SHIPPED);
     // The input map's logistic (libm's expf) must give the same bits on every platform too.
-    let gated_oa = exploring(ExploringOa { input_map: InputMap::WALL_FOLLOWER_GATE, ..ExploringOa::SHIPPED });
+    let gated_oa = exploring(ExploringOa::with_inputs(OaInputs { map: InputMap::WALL_FOLLOWER_GATE, magnitude: None }));
+    let small_oa = exploring(ExploringOa::with_inputs(OaInputs {
+        map: InputMap::WALL_FOLLOWER_GATE,
+        magnitude: Some(SMALL_OA_INPUT_MAGNITUDE),
+    }));
     let scm =
         train_scm_variant(&demos, &paper_oa.esn, &gs.esn, &ScmVariant::paper(sizes.scm_neurons), seed, &p).unwrap();
     let got = [
@@ -111,6 +116,7 @@ fn training_gives_the_same_bits_on_every_platform() {
         ("GS", blob_digest(&gs.esn.to_blob())),
         ("exploring OA", blob_digest(&exploring_oa.esn.to_blob())),
         ("exploring OA, follow-gate map", blob_digest(&gated_oa.esn.to_blob())),
+        ("exploring OA, follow-gate map, small input weights", blob_digest(&small_oa.esn.to_blob())),
         ("paper S&CM", blob_digest(&scm.esn.to_blob())),
     ];
     let pinned = [
@@ -118,6 +124,7 @@ fn training_gives_the_same_bits_on_every_platform() {
         ("GS", 0x3470_2E54_B4BD_E82D),
         ("exploring OA", 0x91DD_5A60_CC11_58CD),
         ("exploring OA, follow-gate map", 0x45E7_F04B_B57B_4118),
+        ("exploring OA, follow-gate map, small input weights", 0x332B_1FEF_45D1_78DB),
         ("paper S&CM", 0x2497_18D6_9437_9753),
     ];
     assert_eq!(got, pinned, "a pipeline seed trained other bits: {got:x?}");

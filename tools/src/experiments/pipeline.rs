@@ -178,31 +178,71 @@ pub fn exploring_recipe_seeds(seed: u64, count: usize) -> Vec<u64> {
 /// Start of [`exploring_recipe_seeds`].
 pub const EXPLORING_RECIPE_SEEDS_FROM: u64 = 1_000_000;
 
-/// An exploring OA recipe's choices beside its fixed constants: the teacher, and the map of the
-/// module's raw distance readings before the normalisation.
+/// How an OA module takes its raw distance readings: the map of each reading before the
+/// normalisation of eq. (5), and the magnitude of the input weights `W_i^r` after it.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct OaInputs {
+    /// The map of each raw reading before eq. (5).
+    pub map: InputMap,
+    /// The magnitude of the nonzero input weights; `None`: the paper's (0.1,
+    /// [`ReservoirDef::paper_oa`](modrc_core::definition::ReservoirDef::paper_oa)).
+    pub magnitude: Option<f32>,
+}
+
+impl OaInputs {
+    /// The paper's: raw readings, input weights ±0.1.
+    pub const PAPER: Self = Self { map: InputMap::Linear, magnitude: None };
+
+    /// Raw readings, input weights ±[`SMALL_OA_INPUT_MAGNITUDE`].
+    pub const SMALL_WEIGHTS: Self = Self { map: InputMap::Linear, magnitude: Some(SMALL_OA_INPUT_MAGNITUDE) };
+
+    /// Readings mapped at the follow gate of `sensors`' wall follower ([`InputMap::follow_gate_of`];
+    /// `modrc train oa --input-map follow-gate`), the paper's input weights.
+    pub const fn follow_gate(sensors: SensorModel) -> Self {
+        Self { map: InputMap::follow_gate_of(&sensors.wall_follower()), magnitude: None }
+    }
+
+    /// [`follow_gate`](Self::follow_gate) with input weights ±[`SMALL_OA_INPUT_MAGNITUDE`].
+    pub const fn follow_gate_small_weights(sensors: SensorModel) -> Self {
+        Self { magnitude: Some(SMALL_OA_INPUT_MAGNITUDE), ..Self::follow_gate(sensors) }
+    }
+
+    /// The input weights' magnitude these inputs give an OA reservoir.
+    pub fn magnitude_or_paper(&self) -> f32 {
+        self.magnitude.unwrap_or(modrc_core::definition::ReservoirDef::paper_oa(0).input_magnitude)
+    }
+}
+
+/// The small input-weight magnitude of [`OaInputs::SMALL_WEIGHTS`], a fifth of the paper's 0.1.
+/// With it the reservoir stays close to linear in its inputs, and the readout's imitation of the
+/// wall follower collides far less in rooms no choice saw, with the follow-gate map most of all
+/// (`docs/oa-teacher.md`, "Small input weights").
+pub const SMALL_OA_INPUT_MAGNITUDE: f32 = 0.02;
+
+/// An exploring OA recipe's choices beside its fixed constants: the teacher, and how the module
+/// takes its readings.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ExploringOa {
     /// The memoryless teacher.
     pub teacher: OaTeacher,
-    /// The map of each raw reading before eq. (5).
-    pub input_map: InputMap,
+    /// The module's inputs.
+    pub inputs: OaInputs,
 }
 
 impl ExploringOa {
-    /// What `reproduce` trains: [`EXPLORING_OA_TEACHER`] on raw readings. `docs/oa-teacher.md`
-    /// also measures [`InputMap::WALL_FOLLOWER_GATE`].
-    pub const SHIPPED: Self = Self { teacher: EXPLORING_OA_TEACHER, input_map: InputMap::Linear };
+    /// What `reproduce` trains for the hierarchy's first layer: [`EXPLORING_OA_TEACHER`] on the
+    /// paper's inputs. `docs/oa-teacher.md` also measures the other [`OaInputs`].
+    pub const SHIPPED: Self = Self { teacher: EXPLORING_OA_TEACHER, inputs: OaInputs::PAPER };
 
-    /// [`SHIPPED`](Self::SHIPPED) on readings mapped at the follow gate of `sensors`' wall
-    /// follower ([`InputMap::follow_gate_of`]; `modrc train oa --input-map follow-gate`).
-    pub const fn follow_gate(sensors: SensorModel) -> Self {
-        Self { input_map: InputMap::follow_gate_of(&sensors.wall_follower()), ..Self::SHIPPED }
+    /// [`SHIPPED`](Self::SHIPPED) with other `inputs`.
+    pub const fn with_inputs(inputs: OaInputs) -> Self {
+        Self { inputs, ..Self::SHIPPED }
     }
 }
 
 /// The exploring OA recipe of `docs/oa-teacher.md`: the memoryless teacher of `recipe` (`reproduce`:
 /// [`ExploringOa::SHIPPED`]), whose demonstration `data` was recorded by [`record_exploring_oa`],
-/// trained on the readings mapped by the recipe's input map, with a bias of
+/// trained on its inputs (the readings' map and the input weights), with a bias of
 /// [`EXPLORING_OA_BIAS`] on half the neurons and noise [`EXPLORING_OA_FEEDBACK_NOISE`] on
 /// `y_prev`, then [`EXPLORING_OA_DAGGER_ROUNDS`] rounds of DAgger in `oa-train`
 /// ([`crate::dagger`]), each as long as the demonstration, half of the steps driven by the
@@ -220,6 +260,7 @@ pub fn train_exploring_oa(
         neurons: Some(sizes.oa_neurons),
         bias: Some(EXPLORING_OA_BIAS),
         bias_fraction: Some(0.5),
+        input_magnitude: recipe.inputs.magnitude,
         scheme,
         seed,
         ..ReservoirOverrides::default()
@@ -227,7 +268,7 @@ pub fn train_exploring_oa(
     let fit = TrainOptions {
         noise_seed: seed,
         feedback_noise: EXPLORING_OA_FEEDBACK_NOISE,
-        input_map: recipe.input_map,
+        input_map: recipe.inputs.map,
         ..TrainOptions::default()
     };
     let dagger = DaggerOptions {

@@ -10,7 +10,7 @@ use super::ablation::{best_row, AblationRow};
 use super::closed_loop::CONTROL_STEP_S;
 use super::evaluate::ReachSummary;
 use super::metrics::RunMetrics;
-use super::pipeline::OaRecipe;
+use super::pipeline::{OaInputs, OaRecipe};
 use super::red_period::{PhaseMetrics, RedPeriodStarts, EARLIEST_START_STEP, START_SPACING_STEPS};
 use super::reproduce::{
     paper, time_pm, Fig5aWithSensors, RecipeSeedFig5a, Results, Scenario1Placement, Table1, FIRMWARE_DIR,
@@ -174,7 +174,7 @@ pub fn write_report(r: &Results, path: &Path) -> Result<(), crate::error::ToolEr
         md.paragraph(&over_seeds(&r.fig5a_exploring_over_seeds, "fig5a_exploring_over_seeds"));
     }
     image(&mut md, r, "fig5a_oa_exploring", "Fig. 5a, exploring recipe");
-    fig5a_follow_gate(&mut md, r);
+    fig5a_inputs(&mut md, r);
     if let Some(lobe) = &r.fig5a_lobe {
         fig5a_with_lobes(&mut md, r, lobe);
     }
@@ -862,36 +862,86 @@ fn drives(runs: &[RunMetrics], touched: &BTreeMap<String, usize>) -> String {
     )
 }
 
-/// Fig. 5a's subsection for the exploring recipe on readings mapped at the follow gate.
-fn fig5a_follow_gate(md: &mut Markdown, r: &Results) {
-    let mapped = &r.fig5a_follow_gate;
-    md.heading(3, "The same on readings mapped at the follow gate (`--input-map follow-gate`)");
-    let map = match mapped.input_map {
-        InputMap::Linear => "no map".to_owned(),
+/// Fig. 5a's subsection for the exploring recipe with other inputs: a row per inputs beside the
+/// paper's, then the last inputs' runs in full.
+fn fig5a_inputs(md: &mut Markdown, r: &Results) {
+    let Some(last) = r.fig5a_inputs.last() else { return };
+    md.heading(3, "The same with other inputs: readings mapped at the follow gate, and small input weights");
+    let map = r.fig5a_inputs.iter().find_map(|row| match row.input_map {
+        InputMap::Linear => None,
         InputMap::NearBand { centre, width, mix } => {
-            format!("`{mix} · 255 · σ((r − {centre}) / {width}) + {} · r` (σ the logistic function)", 1.0 - mix)
+            Some(format!("`{mix} · 255 · σ((r − {centre}) / {width}) + {} · r` (σ the logistic function)", 1.0 - mix))
         }
-    };
-    let clean = |rows: &[RecipeSeedFig5a]| rows.iter().filter(|x| x.collisions == 0).count();
+    });
+    let paper_magnitude = OaInputs::PAPER.magnitude_or_paper();
     md.paragraph(&format!(
-        "The exploring recipe on the same demonstration, reservoir, noise and DAgger runs, but each raw reading `r` \
-         becomes {map} before eq. (5): a step at the wall follower's follow gate, which spreads out the band where \
-         the teacher starts to follow a wall. Over the same 4 starts it drives {}, against {} collisions on raw \
-         readings above. On the same demonstrations of the other seeds, {} of {} \
-         mapped modules drive without a collision ({} of {} on raw readings). It is an option, not the default: \
-         the hierarchy above a mapped first layer was measured in `docs/oa-teacher.md`.",
-        drives(&mapped.exploring, &mapped.exploring_touched),
-        r.fig5a_exploring.iter().map(|m| m.collisions).sum::<usize>(),
-        clean(&mapped.exploring_over_seeds),
-        mapped.exploring_over_seeds.len(),
-        clean(&r.fig5a_exploring_over_seeds),
-        r.fig5a_exploring_over_seeds.len(),
+        "The exploring recipe on the same demonstration, reservoir, noise and DAgger runs, with two changes to how \
+         its readings enter the reservoir, alone and together. The **follow-gate map** turns each raw reading `r` \
+         into {} before eq. (5): a step at the wall follower's follow gate, which spreads out the band where the \
+         teacher starts to follow a wall (`--input-map follow-gate`). **Small input weights** are ±{} instead of \
+         the paper's ±{paper_magnitude} (`--input-magnitude`), which keeps the reservoir close to linear in its \
+         inputs. The modules of the other seeds are trained on the same demonstrations as above.",
+        map.as_deref().unwrap_or("itself"),
+        OaInputs::SMALL_WEIGHTS.magnitude_or_paper(),
     ));
-    md.table(&FIG5A_COLUMNS, &fig5a_rows(&mapped.exploring));
-    if !mapped.exploring_over_seeds.is_empty() {
-        md.paragraph(&over_seeds(&mapped.exploring_over_seeds, "fig5a_follow_gate.exploring_over_seeds"));
+    let describe = |input_map: InputMap, magnitude: f32| {
+        let map = if input_map == InputMap::Linear { "raw readings" } else { "follow-gate map" };
+        format!("{map}, input weights ±{magnitude}")
+    };
+    let row = |inputs: String, runs: &[RunMetrics], over: &[RecipeSeedFig5a]| {
+        let per_start: Vec<String> = runs.iter().map(|m| m.collisions.to_string()).collect();
+        vec![
+            inputs,
+            per_start.join(", "),
+            runs.iter().map(|m| m.stalled_steps).sum::<usize>().to_string(),
+            format!("{:.1}", runs.iter().map(|m| m.distance_m).sum::<f64>()),
+            format!("{} of {}", over.iter().filter(|x| x.collisions == 0).count(), over.len()),
+            over.iter().map(|x| x.collisions).sum::<usize>().to_string(),
+        ]
+    };
+    let mut rows = vec![row(
+        describe(InputMap::Linear, paper_magnitude) + " (above)",
+        &r.fig5a_exploring,
+        &r.fig5a_exploring_over_seeds,
+    )];
+    rows.extend(
+        r.fig5a_inputs
+            .iter()
+            .map(|x| row(describe(x.input_map, x.input_magnitude), &x.exploring, &x.exploring_over_seeds)),
+    );
+    md.table(
+        &[
+            "inputs",
+            "collisions per start",
+            "stalled steps",
+            "distance (m)",
+            "modules of the other seeds without a collision",
+            "their collisions",
+        ],
+        &rows,
+    );
+    let verdict = match last.exploring.iter().map(|m| m.collisions).sum::<usize>() {
+        0 => "As in the paper's Fig. 5a",
+        _ => "**Differs from the paper**",
+    };
+    md.paragraph(&format!(
+        "{verdict}: with both changes the module drives {} over the 4 starts (table below). The hierarchy's first \
+         layer keeps the paper's inputs: over a first layer with both changes, measured at the paper's size on \
+         pipeline seeds 1 and 2, the hierarchy reached scenario 2's object in 1.7 to 2 times the time, and the \
+         vector method no longer led in scenario 1 (`docs/oa-teacher.md`).",
+        drives(&last.exploring, &last.exploring_touched),
+    ));
+    md.table(&FIG5A_COLUMNS, &fig5a_rows(&last.exploring));
+    if !last.exploring_over_seeds.is_empty() {
+        let key = format!("fig5a_inputs[{}].exploring_over_seeds", r.fig5a_inputs.len() - 1);
+        md.paragraph(&over_seeds(&last.exploring_over_seeds, &key));
     }
-    image(md, r, "fig5a_oa_follow_gate", "Fig. 5a, exploring recipe on mapped readings");
+    image(
+        md,
+        r,
+        "fig5a_oa_follow_gate_small_weights",
+        "Fig. 5a, exploring recipe on mapped readings with small input weights",
+    );
 }
 
 /// Fig. 5a's subsection with lobe sensors: both recipes recorded, trained and run with them.

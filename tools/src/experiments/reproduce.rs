@@ -4,8 +4,8 @@
 //! 2. Fig. 5a: the OA network for 4000 steps in the unseen `oa-test` room from several starts,
 //!    and the same for an OA module trained by the exploring recipe (`train_exploring_oa`), and
 //!    for that recipe recorded and trained again with [`FIG5A_RECIPE_SEEDS`] other seeds; the
-//!    exploring recipe again on readings mapped at the wall follower's follow gate
-//!    ([`ExploringOa::follow_gate`](super::pipeline::ExploringOa::follow_gate)); all of it again
+//!    exploring recipe again with other inputs ([`OaInputs`](super::pipeline::OaInputs): readings
+//!    mapped at the wall follower's follow gate, small input weights, both); all of it again
 //!    with lobe sensors, which see a 2 cm board's tip;
 //!    Fig. 5b: the GS network in `gs-test`, the target shown at 1 → 2 → 3 → 4;
 //! 3. the S&CM trained by the paper's Fig. 7 protocol as written, run in the red-period arena;
@@ -70,7 +70,7 @@ use crate::train::{Scheme, TrainReport};
 mod fig5;
 
 use fig5::thin_boards;
-pub use fig5::{Fig5aMapped, Fig5aWithSensors, RecipeSeedFig5a, FIG5A_RECIPE_SEEDS, FIG5A_STARTS};
+pub use fig5::{Fig5aInputs, Fig5aWithSensors, RecipeSeedFig5a, FIG5A_RECIPE_SEEDS, FIG5A_STARTS};
 
 /// What `reproduce` is asked to do.
 #[derive(Clone, Debug)]
@@ -238,8 +238,9 @@ pub struct Results {
     /// seeds ([`exploring_recipe_seeds`](super::pipeline::exploring_recipe_seeds)): how much the one
     /// module above owes to its seed.
     pub fig5a_exploring_over_seeds: Vec<RecipeSeedFig5a>,
-    /// Fig. 5a for the exploring recipe on readings mapped at the follow gate.
-    pub fig5a_follow_gate: Fig5aMapped,
+    /// Fig. 5a for the exploring recipe with other inputs: readings mapped at the follow gate,
+    /// small input weights, and both, in that order.
+    pub fig5a_inputs: Vec<Fig5aInputs>,
     /// `oa-test`'s boxes thinner than `modrc_sim::rooms::MIN_BOX_SIDE`: boards whose tips, seen
     /// head-on, fall between the eight single rays.
     pub fig5a_thin_boards: Vec<String>,
@@ -969,7 +970,7 @@ pub fn reproduce(options: &ReproduceOptions, progress: &Progress) -> Result<Resu
         fig5a_touched: fig5.fig5a_touched,
         fig5a_exploring_touched: fig5.fig5a_exploring_touched,
         fig5a_exploring_over_seeds: fig5.fig5a_exploring_over_seeds,
-        fig5a_follow_gate: fig5.fig5a_follow_gate,
+        fig5a_inputs: fig5.fig5a_inputs,
         fig5a_thin_boards: thin_boards(&arena("oa-test")?),
         fig5a_lobe: fig5.fig5a_lobe,
         fig5b: fig5.fig5b,

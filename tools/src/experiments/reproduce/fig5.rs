@@ -1,7 +1,7 @@
 //! Step 2 of a reproduction, Fig. 5: the learned OA network for 4000 steps in the unseen
-//! `oa-test` room from 4 starts, for the paper's recipe and the exploring one (also on readings
-//! mapped at the follow gate, and over [`FIG5A_RECIPE_SEEDS`] other seeds), all of it again with
-//! lobe sensors; and the learned GS network in `gs-test`, the target at 1 → 2 → 3 → 4.
+//! `oa-test` room from 4 starts, for the paper's recipe and the exploring one (also with other
+//! inputs: readings mapped at the follow gate, small input weights, both; and over
+//! [`FIG5A_RECIPE_SEEDS`] other seeds), all of it again with lobe sensors; and the learned GS network in `gs-test`, the target at 1 → 2 → 3 → 4.
 
 use std::collections::BTreeMap;
 
@@ -20,7 +20,7 @@ use crate::experiments::metrics::{collisions_by_solid, RunMetrics};
 use crate::experiments::parallel::map_ordered;
 use crate::experiments::pipeline::{
     exploring_recipe_seeds, module_agent, record_exploring_oa, record_paper_oa, train_exploring_oa, train_paper_oa,
-    Demonstrations, ExploringOa, TrainedModule,
+    Demonstrations, ExploringOa, OaInputs, TrainedModule,
 };
 use crate::plot::Shade;
 use crate::progress::Progress;
@@ -70,19 +70,35 @@ pub struct Fig5aWithSensors {
     pub exploring_over_seeds: Vec<RecipeSeedFig5a>,
 }
 
-/// Fig. 5a for the exploring recipe on the same demonstrations, with each raw reading mapped at
-/// the follow gate of the sensors' wall follower before eq. (5) ([`ExploringOa::follow_gate`]).
+/// Fig. 5a for the exploring recipe on the same demonstrations with other [`OaInputs`]: each raw
+/// reading mapped at the follow gate of the sensors' wall follower before eq. (5), smaller input
+/// weights, or both.
 #[derive(Clone, Debug, Serialize)]
-pub struct Fig5aMapped {
+pub struct Fig5aInputs {
     /// The map of each raw distance reading.
     pub input_map: InputMap,
+    /// The magnitude of the nonzero input weights.
+    pub input_magnitude: f32,
     /// One run per start pose.
     pub exploring: Vec<RunMetrics>,
     /// Its collisions over the starts by what was touched.
     pub exploring_touched: BTreeMap<String, usize>,
-    /// The mapped recipe on the demonstrations of
+    /// The recipe with these inputs on the demonstrations of
     /// [`Results::fig5a_exploring_over_seeds`](super::Results::fig5a_exploring_over_seeds).
     pub exploring_over_seeds: Vec<RecipeSeedFig5a>,
+}
+
+/// The inputs [`Fig5aInputs`] tries for `sensors`, with each one's plot name and title.
+fn other_inputs(sensors: SensorModel) -> [(OaInputs, &'static str, &'static str); 3] {
+    [
+        (OaInputs::follow_gate(sensors), "fig5a_oa_follow_gate", "on readings mapped at the follow gate"),
+        (OaInputs::SMALL_WEIGHTS, "fig5a_oa_small_weights", "with small input weights"),
+        (
+            OaInputs::follow_gate_small_weights(sensors),
+            "fig5a_oa_follow_gate_small_weights",
+            "on readings mapped at the follow gate, with small input weights",
+        ),
+    ]
 }
 
 /// The controller name of the exploring OA module's Fig. 5a runs.
@@ -140,7 +156,7 @@ pub(super) struct Fig5 {
     pub(super) fig5a_exploring: Vec<RunMetrics>,
     pub(super) fig5a_exploring_touched: BTreeMap<String, usize>,
     pub(super) fig5a_exploring_over_seeds: Vec<RecipeSeedFig5a>,
-    pub(super) fig5a_follow_gate: Fig5aMapped,
+    pub(super) fig5a_inputs: Vec<Fig5aInputs>,
     pub(super) fig5a_lobe: Option<Fig5aWithSensors>,
     pub(super) fig5b: RunMetrics,
 }
@@ -178,25 +194,39 @@ impl Reproduction<'_> {
         let title = "Fig. 5a, exploring OA recipe (wall-follower teacher)";
         self.plots.scene(&fig5a_scene(&oa_test, &runs, title), "fig5a_oa_exploring")?;
 
-        let follow_gate = ExploringOa::follow_gate(self.options.sensors);
-        self.note("Fig. 5a with the exploring recipe on readings mapped at the follow gate");
-        let mapped =
-            train_exploring_oa(follow_gate, &demos.exploring.oa, &sizes, &sim, Scheme::NormalF32, seed, self.progress)?;
-        let mapped_runs = fig5a_runs(&oa_test, &mapped.esn, sim, steps)?;
-        let title = "Fig. 5a, exploring OA recipe on readings mapped at the follow gate";
-        self.plots.scene(&fig5a_scene(&oa_test, &mapped_runs, title), "fig5a_oa_follow_gate")?;
-        let [fig5a_exploring_over_seeds, mapped_over_seeds] = self.exploring_over_seeds(
+        self.note("Fig. 5a with the exploring recipe on other inputs (the follow-gate map, small input weights)");
+        let others = other_inputs(self.options.sensors);
+        let mut fig5a_inputs = Vec::with_capacity(others.len());
+        for (inputs, plot, title) in others {
+            let module = train_exploring_oa(
+                ExploringOa::with_inputs(inputs),
+                &demos.exploring.oa,
+                &sizes,
+                &sim,
+                Scheme::NormalF32,
+                seed,
+                self.progress,
+            )?;
+            let runs = fig5a_runs(&oa_test, &module.esn, sim, steps)?;
+            let title = format!("Fig. 5a, exploring OA recipe {title}");
+            self.plots.scene(&fig5a_scene(&oa_test, &runs, &title), plot)?;
+            fig5a_inputs.push(Fig5aInputs {
+                input_map: inputs.map,
+                input_magnitude: inputs.magnitude_or_paper(),
+                exploring: runs.iter().map(|e| RunMetrics::of(e, EXPLORING_OA_LABEL)).collect(),
+                exploring_touched: collisions_by_solid(&oa_test, &runs),
+                exploring_over_seeds: Vec::new(),
+            });
+        }
+        let [fig5a_exploring_over_seeds, over_seeds @ ..] = self.exploring_over_seeds(
             &oa_test,
             sim,
-            [ExploringOa::SHIPPED.input_map, follow_gate.input_map],
-            "Fig. 5a, exploring recipe over more seeds (raw and mapped readings)",
+            [ExploringOa::SHIPPED.inputs, others[0].0, others[1].0, others[2].0],
+            "Fig. 5a, exploring recipe over more seeds (the paper's and other inputs)",
         )?;
-        let fig5a_follow_gate = Fig5aMapped {
-            input_map: follow_gate.input_map,
-            exploring: mapped_runs.iter().map(|e| RunMetrics::of(e, EXPLORING_OA_LABEL)).collect(),
-            exploring_touched: collisions_by_solid(&oa_test, &mapped_runs),
-            exploring_over_seeds: mapped_over_seeds,
-        };
+        for (row, over) in fig5a_inputs.iter_mut().zip(over_seeds) {
+            row.exploring_over_seeds = over;
+        }
         let fig5a_lobe = self.fig5a_with(&oa_test, SensorModel::Lobe)?;
 
         let gs_test = arena("gs-test")?;
@@ -210,7 +240,7 @@ impl Reproduction<'_> {
             fig5a_exploring,
             fig5a_exploring_touched,
             fig5a_exploring_over_seeds,
-            fig5a_follow_gate,
+            fig5a_inputs,
             fig5a_lobe,
             fig5b: RunMetrics::of(&fig5b_run, "learned GS"),
         };
@@ -218,13 +248,13 @@ impl Reproduction<'_> {
     }
 
     /// The exploring OA recipe's demonstration recorded in `sim` with each of the
-    /// [`FIG5A_RECIPE_SEEDS`] other seeds, a module trained on it by the recipe on readings mapped
-    /// by each of `input_maps`, and each module's Fig. 5a runs summed: one list per map, in order.
+    /// [`FIG5A_RECIPE_SEEDS`] other seeds, a module trained on it by the recipe with each of
+    /// `inputs`, and each module's Fig. 5a runs summed: one list per inputs, in order.
     fn exploring_over_seeds<const N: usize>(
         &self,
         oa_test: &modrc_sim::Arena,
         sim: SimConfig,
-        input_maps: [InputMap; N],
+        inputs: [OaInputs; N],
         label: &str,
     ) -> Result<[Vec<RecipeSeedFig5a>; N], ToolError> {
         let (sizes, steps) = (self.scale.sizes, self.scale.fig5_steps);
@@ -232,10 +262,10 @@ impl Reproduction<'_> {
         let per_seed = map_ordered(&exploring_recipe_seeds(self.options.seed, FIG5A_RECIPE_SEEDS), &bar, |&s| {
             let quiet = Progress::hidden();
             let data = record_exploring_oa(ExploringOa::SHIPPED.teacher, &sizes, &sim, s, &quiet)?;
-            input_maps
+            inputs
                 .iter()
-                .map(|&input_map| {
-                    let recipe = ExploringOa { input_map, ..ExploringOa::SHIPPED };
+                .map(|&inputs| {
+                    let recipe = ExploringOa::with_inputs(inputs);
                     let module = train_exploring_oa(recipe, &data, &sizes, &sim, Scheme::NormalF32, s, &quiet)?;
                     Ok(RecipeSeedFig5a::of(s, &fig5a_runs(oa_test, &module.esn, sim, steps)?))
                 })
@@ -271,8 +301,7 @@ impl Reproduction<'_> {
             train_exploring_oa(ExploringOa::SHIPPED, &data, &sizes, &sim, Scheme::NormalF32, seed, self.progress)?;
         let exploring_runs = fig5a_runs(oa_test, &exploring.esn, sim, steps)?;
         let label = format!("Fig. 5a with {name} sensors, exploring recipe over more seeds");
-        let [exploring_over_seeds] =
-            self.exploring_over_seeds(oa_test, sim, [ExploringOa::SHIPPED.input_map], &label)?;
+        let [exploring_over_seeds] = self.exploring_over_seeds(oa_test, sim, [ExploringOa::SHIPPED.inputs], &label)?;
         Ok(Some(Fig5aWithSensors {
             sensors,
             paper: paper_runs.iter().map(|e| RunMetrics::of(e, "learned OA")).collect(),
