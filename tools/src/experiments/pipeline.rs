@@ -180,7 +180,7 @@ pub const EXPLORING_RECIPE_SEEDS_FROM: u64 = 1_000_000;
 
 /// How an OA module takes its raw distance readings: the map of each reading before the
 /// normalisation of eq. (5), and the magnitude of the input weights `W_i^r` after it.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct OaInputs {
     /// The map of each raw reading before eq. (5).
     pub map: InputMap,
@@ -652,6 +652,26 @@ mod tests {
         assert!(all.iter().all(|&s| s > EXPLORING_RECIPE_SEEDS_FROM));
         assert_eq!(exploring_recipe_seeds(3, 8), exploring_recipe_seeds(3, 8));
         assert_eq!(exploring_recipe_seeds(1, 2), [1_001_001, 1_001_002]);
+    }
+
+    #[test]
+    fn oa_inputs_reach_the_trained_module_and_its_definition() {
+        assert_eq!(OaInputs::PAPER.magnitude_or_paper(), 0.1);
+        assert_eq!(OaInputs::SMALL_WEIGHTS.magnitude_or_paper(), SMALL_OA_INPUT_MAGNITUDE);
+        let strip = OaInputs::follow_gate_small_weights(SensorModel::FrontStrip);
+        assert_eq!(strip.map, InputMap::follow_gate_of(&SensorModel::FrontStrip.wall_follower()));
+        assert_ne!(strip.map, OaInputs::follow_gate(SensorModel::SingleRay).map, "the strip's wider gate");
+
+        let sizes = Sizes { oa_neurons: 12, gs_neurons: 10, scm_neurons: 16, oa_rows: 600, gs_rows: 400 };
+        let (sim, progress) = (SimConfig::default(), Progress::hidden());
+        let data = record_exploring_oa(EXPLORING_OA_TEACHER, &sizes, &sim, 2, &progress).unwrap();
+        let inputs = OaInputs::follow_gate_small_weights(SensorModel::SingleRay);
+        let module =
+            train_exploring_oa(ExploringOa::with_inputs(inputs), &data, &sizes, &sim, Scheme::NormalF32, 2, &progress)
+                .unwrap();
+        assert_eq!(module.esn.definition().input_magnitude, SMALL_OA_INPUT_MAGNITUDE);
+        let blob = module.esn.to_blob();
+        assert_eq!(modrc_core::blob::BlobView::parse(&blob).unwrap().input_map(), inputs.map, "the blob keeps the map");
     }
 
     #[test]

@@ -1,7 +1,8 @@
 //! Step 2 of a reproduction, Fig. 5: the learned OA network for 4000 steps in the unseen
 //! `oa-test` room from 4 starts, for the paper's recipe and the exploring one (also with other
 //! inputs: readings mapped at the follow gate, small input weights, both; and over
-//! [`FIG5A_RECIPE_SEEDS`] other seeds), all of it again with lobe sensors; and the learned GS network in `gs-test`, the target at 1 → 2 → 3 → 4.
+//! [`FIG5A_RECIPE_SEEDS`] other seeds), all of it again with lobe sensors; and the learned GS
+//! network in `gs-test`, the target at 1 → 2 → 3 → 4.
 
 use std::collections::BTreeMap;
 
