@@ -180,15 +180,10 @@ impl Reproduction<'_> {
         self.plots.scene(&fig5a_scene(&oa_test, &runs, title), "fig5a_oa")?;
 
         self.note("Fig. 5a with the exploring OA recipe (wall follower, action and y_prev noise, DAgger)");
-        let exploring = train_exploring_oa(
-            ExploringOa::SHIPPED,
-            &demos.exploring.oa,
-            &sizes,
-            &sim,
-            Scheme::NormalF32,
-            seed,
-            self.progress,
-        )?;
+        let progress = self.progress;
+        let train_exploring =
+            |recipe| train_exploring_oa(recipe, &demos.exploring.oa, &sizes, &sim, Scheme::NormalF32, seed, progress);
+        let exploring = train_exploring(ExploringOa::SHIPPED)?;
         let runs = fig5a_runs(&oa_test, &exploring.esn, sim, steps)?;
         let fig5a_exploring = runs.iter().map(|e| RunMetrics::of(e, EXPLORING_OA_LABEL)).collect();
         let fig5a_exploring_touched = collisions_by_solid(&oa_test, &runs);
@@ -199,15 +194,7 @@ impl Reproduction<'_> {
         let others = other_inputs(self.options.sensors);
         let mut fig5a_inputs = Vec::with_capacity(others.len());
         for (inputs, plot, title) in others {
-            let module = train_exploring_oa(
-                ExploringOa::with_inputs(inputs),
-                &demos.exploring.oa,
-                &sizes,
-                &sim,
-                Scheme::NormalF32,
-                seed,
-                self.progress,
-            )?;
+            let module = train_exploring(ExploringOa::with_inputs(inputs))?;
             let runs = fig5a_runs(&oa_test, &module.esn, sim, steps)?;
             let title = format!("Fig. 5a, exploring OA recipe {title}");
             self.plots.scene(&fig5a_scene(&oa_test, &runs, &title), plot)?;
