@@ -225,6 +225,21 @@ fn main() -> Result<()> {
             s.name,
             collisions.join(", ")
         )?;
+        // Fig. 5a again with other inputs (the follow-gate map and small weights), where recorded.
+        for row in s.results.get("fig5a_inputs").and_then(Value::as_array).map_or(&[][..], Vec::as_slice) {
+            let modules = list(row, &["exploring_over_seeds"])?;
+            let counts = modules.iter().map(|m| number(m, &["collisions"])).collect::<Result<Vec<_>>>()?;
+            let clean = counts.iter().filter(|&&c| c == 0.0).count();
+            let map = if at(row, &["input_map"])? == "Linear" { "raw readings" } else { "the follow-gate map" };
+            writeln!(
+                out,
+                "seed {}: with {map} and input weights ±{}, the exploring recipe {}, its other seeds {clean} of {} without a collision",
+                s.name,
+                number(row, &["input_magnitude"])?,
+                count(list(row, &["exploring"])?, "collisions")?,
+                modules.len()
+            )?;
+        }
         // Fig. 5a again with other sensors (lobes), where the run recorded it.
         if let Some(other) = s.results.get("fig5a_lobe").filter(|v| !v.is_null()) {
             let modules = list(other, &["exploring_over_seeds"])?;
