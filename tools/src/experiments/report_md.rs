@@ -130,10 +130,18 @@ pub fn write_report(r: &Results, path: &Path) -> Result<(), crate::error::ToolEr
     md.paragraph(&if total == 0 {
         "As in the paper: 4000 samples in a room never seen in training without a collision, from every start.".into()
     } else {
+        let clean_with_other_inputs =
+            r.fig5a_inputs.last().is_some_and(|x| x.exploring.iter().all(|m| m.collisions == 0));
         format!(
-            "**Differs from the paper**: {total} collisions in total over the starts (by obstacle: {}).{}{}",
+            "**Differs from the paper**: {total} collisions in total over the starts (by obstacle: {}).{}{}{}",
             by_obstacle(&r.fig5a_touched),
             on_thin_boards("this module", &r.fig5a_touched, &r.fig5a_thin_boards, r.sensors),
+            if clean_with_other_inputs {
+                " The exploring recipe with the follow-gate map and small input weights drives these starts without \
+                 a collision (below)."
+            } else {
+                ""
+            },
             if r.fig5a_lobe.is_some() {
                 " The same recipes with lobe sensors, which see a tip, follow below."
             } else {
