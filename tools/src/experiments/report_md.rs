@@ -935,8 +935,9 @@ fn fig5a_inputs(md: &mut Markdown, r: &Results) {
     md.paragraph(&format!(
         "{verdict}: with both changes the module drives {} over the 4 starts (table below). The hierarchy's first \
          layer keeps the paper's inputs: over a first layer with both changes, measured at the paper's size on \
-         pipeline seeds 1 and 2, the hierarchy reached scenario 2's object in 1.7 to 2 times the time, and the \
-         vector method no longer led in scenario 1 (`docs/oa-teacher.md`).",
+         pipeline seeds 1–5, the hierarchy reached scenario 2's object in 1.6 to 2 times the time on four of them, \
+         and the vector method's lead in scenario 1 held beyond chance on one seed of the five (three with the \
+         paper's inputs; `docs/oa-teacher.md`).",
         drives(&last.exploring, &last.exploring_touched),
     ));
     md.table(&FIG5A_COLUMNS, &fig5a_rows(&last.exploring));
