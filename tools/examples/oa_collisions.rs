@@ -126,16 +126,10 @@ fn main() {
             (collisions_by_solid(&room, &runs), stalled)
         })
         .collect();
+    let map = if inputs.map == InputMap::Linear { "" } else { ", inputs mapped at the follow gate" };
+    let weights = inputs.magnitude.map_or(String::new(), |m| format!(", input weights ±{m}"));
     println!(
-        "Exploring OA module (300 neurons{}), {RUNS} runs of {STEPS} steps in {arena_name} per pipeline seed, {} sensors:\n",
-        match (inputs.map == InputMap::Linear, inputs.magnitude) {
-            (true, None) => String::new(),
-            (linear, magnitude) => format!(
-                "{}{}",
-                if linear { "" } else { ", inputs mapped at the follow gate" },
-                magnitude.map_or(String::new(), |m| format!(", input weights ±{m}"))
-            ),
-        },
+        "Exploring OA module (300 neurons{map}{weights}), {RUNS} runs of {STEPS} steps in {arena_name} per pipeline seed, {} sensors:\n",
         sensors.to_possible_value().expect("no skipped values").get_name()
     );
     println!("| pipeline seed | collisions | by obstacle | runs with a stall |");

@@ -63,6 +63,14 @@ fn stalled(runs: &[Value]) -> Result<usize> {
     runs.iter().try_fold(0, |n, m| Ok(n + usize::from(flag(m, &["stalled"])?)))
 }
 
+/// Of a Fig. 5a entry's `exploring_over_seeds`: the modules without a collision, and all of them.
+fn clean_over_seeds(entry: &Value) -> Result<(usize, usize)> {
+    let modules = list(entry, &["exploring_over_seeds"])?;
+    let clean: Result<usize> =
+        modules.iter().try_fold(0, |n, m| Ok(n + usize::from(number(m, &["collisions"])? == 0.0)));
+    Ok((clean?, modules.len()))
+}
+
 fn count(runs: &[Value], key: &str) -> Result<f64> {
     runs.iter().try_fold(0.0, |n, m| Ok(n + number(m, &[key])?))
 }
@@ -227,32 +235,26 @@ fn main() -> Result<()> {
         )?;
         // Fig. 5a again with other inputs (the follow-gate map and small weights), where recorded.
         for row in s.results.get("fig5a_inputs").and_then(Value::as_array).map_or(&[][..], Vec::as_slice) {
-            let modules = list(row, &["exploring_over_seeds"])?;
-            let counts = modules.iter().map(|m| number(m, &["collisions"])).collect::<Result<Vec<_>>>()?;
-            let clean = counts.iter().filter(|&&c| c == 0.0).count();
+            let (clean, modules) = clean_over_seeds(row)?;
             let map = if at(row, &["input_map"])? == "Linear" { "raw readings" } else { "the follow-gate map" };
             writeln!(
                 out,
-                "seed {}: with {map} and input weights ±{}, the exploring recipe {}, its other seeds {clean} of {} without a collision",
+                "seed {}: with {map} and input weights ±{}, the exploring recipe {}, its other seeds {clean} of {modules} without a collision",
                 s.name,
                 number(row, &["input_magnitude"])?,
                 count(list(row, &["exploring"])?, "collisions")?,
-                modules.len()
             )?;
         }
         // Fig. 5a again with other sensors (lobes), where the run recorded it.
         if let Some(other) = s.results.get("fig5a_lobe").filter(|v| !v.is_null()) {
-            let modules = list(other, &["exploring_over_seeds"])?;
-            let counts = modules.iter().map(|m| number(m, &["collisions"])).collect::<Result<Vec<_>>>()?;
-            let clean = counts.iter().filter(|&&c| c == 0.0).count();
+            let (clean, modules) = clean_over_seeds(other)?;
             writeln!(
                 out,
-                "seed {}: with {} sensors, the paper's recipe {}, the exploring recipe {}, its other seeds {clean} of {} without a collision",
+                "seed {}: with {} sensors, the paper's recipe {}, the exploring recipe {}, its other seeds {clean} of {modules} without a collision",
                 s.name,
                 text(other, &["sensors"])?,
                 count(list(other, &["paper"])?, "collisions")?,
                 count(list(other, &["exploring"])?, "collisions")?,
-                modules.len()
             )?;
         }
     }
