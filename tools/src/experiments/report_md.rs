@@ -14,6 +14,7 @@ use super::pipeline::{OaInputs, OaRecipe};
 use super::red_period::{PhaseMetrics, RedPeriodStarts, EARLIEST_START_STEP, START_SPACING_STEPS};
 use super::reproduce::{
     paper, time_pm, Fig5aWithSensors, RecipeSeedFig5a, Results, Scenario1Placement, Table1, FIRMWARE_DIR,
+    FOLLOW_GATE_SMALL_WEIGHTS_PLOT,
 };
 use super::stats::PairedTimes;
 use crate::record::{SearchTurn, SensorModel};
@@ -130,8 +131,7 @@ pub fn write_report(r: &Results, path: &Path) -> Result<(), crate::error::ToolEr
     md.paragraph(&if total == 0 {
         "As in the paper: 4000 samples in a room never seen in training without a collision, from every start.".into()
     } else {
-        let clean_with_other_inputs =
-            r.fig5a_inputs.last().is_some_and(|x| x.exploring.iter().all(|m| m.collisions == 0));
+        let clean_with_other_inputs = r.fig5a_inputs.last().is_some_and(|x| x.collisions() == 0);
         format!(
             "**Differs from the paper**: {total} collisions in total over the starts (by obstacle: {}).{}{}{}",
             by_obstacle(&r.fig5a_touched),
@@ -928,7 +928,7 @@ fn fig5a_inputs(md: &mut Markdown, r: &Results) {
         ],
         &rows,
     );
-    let verdict = match last.exploring.iter().map(|m| m.collisions).sum::<usize>() {
+    let verdict = match last.collisions() {
         0 => "As in the paper's Fig. 5a",
         _ => "**Differs from the paper**",
     };
@@ -948,7 +948,7 @@ fn fig5a_inputs(md: &mut Markdown, r: &Results) {
     image(
         md,
         r,
-        "fig5a_oa_follow_gate_small_weights",
+        FOLLOW_GATE_SMALL_WEIGHTS_PLOT,
         "Fig. 5a, exploring recipe on mapped readings with small input weights",
     );
 }

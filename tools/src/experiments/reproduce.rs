@@ -70,7 +70,9 @@ use crate::train::{Scheme, TrainReport};
 mod fig5;
 
 use fig5::thin_boards;
-pub use fig5::{Fig5aInputs, Fig5aWithSensors, RecipeSeedFig5a, FIG5A_RECIPE_SEEDS, FIG5A_STARTS};
+pub use fig5::{
+    Fig5aInputs, Fig5aWithSensors, RecipeSeedFig5a, FIG5A_RECIPE_SEEDS, FIG5A_STARTS, FOLLOW_GATE_SMALL_WEIGHTS_PLOT,
+};
 
 /// What `reproduce` is asked to do.
 #[derive(Clone, Debug)]

@@ -89,6 +89,16 @@ pub struct Fig5aInputs {
     pub exploring_over_seeds: Vec<RecipeSeedFig5a>,
 }
 
+impl Fig5aInputs {
+    /// Collisions over the starts.
+    pub fn collisions(&self) -> usize {
+        self.exploring.iter().map(|m| m.collisions).sum()
+    }
+}
+
+/// The plot of [`Fig5aInputs`]' last row, the follow-gate map with small input weights.
+pub const FOLLOW_GATE_SMALL_WEIGHTS_PLOT: &str = "fig5a_oa_follow_gate_small_weights";
+
 /// The inputs [`Fig5aInputs`] tries for `sensors`, with each one's plot name and title.
 fn other_inputs(sensors: SensorModel) -> [(OaInputs, &'static str, &'static str); 3] {
     [
@@ -96,7 +106,7 @@ fn other_inputs(sensors: SensorModel) -> [(OaInputs, &'static str, &'static str)
         (OaInputs::SMALL_WEIGHTS, "fig5a_oa_small_weights", "with small input weights"),
         (
             OaInputs::follow_gate_small_weights(sensors),
-            "fig5a_oa_follow_gate_small_weights",
+            FOLLOW_GATE_SMALL_WEIGHTS_PLOT,
             "on readings mapped at the follow gate, with small input weights",
         ),
     ]
