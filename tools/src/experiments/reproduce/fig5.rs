@@ -202,19 +202,13 @@ impl Reproduction<'_> {
 
         self.note("Fig. 5a with the exploring recipe on other inputs (the follow-gate map, small input weights)");
         let others = other_inputs(self.options.sensors);
-        let mut fig5a_inputs = Vec::with_capacity(others.len());
+        let mut runs_with = Vec::with_capacity(others.len());
         for (inputs, plot, title) in others {
             let module = train_exploring(ExploringOa::with_inputs(inputs))?;
             let runs = fig5a_runs(&oa_test, &module.esn, sim, steps)?;
             let title = format!("Fig. 5a, exploring OA recipe {title}");
             self.plots.scene(&fig5a_scene(&oa_test, &runs, &title), plot)?;
-            fig5a_inputs.push(Fig5aInputs {
-                input_map: inputs.map,
-                input_magnitude: inputs.magnitude_or_paper(),
-                exploring: runs.iter().map(|e| RunMetrics::of(e, EXPLORING_OA_LABEL)).collect(),
-                exploring_touched: collisions_by_solid(&oa_test, &runs),
-                exploring_over_seeds: Vec::new(),
-            });
+            runs_with.push(runs);
         }
         let [fig5a_exploring_over_seeds, over_seeds @ ..] = self.exploring_over_seeds(
             &oa_test,
@@ -222,9 +216,18 @@ impl Reproduction<'_> {
             [ExploringOa::SHIPPED.inputs, others[0].0, others[1].0, others[2].0],
             "Fig. 5a, exploring recipe over more seeds (the paper's and other inputs)",
         )?;
-        for (row, over) in fig5a_inputs.iter_mut().zip(over_seeds) {
-            row.exploring_over_seeds = over;
-        }
+        let fig5a_inputs = others
+            .iter()
+            .zip(runs_with)
+            .zip(over_seeds)
+            .map(|(((inputs, _, _), runs), exploring_over_seeds)| Fig5aInputs {
+                input_map: inputs.map,
+                input_magnitude: inputs.magnitude_or_paper(),
+                exploring: runs.iter().map(|e| RunMetrics::of(e, EXPLORING_OA_LABEL)).collect(),
+                exploring_touched: collisions_by_solid(&oa_test, &runs),
+                exploring_over_seeds,
+            })
+            .collect();
         let fig5a_lobe = self.fig5a_with(&oa_test, SensorModel::Lobe)?;
 
         let gs_test = arena("gs-test")?;
